@@ -1,0 +1,2 @@
+//! Single-line estimators, one file each (SPEC §1.1–1.3).
+pub mod tls;

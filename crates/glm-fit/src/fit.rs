@@ -1,0 +1,251 @@
+//! The estimator trait, its result type, and the weighted moment accumulator that
+//! every least-squares step of the workspace goes through (SPEC §1.1, app. A).
+use crate::{FitError, GlmRng, Line, Matrix2, Point2};
+use serde::{Deserialize, Serialize};
+
+/// Residual statistics of a fit over the points it gave positive weight
+/// (or, for consensus estimators, over its inliers).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ResidualStats {
+    /// Number of points the statistics cover.
+    pub count: usize,
+    /// Root mean square orthogonal residual, metres.
+    pub rms: f64,
+    /// Mean absolute orthogonal residual, metres.
+    pub mean_abs: f64,
+    /// Largest absolute orthogonal residual, metres.
+    pub max_abs: f64,
+}
+
+impl ResidualStats {
+    /// Statistics of the residuals of `points[i]` for the indices `which` yields.
+    ///
+    /// ```
+    /// use glm_fit::{Line, Point2, ResidualStats};
+    /// let pts = [Point2::new(1.0, 0.0), Point2::new(1.5, 1.0)];
+    /// let s = ResidualStats::of(&Line::new(0.0, 1.0), &pts, 0..2);
+    /// assert_eq!(s.count, 2);
+    /// assert_eq!(s.max_abs, 0.5);
+    /// ```
+    pub fn of(line: &Line, points: &[Point2], which: impl IntoIterator<Item = usize>) -> Self {
+        let mut s = ResidualStats::default();
+        let mut sq = 0.0;
+        for i in which {
+            let e = line.signed_distance(&points[i]).abs();
+            s.count += 1;
+            sq += e * e;
+            s.mean_abs += e;
+            s.max_abs = s.max_abs.max(e);
+        }
+        if s.count > 0 {
+            s.rms = (sq / s.count as f64).sqrt();
+            s.mean_abs /= s.count as f64;
+        }
+        s
+    }
+}
+
+/// The result of fitting one line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LineFit {
+    /// The fitted line, normalised.
+    pub line: Line,
+    /// Covariance of (α, r) [rad², rad·m; rad·m, m²] for isotropic point noise of
+    /// σ = 1 m, by first-order propagation (Arras 1997, Pfister 2003); scale it with
+    /// [`LineFit::covariance`].
+    pub covariance_unit: Matrix2,
+    /// Residuals of the points the fit used.
+    pub residuals: ResidualStats,
+    /// Indices of the inliers, for estimators that classify points.
+    pub inliers: Option<Vec<usize>>,
+    /// Iterations (IRLS steps, consensus trials…); 1 for closed forms.
+    pub iterations: usize,
+    /// Whether an iterative estimator met its tolerance (always true for closed forms).
+    pub converged: bool,
+}
+
+impl LineFit {
+    /// Covariance of (α, r) for isotropic point noise of standard deviation `sigma`
+    /// metres.
+    ///
+    /// ```
+    /// use glm_fit::{LineEstimator, Point2, Tls};
+    /// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64 * 0.1, 1.0)).collect();
+    /// let fit = Tls.fit(&pts, None, &mut glm_fit::rng_from_seed(0)).unwrap();
+    /// let c = fit.covariance(0.02);
+    /// // var(α) = σ² / Σ t_i², t_i the along-line offsets from the centroid.
+    /// assert!((c[(0, 0)] - 0.02f64.powi(2) / 0.825).abs() < 1e-12);
+    /// ```
+    pub fn covariance(&self, sigma: f64) -> Matrix2 {
+        self.covariance_unit * (sigma * sigma)
+    }
+}
+
+/// An estimator of one line from a set of points.
+///
+/// `weights`, when given, has one non-negative weight per point; estimators that do
+/// not use weights say so in their docs. Deterministic estimators ignore `rng`.
+pub trait LineEstimator {
+    /// Fits one line to `points`.
+    fn fit(
+        &self,
+        points: &[Point2],
+        weights: Option<&[f64]>,
+        rng: &mut GlmRng,
+    ) -> Result<LineFit, FitError>;
+}
+
+/// Weighted first and second moments of a point set, for WTLS in one pass and for
+/// incremental fits (add and remove points in O(1)).
+///
+/// Coordinates are accumulated relative to a shift (the first point added), so a
+/// line 1 km from the origin is fitted as accurately as one through it. Moments of
+/// the squared weights are kept too: they give the covariance of the fit.
+///
+/// ```
+/// use glm_fit::{Moments, Point2};
+/// let mut m = Moments::new();
+/// for i in 0..5 { m.add(i as f64, 2.0, 1.0); }
+/// let line = m.line().unwrap();
+/// assert!((line.alpha() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert!((line.r() - 2.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Moments {
+    shift: Option<(f64, f64)>,
+    count: usize,
+    // Σa, Σa·u, Σa·v, Σa·u², Σa·v², Σa·u·v with (u, v) = p − shift.
+    w: [f64; 6],
+    // The same with a² (for the covariance).
+    w2: [f64; 6],
+}
+
+impl Moments {
+    /// An empty accumulator.
+    pub fn new() -> Moments {
+        Moments::default()
+    }
+
+    /// An empty accumulator whose coordinates are taken relative to `(x, y)`; use a
+    /// point near the data (e.g. its mean) for the best accuracy.
+    pub fn with_shift(x: f64, y: f64) -> Moments {
+        Moments {
+            shift: Some((x, y)),
+            ..Moments::default()
+        }
+    }
+
+    /// Forgets every point (and the shift).
+    pub fn clear(&mut self) {
+        *self = Moments::default();
+    }
+
+    /// Number of points added minus removed.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Sum of weights.
+    pub fn weight(&self) -> f64 {
+        self.w[0]
+    }
+
+    #[inline]
+    fn accumulate(&mut self, x: f64, y: f64, a: f64, sign: f64) {
+        let (sx, sy) = *self.shift.get_or_insert((x, y));
+        let (u, v) = (x - sx, y - sy);
+        let terms = [1.0, u, v, u * u, v * v, u * v];
+        for k in 0..6 {
+            self.w[k] += sign * a * terms[k];
+            self.w2[k] += sign * a * a * terms[k];
+        }
+    }
+
+    /// Adds a point with weight `a ≥ 0`.
+    #[inline]
+    pub fn add(&mut self, x: f64, y: f64, a: f64) {
+        self.count += 1;
+        self.accumulate(x, y, a, 1.0);
+    }
+
+    /// Removes a point previously added with the same weight.
+    #[inline]
+    pub fn remove(&mut self, x: f64, y: f64, a: f64) {
+        self.count = self.count.saturating_sub(1);
+        self.accumulate(x, y, a, -1.0);
+    }
+
+    /// Weighted centroid, if any weight was added.
+    pub fn centroid(&self) -> Option<Point2> {
+        let (sx, sy) = self.shift?;
+        if self.w[0] <= 0.0 {
+            return None;
+        }
+        Some(Point2::new(
+            sx + self.w[1] / self.w[0],
+            sy + self.w[2] / self.w[0],
+        ))
+    }
+
+    /// Central second moments (S_xx, S_yy, S_xy) of thesis eq. A.7–A.8.
+    fn central(&self) -> (f64, f64, f64) {
+        let sw = self.w[0];
+        let (mu, mv) = (self.w[1] / sw, self.w[2] / sw);
+        let sxx = (self.w[3] - sw * mu * mu).max(0.0);
+        let syy = (self.w[4] - sw * mv * mv).max(0.0);
+        let sxy = self.w[5] - sw * mu * mv;
+        (sxx, syy, sxy)
+    }
+
+    /// The WTLS line `α = ½ atan2(−2 S_xy, S_yy − S_xx)`, `r = x̄ cos α + ȳ sin α`
+    /// (SPEC §1.1), normalised.
+    pub fn line(&self) -> Result<Line, FitError> {
+        if self.count < 2 {
+            return Err(FitError::TooFewPoints {
+                needed: 2,
+                got: self.count,
+            });
+        }
+        let c = self
+            .centroid()
+            .ok_or(FitError::Degenerate("all weights are zero"))?;
+        let (sxx, syy, sxy) = self.central();
+        let spread = sxx + syy;
+        if !spread.is_finite() {
+            return Err(FitError::Degenerate("non-finite moments"));
+        }
+        // All mass on one point (to rounding): no direction is defined.
+        let scale = self.w[3].abs() + self.w[4].abs();
+        if spread <= 1e-24 * self.w[0] || spread <= 1e-14 * scale {
+            return Err(FitError::Degenerate("all weighted points coincide"));
+        }
+        let alpha = 0.5 * (-2.0 * sxy).atan2(syy - sxx);
+        let (s, co) = alpha.sin_cos();
+        Ok(Line::new(alpha, c.x * co + c.y * s))
+    }
+
+    /// First-order covariance of (α, r) for unit isotropic noise, of the line that
+    /// these moments fit (`line` must be [`Moments::line`]'s result; the weights are
+    /// treated as fixed).
+    pub fn covariance_unit(&self, line: &Line) -> Matrix2 {
+        let (sx, sy) = self.shift.unwrap_or((0.0, 0.0));
+        let c = self.centroid().unwrap_or(Point2::new(sx, sy));
+        let (s, co) = line.alpha().sin_cos();
+        // τ = d·(p − shift), d = (−sin α, cos α).
+        let tau = |m: &[f64; 6]| -s * m[1] + co * m[2];
+        let tau2 = |m: &[f64; 6]| s * s * m[3] - 2.0 * s * co * m[5] + co * co * m[4];
+        let sw = self.w[0];
+        let sw2 = self.w2[0];
+        let tau_bar = tau(&self.w) / sw;
+        let sat2 = tau2(&self.w) - sw * tau_bar * tau_bar; // Σ a t²
+        let sa2t2 = tau2(&self.w2) - 2.0 * tau_bar * tau(&self.w2) + tau_bar * tau_bar * sw2;
+        let sa2t = tau(&self.w2) - tau_bar * sw2;
+        let var_a = sa2t2 / (sat2 * sat2);
+        let var_d = sw2 / (sw * sw);
+        let cov_ad = sa2t / (sat2 * sw);
+        let tc = -s * c.x + co * c.y;
+        let var_r = tc * tc * var_a + 2.0 * tc * cov_ad + var_d;
+        let cov_ar = tc * var_a + cov_ad;
+        Matrix2::new(var_a, cov_ar, cov_ar, var_r)
+    }
+}

@@ -1,0 +1,86 @@
+//! Geometry and single-line estimators for 2D laser range scans.
+//!
+//! This crate is the bottom of the GLM workspace (SPEC §1): every other crate builds
+//! on its points, polar lines, segments and SE(2) poses, and on its estimators of one
+//! line from a set of points.
+//!
+//! # Geometry
+//! - [`Point2`], [`Vector2`]: nalgebra points and vectors in metres.
+//! - [`Line`]: a line in polar normal form `x cos α + y sin α = r`, always normalised
+//!   to `r ≥ 0, α ∈ (−π, π]` (SPEC, vocabulary).
+//! - [`Segment`]: a line plus the extent of its supporting points.
+//! - [`Pose2`]: a rigid transform of the plane (SE(2)); frames are named explicitly,
+//!   `world_from_scan * point_in_scan`.
+//! - [`LineSimilarity`]: the similarity of two lines (SPEC §1.4, thesis app. B).
+//!
+//! # Estimators
+//! Every estimator implements [`LineEstimator`] and returns a [`LineFit`]: the line,
+//! its (α, r) covariance per unit noise, residual statistics and, where it applies,
+//! the inlier set.
+//! - Least squares family (SPEC §1.1): [`Tls`], [`Wtls`] (and the free function
+//!   [`fit_wtls`]).
+//!
+//! # Randomness
+//! Random algorithms take an explicit [`GlmRng`]; [`rng_from_seed`] makes one. The
+//! same seed gives the same result, bit for bit, on every platform.
+#![warn(missing_docs)]
+
+mod error;
+pub mod estimators;
+mod fit;
+pub mod geometry;
+
+pub use error::{FitError, GeometryError};
+pub use estimators::tls::{Tls, Wtls, fit_wtls};
+pub use fit::{LineEstimator, LineFit, Moments, ResidualStats};
+pub use geometry::line::Line;
+pub use geometry::pose::Pose2;
+pub use geometry::segment::Segment;
+pub use geometry::similarity::{LineDifference, LineSimilarity};
+
+/// A point of the plane, in metres.
+pub type Point2 = nalgebra::Point2<f64>;
+/// A vector of the plane, in metres.
+pub type Vector2 = nalgebra::Vector2<f64>;
+/// A 2×2 matrix; covariances of (α, r) are stored in this order.
+pub type Matrix2 = nalgebra::Matrix2<f64>;
+
+/// The random number generator every random algorithm of GLM takes.
+///
+/// Xoshiro256++ is fast, has a documented, portable output stream, and is seeded from
+/// a `u64` by [`rng_from_seed`].
+pub type GlmRng = rand::rngs::Xoshiro256PlusPlus;
+
+/// Makes the project's RNG from a seed; the same seed gives the same stream.
+///
+/// ```
+/// use rand::RngExt;
+/// let mut a = glm_fit::rng_from_seed(7);
+/// let mut b = glm_fit::rng_from_seed(7);
+/// assert_eq!(a.random::<u64>(), b.random::<u64>());
+/// ```
+pub fn rng_from_seed(seed: u64) -> GlmRng {
+    use rand::SeedableRng;
+    GlmRng::seed_from_u64(seed)
+}
+
+/// Wraps an angle to (−π, π].
+///
+/// ```
+/// use std::f64::consts::PI;
+/// assert!((glm_fit::wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+/// assert!((glm_fit::wrap_angle(-PI) - PI).abs() < 1e-12);
+/// assert_eq!(glm_fit::wrap_angle(0.5), 0.5);
+/// ```
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let mut w = a.rem_euclid(TAU); // [0, 2π)
+    if w > PI {
+        w -= TAU;
+    }
+    // rem_euclid maps −π to π already; anything else lands in (−π, π].
+    w
+}
