@@ -31,6 +31,7 @@ mod fit;
 pub mod geometry;
 
 pub use error::{FitError, GeometryError};
+pub use estimators::loss::{CAUCHY_K, HUBER_K, RobustLoss, TUKEY_K, tukey_weight};
 pub use estimators::tls::{Tls, Wtls, fit_wtls};
 pub use fit::{LineEstimator, LineFit, Moments, ResidualStats};
 pub use geometry::line::Line;
