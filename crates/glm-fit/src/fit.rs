@@ -155,9 +155,9 @@ impl Moments {
         let (sx, sy) = *self.shift.get_or_insert((x, y));
         let (u, v) = (x - sx, y - sy);
         let terms = [1.0, u, v, u * u, v * v, u * v];
-        for k in 0..6 {
-            self.w[k] += sign * a * terms[k];
-            self.w2[k] += sign * a * a * terms[k];
+        for ((w, w2), t) in self.w.iter_mut().zip(self.w2.iter_mut()).zip(terms) {
+            *w += sign * a * t;
+            *w2 += sign * a * a * t;
         }
     }
 

@@ -142,6 +142,7 @@ impl Pose2 {
 impl Mul<Pose2> for Pose2 {
     type Output = Pose2;
     /// Composition: `(c_from_b * b_from_a)` is `c_from_a`.
+    #[allow(clippy::suspicious_arithmetic_impl)] // rotations compose by adding angles
     fn mul(self, rhs: Pose2) -> Pose2 {
         let (x, y) = self.transform_xy(rhs.x, rhs.y);
         Pose2::new(x, y, self.theta + rhs.theta)

@@ -1,0 +1,179 @@
+//! The GPLM: a geometric line map plus the points that belong to no line
+//! (SPEC vocabulary and §2.1, thesis §1.2).
+//!
+//! Supporting indices of all lines live in one flat buffer so that a map can be
+//! cleared and refilled scan after scan without allocating.
+use crate::Scan;
+use glm_fit::{FitError, Line, Matrix2, Moments, Point2, Segment};
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+
+/// One extracted line: polar parameters, their covariance, the segment spanned by its
+/// supporting points, and where those points are in the map's support buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MapLine {
+    /// The line in the sensor frame.
+    pub line: Line,
+    /// Covariance of (α, r) [rad², rad·m; rad·m, m²].
+    pub covariance: Matrix2,
+    /// Projections of the first and last supporting points (scan order) onto the line.
+    pub segment: Segment,
+    support: (usize, usize),
+}
+
+impl MapLine {
+    /// Number of supporting points.
+    pub fn n_points(&self) -> usize {
+        self.support.1 - self.support.0
+    }
+
+    fn range(&self) -> Range<usize> {
+        self.support.0..self.support.1
+    }
+}
+
+/// A line map of one scan (the thesis's GPLM).
+///
+/// ```
+/// use glm_extract::{LineMap, Scan};
+/// use glm_fit::Point2;
+/// let pts: Vec<_> = (0..10).map(|i| Point2::new(1.0, -0.5 + 0.1 * i as f64)).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let mut map = LineMap::new();
+/// map.push_fitted(&scan, 0..8, 0.02).unwrap();
+/// map.finish(&scan);
+/// assert_eq!(map.len(), 1);
+/// assert_eq!(map.support(0), &[0, 1, 2, 3, 4, 5, 6, 7]);
+/// assert_eq!(map.unassociated(), &[8, 9]);
+/// assert!((map.lines()[0].line.r() - 1.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LineMap {
+    lines: Vec<MapLine>,
+    support: Vec<usize>,
+    unassociated: Vec<usize>,
+}
+
+impl LineMap {
+    /// An empty map.
+    pub fn new() -> LineMap {
+        LineMap::default()
+    }
+
+    /// Empties the map, keeping its buffers.
+    pub fn clear(&mut self) {
+        self.lines.clear();
+        self.support.clear();
+        self.unassociated.clear();
+    }
+
+    /// Number of lines.
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    /// True when the map has no line.
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// The lines, in the order they were added.
+    pub fn lines(&self) -> &[MapLine] {
+        &self.lines
+    }
+
+    /// Supporting point indices (scan order) of line `k`.
+    pub fn support(&self, k: usize) -> &[usize] {
+        &self.support[self.lines[k].range()]
+    }
+
+    /// The valid readings that belong to no line, increasing.
+    pub fn unassociated(&self) -> &[usize] {
+        &self.unassociated
+    }
+
+    /// Adds a line with its covariance; `indices` are its supporting readings (sorted
+    /// here into scan order). The segment spans the projections of the first and last
+    /// supporting points. Returns an error when fewer than 2 valid indices are given.
+    pub fn push(
+        &mut self,
+        scan: &Scan,
+        line: Line,
+        covariance: Matrix2,
+        indices: impl IntoIterator<Item = usize>,
+    ) -> Result<(), FitError> {
+        let start = self.support.len();
+        self.support.extend(
+            indices
+                .into_iter()
+                .filter(|&i| i < scan.len() && scan.is_valid(i)),
+        );
+        let got = self.support.len() - start;
+        if got < 2 {
+            self.support.truncate(start);
+            return Err(FitError::TooFewPoints { needed: 2, got });
+        }
+        let s = &mut self.support[start..];
+        if !s.is_sorted() {
+            s.sort_unstable();
+        }
+        let (first, last) = (s[0], s[s.len() - 1]);
+        self.lines.push(MapLine {
+            line,
+            covariance,
+            segment: Segment::new(line, scan.point(first), scan.point(last)),
+            support: (start, self.support.len()),
+        });
+        Ok(())
+    }
+
+    /// Fits a line by TLS on the readings `indices` and adds it, with the covariance
+    /// for isotropic point noise `sigma` (metres).
+    pub fn push_fitted(
+        &mut self,
+        scan: &Scan,
+        indices: impl IntoIterator<Item = usize> + Clone,
+        sigma: f64,
+    ) -> Result<(), FitError> {
+        let mut m = Moments::new();
+        for i in indices.clone() {
+            if i < scan.len() && scan.is_valid(i) {
+                m.add(scan.x()[i], scan.y()[i], 1.0);
+            }
+        }
+        let line = m.line()?;
+        let cov = m.covariance_unit(&line) * (sigma * sigma);
+        self.push(scan, line, cov, indices)
+    }
+
+    /// Removes the last line added (and its support).
+    pub fn pop(&mut self) -> Option<MapLine> {
+        let l = self.lines.pop()?;
+        self.support.truncate(l.support.0);
+        Some(l)
+    }
+
+    /// Recomputes [`LineMap::unassociated`]: the valid readings of `scan` that support
+    /// no line. Call once after the last line is added.
+    pub fn finish(&mut self, scan: &Scan) {
+        self.unassociated.clear();
+        // Supports are sorted per line, so a binary search per (reading, line) is
+        // cheap for scan-sized maps and needs no scratch allocation.
+        for &i in scan.valid_indices() {
+            let used = self
+                .lines
+                .iter()
+                .any(|l| self.support[l.range()].binary_search(&i).is_ok());
+            if !used {
+                self.unassociated.push(i);
+            }
+        }
+    }
+
+    /// The endpoints of every line's segment, for drawing.
+    pub fn segments(&self) -> impl Iterator<Item = (Point2, Point2)> + '_ {
+        self.lines
+            .iter()
+            .map(|l| (l.segment.start(), l.segment.end()))
+    }
+}
