@@ -127,6 +127,36 @@ impl LineMap {
         Ok(())
     }
 
+    /// Like [`LineMap::push`], but with an explicit segment (e.g. for a line whose
+    /// support crosses the seam of a 360° scan, where the first and last supporting
+    /// points in index order are not the segment's ends).
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::{Line, Matrix2, Point2, Segment};
+    /// let pts: Vec<_> = (0..4).map(|i| Point2::new(1.0, i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let line = Line::new(0.0, 1.0);
+    /// let seg = Segment::new(line, pts[2], pts[1]);
+    /// let mut map = LineMap::new();
+    /// map.push_with_segment(&scan, line, Matrix2::zeros(), [0, 1, 2, 3], seg).unwrap();
+    /// assert_eq!(map.lines()[0].segment, seg);
+    /// ```
+    pub fn push_with_segment(
+        &mut self,
+        scan: &Scan,
+        line: Line,
+        covariance: Matrix2,
+        indices: impl IntoIterator<Item = usize>,
+        segment: Segment,
+    ) -> Result<(), FitError> {
+        self.push(scan, line, covariance, indices)?;
+        if let Some(l) = self.lines.last_mut() {
+            l.segment = segment;
+        }
+        Ok(())
+    }
+
     /// Fits a line by TLS on the readings `indices` and adds it, with the covariance
     /// for isotropic point noise `sigma` (metres).
     pub fn push_fitted(

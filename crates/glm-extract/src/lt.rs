@@ -1,0 +1,119 @@
+//! Line tracking (incremental), SPEC §2.4, thesis alg. 7.
+//!
+//! Walks the valid readings in scan order and grows a line point by point: the next
+//! point joins while it is within `t` of the TLS line fitted so far (and no farther
+//! than `max_gap` from the previous point); otherwise the line is closed and a new one
+//! starts at that point. The shared clean-up of [`PostOptions`] follows.
+use crate::post::{Cands, finalize, with_scratch};
+use crate::{Extractor, LineMap, PostOptions, Scan};
+use glm_fit::{GlmRng, Moments};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+
+/// Options of [`LineTracking`].
+///
+/// ```
+/// let o = glm_extract::LtOptions::default();
+/// assert_eq!(o.t, 0.05);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LtOptions {
+    /// t: largest distance of the next point to the line fitted so far, metres.
+    /// Default 0.05 m (2.5 σ of the default sensor).
+    pub t: f64,
+    /// Points accepted into a new line before the distance test starts (a line
+    /// through fewer points is too uncertain to test against), ≥ 2. Default 3.
+    pub seed_points: usize,
+    /// Largest distance between consecutive points of one line, metres. Default
+    /// 0.25 m (the SLD t_b).
+    pub max_gap: f64,
+    /// Shared clean-up and acceptance (defaults of [`PostOptions`]).
+    pub post: PostOptions,
+}
+
+impl Default for LtOptions {
+    fn default() -> Self {
+        LtOptions {
+            t: 0.05,
+            seed_points: 3,
+            max_gap: 0.25,
+            post: PostOptions::default(),
+        }
+    }
+}
+
+/// The line tracking extractor (registry name `lt`).
+///
+/// ```
+/// use glm_extract::{Extractor, LineTracking, Scan};
+/// use glm_fit::Point2;
+/// // An L corner: 20 points on y = 1, then 20 points on x = 2.
+/// let mut pts: Vec<_> = (0..20).map(|i| Point2::new(0.1 * i as f64, 1.0)).collect();
+/// pts.extend((1..=20).map(|i| Point2::new(2.0, 1.0 - 0.1 * i as f64)));
+/// let map = LineTracking::default().extract(&Scan::from_points(&pts).unwrap(), &mut glm_fit::rng_from_seed(0));
+/// assert_eq!(map.len(), 2);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LineTracking {
+    /// The options.
+    pub options: LtOptions,
+}
+
+impl LineTracking {
+    /// Line tracking with `options`.
+    ///
+    /// ```
+    /// let lt = glm_extract::LineTracking::new(glm_extract::LtOptions { t: 0.03, ..Default::default() });
+    /// assert_eq!(lt.options.t, 0.03);
+    /// ```
+    pub fn new(options: LtOptions) -> Self {
+        LineTracking { options }
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Cands> = RefCell::default();
+}
+
+/// Appends the line-tracking runs of `valid` (reading indices in scan order) to `cands`.
+pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Cands) {
+    let (x, y) = (scan.x(), scan.y());
+    let seed = o.seed_points.max(2);
+    let mut start = 0;
+    while start < valid.len() {
+        let mut m = Moments::new();
+        m.add(x[valid[start]], y[valid[start]], 1.0);
+        let mut end = start + 1;
+        while end < valid.len() {
+            let (p, q) = (valid[end - 1], valid[end]);
+            let gap = (x[q] - x[p]).hypot(y[q] - y[p]);
+            if gap.is_nan() || gap > o.max_gap {
+                break;
+            }
+            if m.count() >= seed {
+                match m.line() {
+                    Ok(l) if l.signed_distance_xy(x[q], y[q]).abs() <= o.t => {}
+                    _ => break,
+                }
+            }
+            m.add(x[q], y[q], 1.0);
+            end += 1;
+        }
+        cands.push_slice(&valid[start..end]);
+        start = end;
+    }
+}
+
+impl Extractor for LineTracking {
+    fn name(&self) -> &str {
+        "lt"
+    }
+
+    fn extract_into(&self, scan: &Scan, _rng: &mut GlmRng, out: &mut LineMap) {
+        with_scratch(&SCRATCH, |cands| {
+            cands.clear();
+            track(scan, scan.valid_indices(), &self.options, cands);
+            finalize(scan, cands, &self.options.post, out);
+        });
+    }
+}

@@ -1,0 +1,290 @@
+//! The acceptance and clean-up steps every baseline extractor shares (SPEC §2.4):
+//! boundary refinement between neighbouring segments, trimming of outlying end
+//! points, minimum size, merging across the seam of 360° scans, and the (α, r)
+//! covariance from the sensor σ.
+//!
+//! Extractors collect *candidate supports* (sorted reading indices) in a [`Cands`]
+//! pool and hand them to [`finalize`], which fills the [`LineMap`].
+use crate::{LineMap, Scan, SldOptions};
+use glm_fit::{Line, LineSimilarity, Moments, Segment};
+use serde::{Deserialize, Serialize};
+
+/// Acceptance and clean-up options shared by the baseline extractors.
+///
+/// ```
+/// let p = glm_extract::PostOptions::default();
+/// assert_eq!(p.sigma, 0.02);
+/// assert_eq!(p.min_points, 5);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PostOptions {
+    /// σ of the sensor's point noise, metres, used for the (α, r) covariance
+    /// (`σ² × Moments::covariance_unit`). Default 0.02 m (SPEC, default sensor).
+    pub sigma: f64,
+    /// Fewest supporting points of an accepted line (≥ 2). Default 5.
+    pub min_points: usize,
+    /// Shortest accepted segment (distance between the projections of its first and
+    /// last points), metres. Default 0.1 m.
+    pub min_length: f64,
+    /// End points of a segment farther than this from the segment's TLS line are
+    /// trimmed (repeatedly, worst end first), metres. Default 0.05 m (2.5 σ).
+    pub max_end_residual: f64,
+    /// Segments whose supports are at most `sld.max_skipped + 1` readings apart in
+    /// scan order exchange boundary points: a boundary point goes to the line it is
+    /// closer to. `sld` also decides seam adjacency on 360° scans (default SLD
+    /// options, SPEC §2.3).
+    pub sld: SldOptions,
+    /// Two lines meeting at the seam of a 360° scan are merged when similar by this
+    /// measure (app. B). Default [`LineSimilarity::default`] (3°, 5 cm, a ≥ 0.5).
+    pub seam_similarity: LineSimilarity,
+}
+
+impl Default for PostOptions {
+    fn default() -> Self {
+        PostOptions {
+            sigma: 0.02,
+            min_points: 5,
+            min_length: 0.1,
+            max_end_residual: 0.05,
+            sld: SldOptions::default(),
+            seam_similarity: LineSimilarity::default(),
+        }
+    }
+}
+
+/// A reusable pool of candidate supports (index lists); clearing keeps every inner
+/// buffer, so refilling it scan after scan does not allocate.
+#[derive(Debug, Default)]
+pub(crate) struct Cands {
+    sets: Vec<Vec<usize>>,
+    n: usize,
+}
+
+impl Cands {
+    pub(crate) fn clear(&mut self) {
+        self.n = 0;
+    }
+
+    /// A new, empty candidate at the end of the pool.
+    pub(crate) fn push_new(&mut self) -> &mut Vec<usize> {
+        if self.n == self.sets.len() {
+            self.sets.push(Vec::new());
+        }
+        let s = &mut self.sets[self.n];
+        s.clear();
+        self.n += 1;
+        s
+    }
+
+    pub(crate) fn push_slice(&mut self, idx: &[usize]) {
+        self.push_new().extend_from_slice(idx);
+    }
+
+    pub(crate) fn sets(&self) -> &[Vec<usize>] {
+        &self.sets[..self.n]
+    }
+
+    pub(crate) fn sets_mut(&mut self) -> &mut [Vec<usize>] {
+        &mut self.sets[..self.n]
+    }
+
+    /// Removes the empty candidates, keeping the order of the others.
+    pub(crate) fn compact(&mut self) {
+        let mut w = 0;
+        for r in 0..self.n {
+            if !self.sets[r].is_empty() {
+                self.sets.swap(w, r);
+                w += 1;
+            }
+        }
+        self.n = w;
+    }
+}
+
+/// Moments of the valid readings `set` of `scan`.
+pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
+    let (x, y) = (scan.x(), scan.y());
+    let mut m = Moments::new();
+    for &i in set {
+        m.add(x[i], y[i], 1.0);
+    }
+    m
+}
+
+#[inline]
+pub(crate) fn residual(scan: &Scan, line: &Line, i: usize) -> f64 {
+    line.signed_distance_xy(scan.x()[i], scan.y()[i]).abs()
+}
+
+/// Moves boundary points between two candidates adjacent in scan order (`a`
+/// before `b`), each to the line it is closer to; a point shared by both is kept by
+/// the closer line only.
+fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostOptions) {
+    let (Some(&a_last), Some(&b_first)) = (a.last(), b.first()) else {
+        return;
+    };
+    if b_first < a_last || b_first - a_last > opts.sld.max_skipped + 1 {
+        return;
+    }
+    let (x, y) = (scan.x(), scan.y());
+    let mut ma = moments_of(scan, a);
+    let mut mb = moments_of(scan, b);
+    if b_first == a_last {
+        let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
+            return;
+        };
+        if residual(scan, &la, a_last) <= residual(scan, &lb, a_last) || a.len() <= 2 {
+            if b.len() > 2 || a.len() <= 2 {
+                b.remove(0);
+                mb.remove(x[a_last], y[a_last], 1.0);
+            }
+        } else {
+            a.pop();
+            ma.remove(x[a_last], y[a_last], 1.0);
+        }
+        if a.is_empty() || b.is_empty() || a.last() == b.first() {
+            return;
+        }
+    }
+    // Each point moves at most once in each direction: bounded by the set sizes.
+    for _ in 0..(a.len() + b.len()) {
+        let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
+            return;
+        };
+        let p = a[a.len() - 1];
+        if a.len() > 2 && residual(scan, &lb, p) < residual(scan, &la, p) {
+            a.pop();
+            ma.remove(x[p], y[p], 1.0);
+            b.insert(0, p);
+            mb.add(x[p], y[p], 1.0);
+            continue;
+        }
+        let q = b[0];
+        if b.len() > 2 && residual(scan, &la, q) < residual(scan, &lb, q) {
+            b.remove(0);
+            mb.remove(x[q], y[q], 1.0);
+            a.push(q);
+            ma.add(x[q], y[q], 1.0);
+            continue;
+        }
+        break;
+    }
+}
+
+/// Trims end points farther than `t` from the set's TLS line, worst end first.
+fn trim_ends(scan: &Scan, set: &mut Vec<usize>, t: f64) {
+    let (x, y) = (scan.x(), scan.y());
+    let mut m = moments_of(scan, set);
+    let (mut lo, mut hi) = (0, set.len());
+    while hi - lo > 2 {
+        let Ok(line) = m.line() else { break };
+        let (i, j) = (set[lo], set[hi - 1]);
+        let (ei, ej) = (residual(scan, &line, i), residual(scan, &line, j));
+        if ei.max(ej) <= t {
+            break;
+        }
+        if ei >= ej {
+            m.remove(x[i], y[i], 1.0);
+            lo += 1;
+        } else {
+            m.remove(x[j], y[j], 1.0);
+            hi -= 1;
+        }
+    }
+    set.truncate(hi);
+    set.drain(..lo);
+}
+
+/// Turns the candidates into the map: refine boundaries, trim ends, merge across the
+/// seam of 360° scans, drop small segments, fit and push (with covariance), finish.
+pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: &mut LineMap) {
+    out.clear();
+    cands.compact();
+    let sets = cands.sets_mut();
+    for s in sets.iter_mut() {
+        if !s.is_sorted() {
+            s.sort_unstable();
+        }
+    }
+    sets.sort_unstable_by_key(|s| s[0]);
+    for k in 1..sets.len() {
+        let (left, right) = sets.split_at_mut(k);
+        refine_pair(scan, &mut left[k - 1], &mut right[0], opts);
+    }
+    for s in sets.iter_mut() {
+        trim_ends(scan, s, opts.max_end_residual);
+    }
+    cands.compact();
+    let min_points = opts.min_points.max(2);
+    let sets = cands.sets_mut();
+    // Seam of a full turn: the candidate holding the first readings continues the one
+    // holding the last readings.
+    let mut seam: Option<(usize, usize)> = None; // (later part, earlier part)
+    if scan.wraps_around() && sets.len() >= 2 {
+        let first = 0;
+        let last = (0..sets.len())
+            .max_by_key(|&k| sets[k][sets[k].len() - 1])
+            .unwrap_or(0);
+        if first != last {
+            let (i, j) = (sets[last][sets[last].len() - 1], sets[first][0]);
+            let skipped = (scan.len() - 1 - i) + j;
+            let d = (scan.x()[i] - scan.x()[j]).hypot(scan.y()[i] - scan.y()[j]);
+            let close = skipped <= opts.sld.max_skipped || d <= opts.sld.max_gap;
+            let (mf, ml) = (
+                moments_of(scan, &sets[first]),
+                moments_of(scan, &sets[last]),
+            );
+            if let (true, Ok(lf), Ok(ll)) = (close, mf.line(), ml.line())
+                && opts.seam_similarity.are_similar(&lf, &ll)
+            {
+                seam = Some((last, first));
+            }
+        }
+    }
+    if let Some((later, earlier)) = seam {
+        let (lo, hi) = (later.min(earlier), later.max(earlier));
+        let (left, right) = sets.split_at_mut(hi);
+        let (a, b) = (&mut left[lo], &mut right[0]);
+        let (later_set, earlier_set) = if later < earlier { (a, b) } else { (b, a) };
+        let start = later_set[0];
+        let end = earlier_set[earlier_set.len() - 1];
+        later_set.append(earlier_set);
+        let m = moments_of(scan, later_set);
+        if later_set.len() >= min_points
+            && let Ok(line) = m.line()
+        {
+            let seg = Segment::new(line, scan.point(start), scan.point(end));
+            if seg.length() >= opts.min_length {
+                let cov = m.covariance_unit(&line) * (opts.sigma * opts.sigma);
+                let _ = out.push_with_segment(scan, line, cov, later_set.iter().copied(), seg);
+            }
+        }
+        later_set.clear();
+    }
+    for s in cands.sets() {
+        if s.len() < min_points {
+            continue;
+        }
+        let m = moments_of(scan, s);
+        let Ok(line) = m.line() else { continue };
+        let seg = Segment::new(line, scan.point(s[0]), scan.point(s[s.len() - 1]));
+        if seg.length() < opts.min_length {
+            continue;
+        }
+        let cov = m.covariance_unit(&line) * (opts.sigma * opts.sigma);
+        let _ = out.push(scan, line, cov, s.iter().copied());
+    }
+    out.finish(scan);
+}
+
+/// Runs `f` with this thread's scratch of type `T` from `key`, or with a fresh one
+/// when it is already in use (re-entrant calls, e.g. a wrapper around itself).
+pub(crate) fn with_scratch<T: Default, R>(
+    key: &'static std::thread::LocalKey<std::cell::RefCell<T>>,
+    f: impl FnOnce(&mut T) -> R,
+) -> R {
+    key.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut T::default()),
+    })
+}
