@@ -31,7 +31,19 @@ mod fit;
 pub mod geometry;
 
 pub use error::{FitError, GeometryError};
+pub use estimators::consensus::{
+    ConsensusCost, ConsensusOutcome, Evaluation, LINE_SAMPLE_SIZE, NearbyPairs, Refinement,
+    SampleConsensus, SampleSelector, Trials, UniformPairs, adaptive_trial_count,
+};
+pub use estimators::hough::Hough;
+pub use estimators::irls::{Irls, IrlsOutcome, IrlsStart, MAD_TO_SIGMA, Scale};
 pub use estimators::loss::{CAUCHY_K, HUBER_K, RobustLoss, TUKEY_K, tukey_weight};
+pub use estimators::lqs::{Lms, Lqs, LqsCost, LqsState};
+pub use estimators::ls::Ls;
+pub use estimators::minipran::{Minipran, MinipranCost, MinipranState};
+pub use estimators::mlesac::{Mlesac, MlesacCost, MlesacState};
+pub use estimators::msac::{Msac, MsacCost};
+pub use estimators::ransac::{Ransac, RansacCost};
 pub use estimators::tls::{Tls, Wtls, fit_wtls};
 pub use fit::{LineEstimator, LineFit, Moments, ResidualStats};
 pub use geometry::line::Line;

@@ -1,3 +1,12 @@
 //! Single-line estimators, one file each (SPEC §1.1–1.3).
+pub mod consensus;
+pub mod hough;
+pub mod irls;
 pub mod loss;
+pub mod lqs;
+pub mod ls;
+pub mod minipran;
+pub mod mlesac;
+pub mod msac;
+pub mod ransac;
 pub mod tls;

@@ -1,0 +1,101 @@
+//! MSAC (SPEC §1.3, thesis §2.8.3, Torr 1998): C = Σ a_i ρ(e_i²) with the truncated
+//! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
+use crate::estimators::ransac::check_threshold;
+use crate::{
+    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
+    UniformPairs,
+};
+
+/// MSAC's truncated quadratic cost.
+///
+/// ```
+/// use glm_fit::{ConsensusCost, Line, MsacCost, Point2};
+/// let pts = [Point2::new(0.0, 0.01), Point2::new(1.0, 0.0), Point2::new(2.0, 1.0)];
+/// let e = MsacCost { threshold: 0.1 }.evaluate(&Line::new(1.5707963267948966, 0.0), &pts, None, &mut ());
+/// assert!((e.cost - (0.01f64.powi(2) + 0.1f64.powi(2))).abs() < 1e-15);
+/// assert_eq!(e.inliers, 2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MsacCost {
+    /// Inlier band t, metres. Default 0.06 m (3 σ_r).
+    pub threshold: f64,
+}
+
+impl Default for MsacCost {
+    fn default() -> Self {
+        MsacCost { threshold: 0.06 }
+    }
+}
+
+impl ConsensusCost for MsacCost {
+    type State = ();
+
+    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+        check_threshold(self.threshold)
+    }
+
+    #[inline]
+    fn evaluate(
+        &self,
+        line: &Line,
+        points: &[Point2],
+        weights: Option<&[f64]>,
+        _: &mut (),
+    ) -> Evaluation {
+        let (s, c) = line.alpha().sin_cos();
+        let r = line.r();
+        let t2 = self.threshold * self.threshold;
+        let (mut cost, mut inliers) = (0.0, 0usize);
+        match weights {
+            None => {
+                for p in points {
+                    let e = p.x * c + p.y * s - r;
+                    let e2 = e * e;
+                    let inl = e2 < t2;
+                    inliers += inl as usize;
+                    cost += if inl { e2 } else { t2 };
+                }
+            }
+            Some(w) => {
+                for (p, &a) in points.iter().zip(w) {
+                    let e = p.x * c + p.y * s - r;
+                    let e2 = e * e;
+                    let inl = e2 < t2;
+                    inliers += (inl && a > 0.0) as usize;
+                    cost += a * if inl { e2 } else { t2 };
+                }
+            }
+        }
+        Evaluation {
+            cost,
+            inliers,
+            band: self.threshold,
+        }
+    }
+}
+
+/// MSAC: the sample consensus engine with [`MsacCost`]. Defaults: t = 6 cm, 100
+/// fixed trials, uniform pairs, TLS refinement on the inliers.
+///
+/// For a window of an ordered scan, pass the sub-slice `&points[a..b]` and reuse one
+/// state with [`SampleConsensus::search`] / [`SampleConsensus::fit_with`].
+///
+/// ```
+/// use glm_fit::{LineEstimator, Msac, Point2};
+/// let mut pts: Vec<_> = (0..20).map(|i| Point2::new(i as f64 * 0.1, 0.5 * i as f64 * 0.1 + 1.0)).collect();
+/// pts.push(Point2::new(1.0, -3.0));
+/// let fit = Msac::default().fit(&pts, None, &mut glm_fit::rng_from_seed(4)).unwrap();
+/// assert_eq!(fit.inliers.unwrap().len(), 20);
+/// ```
+pub type Msac = SampleConsensus<MsacCost, UniformPairs>;
+
+impl Default for Msac {
+    fn default() -> Self {
+        SampleConsensus {
+            cost: MsacCost::default(),
+            selector: UniformPairs,
+            trials: Trials::Fixed(100),
+            refinement: Refinement::default(),
+        }
+    }
+}
