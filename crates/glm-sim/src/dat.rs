@@ -1,0 +1,364 @@
+//! The thesis `.dat` range-image format (SPEC §3, thesis fig. C.4).
+//!
+//! Text, whitespace separated. Each shot is the robot pose `x y θ` (millimetres,
+//! millimetres, degrees) followed by n pairs `angle range` (degrees relative to the
+//! heading, millimetres):
+//!
+//! ```text
+//! 1000.0 5000.0 71.6
+//! -90.0 3161.5 -89.5 4288.7 -89.0 3336.7 ...
+//! ```
+//!
+//! **Where a shot ends.** Line breaks carry no meaning (files may be wrapped at any
+//! width), so the reader is told the number of beams per shot n: each shot is
+//! exactly `3 + 2n` numbers. For a simulated run, n is `laser.beam_count()` of
+//! `truth.json`. [`detect_beams_per_shot`] guesses n from the first shot's angle
+//! sequence when it is not known.
+//!
+//! The reader ([`DatReader`]) streams over any `impl BufRead`, accepts blank lines,
+//! CRLF, tabs and trailing spaces, and reports malformed input with the 1-based line
+//! number. Values are converted to SI (metres, radians).
+use crate::DatError;
+use glm_fit::Pose2;
+use std::io::{BufRead, Write};
+
+/// How the writer formats numbers. Defaults: 1 decimal for lengths (0.1 mm), 2 for
+/// angles (0.01°), 5 pairs per line (as in thesis fig. C.4).
+///
+/// ```
+/// let f = glm_sim::DatFormat::default();
+/// assert_eq!((f.length_decimals, f.angle_decimals, f.pairs_per_line), (1, 2, 5));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DatFormat {
+    /// Decimals of millimetre values (pose x, y and ranges). Default 1.
+    pub length_decimals: usize,
+    /// Decimals of degree values (heading and beam angles). Default 2.
+    pub angle_decimals: usize,
+    /// `angle range` pairs per line (at least 1). Default 5.
+    pub pairs_per_line: usize,
+}
+
+impl Default for DatFormat {
+    fn default() -> Self {
+        DatFormat {
+            length_decimals: 1,
+            angle_decimals: 2,
+            pairs_per_line: 5,
+        }
+    }
+}
+
+/// One shot of a `.dat` file, in SI units.
+///
+/// ```
+/// let text = "1000.0 5000.0 90.0\n-90.0 1500.0 0.0 2000.0\n";
+/// let shot = glm_sim::DatReader::new(text.as_bytes(), 2).unwrap().next().unwrap().unwrap();
+/// assert_eq!(shot.pose.x(), 1.0);
+/// assert!((shot.angles[0] + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert_eq!(shot.ranges, vec![1.5, 2.0]);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatShot {
+    /// The pose line: `world_from_robot` (metres, radians).
+    pub pose: Pose2,
+    /// Beam angles relative to the heading, radians.
+    pub angles: Vec<f64>,
+    /// Ranges, metres.
+    pub ranges: Vec<f64>,
+}
+
+/// Writes one shot. `pose` in metres/radians, `angles` radians, `ranges` metres.
+///
+/// ```
+/// use glm_fit::Pose2;
+/// let mut out = Vec::new();
+/// glm_sim::write_dat_shot(&mut out, &Pose2::new(1.0, 5.0, 0.5f64.to_radians()), &[-0.1, 0.1], &[3.1615, 32.0],
+///     &glm_sim::DatFormat::default()).unwrap();
+/// assert_eq!(String::from_utf8(out).unwrap(), "1000.0 5000.0 0.50\n-5.73 3161.5 5.73 32000.0\n");
+/// ```
+pub fn write_dat_shot<W: Write>(
+    out: &mut W,
+    pose: &Pose2,
+    angles: &[f64],
+    ranges: &[f64],
+    format: &DatFormat,
+) -> Result<(), DatError> {
+    if angles.len() != ranges.len() {
+        return Err(DatError::LengthMismatch {
+            shot: 0,
+            angles: angles.len(),
+            ranges: ranges.len(),
+        });
+    }
+    let ld = format.length_decimals;
+    let ad = format.angle_decimals;
+    writeln!(
+        out,
+        "{:.ld$} {:.ld$} {:.ad$}",
+        clean(pose.x() * 1000.0, ld),
+        clean(pose.y() * 1000.0, ld),
+        clean(pose.theta().to_degrees(), ad)
+    )?;
+    let per = format.pairs_per_line.max(1);
+    for (i, (a, r)) in angles.iter().zip(ranges).enumerate() {
+        if i % per != 0 {
+            out.write_all(b" ")?;
+        }
+        write!(
+            out,
+            "{:.ad$} {:.ld$}",
+            clean(a.to_degrees(), ad),
+            clean(r * 1000.0, ld)
+        )?;
+        if i % per == per - 1 || i + 1 == angles.len() {
+            out.write_all(b"\n")?;
+        }
+    }
+    Ok(())
+}
+
+/// Avoids printing "-0.0": values that round to zero print as zero.
+fn clean(v: f64, decimals: usize) -> f64 {
+    let scale = 10f64.powi(decimals as i32);
+    if (v * scale).round() == 0.0 { 0.0 } else { v }
+}
+
+/// Writes the scans of a simulation (true poses on the pose lines).
+///
+/// ```
+/// let b = glm_sim::benchmark();
+/// let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+/// let mut out = Vec::new();
+/// glm_sim::write_dat(&mut out, &sim.scans[..2], &glm_sim::DatFormat::default()).unwrap();
+/// let shots: Vec<_> = glm_sim::DatReader::new(&out[..], 361).unwrap().collect::<Result<_, _>>().unwrap();
+/// assert_eq!(shots.len(), 2);
+/// ```
+pub fn write_dat<W: Write>(
+    out: &mut W,
+    scans: &[crate::SimScan],
+    format: &DatFormat,
+) -> Result<(), DatError> {
+    for (i, s) in scans.iter().enumerate() {
+        write_dat_shot(out, &s.pose, &s.angles, &s.ranges, format).map_err(|e| match e {
+            DatError::LengthMismatch { angles, ranges, .. } => DatError::LengthMismatch {
+                shot: i,
+                angles,
+                ranges,
+            },
+            other => other,
+        })?;
+    }
+    Ok(())
+}
+
+/// Streams numbers from a reader with their line numbers.
+struct Tokens<R> {
+    input: R,
+    line: String,
+    line_no: usize,
+    pos: usize,
+}
+
+impl<R: BufRead> Tokens<R> {
+    /// The next number and its line; `Ok(None)` at end of input.
+    fn next_number(&mut self) -> Result<Option<(f64, usize, &str)>, DatError> {
+        loop {
+            let rest = &self.line[self.pos..];
+            let trimmed = rest.trim_start();
+            if !trimmed.is_empty() {
+                let start = self.pos + (rest.len() - trimmed.len());
+                let len = trimmed
+                    .find(|c: char| c.is_whitespace())
+                    .unwrap_or(trimmed.len());
+                self.pos = start + len;
+                let tok = &self.line[start..start + len];
+                let v: f64 = tok.parse().map_err(|_| DatError::NotANumber {
+                    line: self.line_no,
+                    token: tok.to_string(),
+                })?;
+                if !v.is_finite() {
+                    return Err(DatError::InvalidValue {
+                        line: self.line_no,
+                        token: tok.to_string(),
+                        reason: "not finite",
+                    });
+                }
+                return Ok(Some((v, self.line_no, tok)));
+            }
+            self.line.clear();
+            self.pos = 0;
+            if self.input.read_line(&mut self.line)? == 0 {
+                return Ok(None);
+            }
+            self.line_no += 1;
+        }
+    }
+}
+
+/// A streaming reader of `.dat` shots over any `impl BufRead`; an iterator of
+/// `Result<DatShot, DatError>` that stops after the first error.
+///
+/// ```
+/// // Any wrapping, CRLF, blank lines and trailing spaces are fine.
+/// let text = "0 0 0\r\n\r\n -90 1000.0  \r\n-89.5\r\n1001.5 10 \n 20 90 \n-90 500 -89.5 501\n";
+/// let shots: Vec<_> = glm_sim::DatReader::new(text.as_bytes(), 2).unwrap()
+///     .collect::<Result<_, _>>().unwrap();
+/// assert_eq!(shots.len(), 2);
+/// assert_eq!(shots[1].ranges, vec![0.5, 0.501]);
+/// // Malformed input names the line.
+/// let err = glm_sim::DatReader::new("0 0 0\n-90 x\n".as_bytes(), 1).unwrap().next().unwrap();
+/// assert!(err.unwrap_err().to_string().starts_with("line 2:"));
+/// ```
+pub struct DatReader<R> {
+    tokens: Tokens<R>,
+    beams: usize,
+    done: bool,
+}
+
+impl<R: BufRead> DatReader<R> {
+    /// A reader of shots of `beams_per_shot` beams each.
+    pub fn new(input: R, beams_per_shot: usize) -> Result<DatReader<R>, DatError> {
+        if beams_per_shot == 0 {
+            return Err(DatError::ZeroBeams);
+        }
+        Ok(DatReader {
+            tokens: Tokens {
+                input,
+                line: String::new(),
+                line_no: 0,
+                pos: 0,
+            },
+            beams: beams_per_shot,
+            done: false,
+        })
+    }
+
+    /// Beams per shot this reader expects.
+    ///
+    /// ```
+    /// assert_eq!(glm_sim::DatReader::new(&b""[..], 361).unwrap().beams_per_shot(), 361);
+    /// ```
+    pub fn beams_per_shot(&self) -> usize {
+        self.beams
+    }
+
+    /// Reads the next shot; `Ok(None)` at a clean end of input.
+    pub fn read_shot(&mut self) -> Result<Option<DatShot>, DatError> {
+        let expected = 3 + 2 * self.beams;
+        let mut head = [0.0; 3];
+        for (i, slot) in head.iter_mut().enumerate() {
+            match self.tokens.next_number()? {
+                Some((v, _, _)) => *slot = v,
+                None if i == 0 => return Ok(None),
+                None => {
+                    return Err(DatError::Truncated {
+                        line: self.tokens.line_no,
+                        expected,
+                        got: i,
+                    });
+                }
+            }
+        }
+        let mut angles = Vec::with_capacity(self.beams);
+        let mut ranges = Vec::with_capacity(self.beams);
+        for k in 0..2 * self.beams {
+            match self.tokens.next_number()? {
+                Some((v, line, tok)) => {
+                    if k % 2 == 0 {
+                        angles.push(v.to_radians());
+                    } else {
+                        if v < 0.0 {
+                            return Err(DatError::InvalidValue {
+                                line,
+                                token: tok.to_string(),
+                                reason: "negative range",
+                            });
+                        }
+                        ranges.push(v / 1000.0);
+                    }
+                }
+                None => {
+                    return Err(DatError::Truncated {
+                        line: self.tokens.line_no,
+                        expected,
+                        got: 3 + k,
+                    });
+                }
+            }
+        }
+        Ok(Some(DatShot {
+            pose: Pose2::new(head[0] / 1000.0, head[1] / 1000.0, head[2].to_radians()),
+            angles,
+            ranges,
+        }))
+    }
+}
+
+impl<R: BufRead> Iterator for DatReader<R> {
+    type Item = Result<DatShot, DatError>;
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        match self.read_shot() {
+            Ok(Some(s)) => Some(Ok(s)),
+            Ok(None) => {
+                self.done = true;
+                None
+            }
+            Err(e) => {
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
+}
+
+/// Guesses the beams per shot from the first shot of a `.dat` text: after the three
+/// pose numbers, beam angles go up by a constant step; the first shot ends where the
+/// number at an angle position no longer continues that sequence (within a quarter
+/// step) or the input ends. Needs at least two beams in the first shot; returns
+/// `None` when no sequence is found. Prefer giving the count when it is known.
+///
+/// ```
+/// let text = "0 0 0 -90 1000 -89.5 1000 -89 1200 5 5 0 -90 800 -89.5 900 -89 950";
+/// assert_eq!(glm_sim::detect_beams_per_shot(text.as_bytes()), Some(3));
+/// ```
+pub fn detect_beams_per_shot<R: BufRead>(input: R) -> Option<usize> {
+    let mut t = Tokens {
+        input,
+        line: String::new(),
+        line_no: 0,
+        pos: 0,
+    };
+    let mut next = || t.next_number().ok().flatten().map(|(v, _, _)| v);
+    for _ in 0..3 {
+        next()?;
+    }
+    let a0 = next()?;
+    next()?;
+    let a1 = match next() {
+        Some(v) => v,
+        None => return Some(1),
+    };
+    next()?;
+    let step = a1 - a0;
+    if step <= 0.0 {
+        return None;
+    }
+    let mut n = 2usize;
+    loop {
+        match next() {
+            None => return Some(n),
+            Some(a) => {
+                let predicted = a0 + n as f64 * step;
+                if (a - predicted).abs() > 0.25 * step {
+                    return Some(n);
+                }
+                next()?;
+                n += 1;
+            }
+        }
+    }
+}
