@@ -10,28 +10,60 @@
 //! - [`split_segments`] with [`SldOptions`]: SLD, the segment detector of one line
 //!   (SPEC §2.3).
 //!
+//! # Breakpoint detectors
+//! Every detector implements [`BreakpointDetector`] (SPEC §2.2): [`Sbd`] (with
+//! [`SbdDistance`]), [`AbdCastro`], [`AbdBorges`], [`KfBreakpoints`].
+//!
 //! # Extractors
 //! Every extractor implements [`Extractor`]; [`extractor`] builds one by registry
 //! name ([`names`] lists them). Shared clean-up options: [`PostOptions`].
-//! - [`LineTracking`] (`lt`), [`Iepf`] (`iepf`), [`Rlf`] (`rlf`).
+//! - Split based: [`LineTracking`] (`lt`), [`Iepf`] (`iepf`), [`Rlf`] (`rlf`),
+//!   [`Smsm`] (`smsm`).
+//! - Voting and consensus: [`HoughExtractor`] (`ht`), [`SequentialRansac`] (`ransac`).
+//! - Probabilistic: [`EmExtractor`] (`em`).
+//! - Wrapper: [`Clus`] (`…+clus`), merging similar lines of any extractor.
+//! - [`Wsac`] (`wsac`) with [`WsacOptions`]: window sample consensus (SPEC §2.5).
+//! - [`WsacGe`] (`wsac-ge`) with [`WsacGeOptions`], [`Hypotheses`]: WSAC with global
+//!   evaluation (SPEC §2.6).
 #![warn(missing_docs)]
 
+mod breakpoint;
+mod clus;
+mod em;
 mod extractor;
+mod hough;
 mod iepf;
 mod linemap;
 mod lt;
 mod post;
+mod ransac;
 mod registry;
 mod rlf;
 mod scan;
 mod sld;
+mod smsm;
+mod wsac;
 
+pub use breakpoint::abd_borges::AbdBorges;
+pub use breakpoint::abd_castro::AbdCastro;
+pub use breakpoint::kf::KfBreakpoints;
+pub use breakpoint::sbd::{Sbd, SbdDistance};
+pub use breakpoint::{AnyBreakpoints, BreakpointDetector};
+pub use clus::{Clus, ClusOptions};
+pub use em::{EmExtractor, EmOptions};
 pub use extractor::Extractor;
+pub use hough::{HoughExtractor, HoughOptions};
 pub use iepf::{Iepf, IepfOptions};
 pub use linemap::{LineMap, MapLine};
 pub use lt::{LineTracking, LtOptions};
 pub use post::PostOptions;
+pub use ransac::{RansacOptions, SequentialRansac};
 pub use registry::{UnknownExtractor, extractor, names};
 pub use rlf::Rlf;
 pub use scan::{Scan, ScanError, ScanGeometry};
 pub use sld::{SldOptions, split_segments};
+pub use smsm::{Smsm, SmsmOptions};
+pub use wsac::{
+    GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, Wsac, WsacGe, WsacGeOptions,
+    WsacOptions, WsacOptionsError,
+};

@@ -2,7 +2,9 @@
 //!
 //! Every name maps to one configuration with the documented defaults. The WSAC
 //! engineer owns the block marked `WSAC` below (names and match arms).
-use crate::{Extractor, Iepf, LineTracking, Rlf};
+use crate::{
+    Clus, EmExtractor, Extractor, HoughExtractor, Iepf, LineTracking, Rlf, SequentialRansac, Smsm,
+};
 use thiserror::Error;
 
 /// A name the registry does not know.
@@ -20,10 +22,16 @@ pub struct UnknownExtractor {
 
 const NAMES: &[&str] = &[
     // Baselines (issue 4).
-    "lt", "iepf",
+    "lt",
+    "iepf",
     "rlf",
     // WSAC (issue 5): add "wsac", "wsac-ge", "wsac-ge/window", "wsac-ge/no-penalty",
     // "wsac-ge/no-similar" here.
+    "wsac",
+    "wsac-ge",
+    "wsac-ge/window",
+    "wsac-ge/no-penalty",
+    "wsac-ge/no-similar",
     // END WSAC
 ];
 
@@ -48,7 +56,20 @@ pub fn extractor(name: &str) -> Result<Box<dyn Extractor>, UnknownExtractor> {
         "lt" => Box::new(LineTracking::default()),
         "iepf" => Box::new(Iepf::default()),
         "rlf" => Box::new(Rlf::default()),
+        "lt+clus" => Box::new(Clus::new(LineTracking::default(), Default::default())),
+        "smsm" => Box::new(Smsm::default()),
+        "ht" => Box::new(HoughExtractor::default()),
+        "ht+clus" => Box::new(Clus::new(HoughExtractor::default(), Default::default())),
+        "em" => Box::new(EmExtractor::default()),
+        "em+clus" => Box::new(Clus::new(EmExtractor::default(), Default::default())),
+        "ransac" => Box::new(SequentialRansac::default()),
+        "ransac+clus" => Box::new(Clus::new(SequentialRansac::default(), Default::default())),
         // WSAC (issue 5): match arms for the WSAC names go here.
+        "wsac" => Box::new(crate::Wsac::default()),
+        "wsac-ge" => Box::new(crate::WsacGe::default()),
+        "wsac-ge/window" => Box::new(crate::WsacGe::window_ablation()),
+        "wsac-ge/no-penalty" => Box::new(crate::WsacGe::no_penalty_ablation()),
+        "wsac-ge/no-similar" => Box::new(crate::WsacGe::no_similar_ablation()),
         // END WSAC
         _ => {
             return Err(UnknownExtractor {

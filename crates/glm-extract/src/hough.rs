@@ -1,0 +1,210 @@
+//! Hough-transform extractor (SPEC §2.4, thesis §3.5.4).
+//!
+//! Every valid point votes along `r = x cos α + y sin α` in an (α, r) accumulator
+//! (α over a full turn, r ≥ 0). Repeatedly: take the strongest cell; collect the
+//! remaining points within `Δr_H` of its line, fit TLS, re-collect the points within
+//! `t` of the fit and refit (twice); cut the members into segments with SLD; accept
+//! the segments with enough points; remove the members (and their votes); stop when
+//! the strongest cell has fewer than `min_votes` votes.
+use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use glm_fit::{GlmRng, Line};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::ops::Range;
+
+/// Options of [`HoughExtractor`].
+///
+/// ```
+/// let o = glm_extract::HoughOptions::default();
+/// assert_eq!(o.min_votes, 8);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HoughOptions {
+    /// Δα_H: angular resolution of the accumulator, radians. Default 1° (SPEC §1.2).
+    pub alpha_resolution: f64,
+    /// Δr_H: distance resolution of the accumulator, metres. Default 0.02 m (one
+    /// σ_r of the default sensor; SPEC §1.2's 1 cm spreads noisy votes too thin).
+    pub r_resolution: f64,
+    /// Stop when the strongest cell has fewer votes (points). Default 8.
+    pub min_votes: u32,
+    /// t: members of a line are the points within `t` of its refined fit, metres.
+    /// Default 0.05 m.
+    pub t: f64,
+    /// Largest number of peaks examined. Default 100.
+    pub max_peaks: usize,
+    /// Shared clean-up and acceptance (defaults of [`PostOptions`]; its `sld` cuts
+    /// the members of each peak into segments).
+    pub post: PostOptions,
+}
+
+impl Default for HoughOptions {
+    fn default() -> Self {
+        HoughOptions {
+            alpha_resolution: 1f64.to_radians(),
+            r_resolution: 0.02,
+            min_votes: 8,
+            t: 0.05,
+            max_peaks: 100,
+            post: PostOptions::default(),
+        }
+    }
+}
+
+/// The Hough-based extractor (registry name `ht`).
+///
+/// ```
+/// use glm_extract::{Extractor, HoughExtractor, Scan};
+/// use glm_fit::Point2;
+/// let mut pts: Vec<_> = (0..20).map(|i| Point2::new(0.1 * i as f64, 1.0)).collect();
+/// pts.extend((1..=20).map(|i| Point2::new(2.0, 1.0 - 0.1 * i as f64)));
+/// let map = HoughExtractor::default().extract(&Scan::from_points(&pts).unwrap(), &mut glm_fit::rng_from_seed(0));
+/// assert_eq!(map.len(), 2);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HoughExtractor {
+    /// The options.
+    pub options: HoughOptions,
+}
+
+impl HoughExtractor {
+    /// The Hough extractor with `options`.
+    ///
+    /// ```
+    /// let e = glm_extract::HoughExtractor::new(Default::default());
+    /// assert_eq!(e.options.t, 0.05);
+    /// ```
+    pub fn new(options: HoughOptions) -> Self {
+        HoughExtractor { options }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Scratch {
+    cos_sin: Vec<(f64, f64)>,
+    table_step: f64,
+    acc: Vec<u16>,
+    alive: Vec<bool>,
+    members: Vec<usize>,
+    segs: Vec<Range<usize>>,
+    cands: Cands,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+/// Adds `delta` (±1) to the cells point (x, y) votes for.
+#[inline]
+fn vote(
+    acc: &mut [u16],
+    cos_sin: &[(f64, f64)],
+    n_r: usize,
+    inv_dr: f64,
+    x: f64,
+    y: f64,
+    add: bool,
+) {
+    for (k, &(c, s)) in cos_sin.iter().enumerate() {
+        let r = (x * c + y * s) * inv_dr;
+        if r > -0.5 {
+            let b = ((r + 0.5) as usize).min(n_r - 1);
+            let cell = &mut acc[k * n_r + b];
+            *cell = if add {
+                cell.saturating_add(1)
+            } else {
+                cell.saturating_sub(1)
+            };
+        }
+    }
+}
+
+impl Extractor for HoughExtractor {
+    fn name(&self) -> &str {
+        "ht"
+    }
+
+    fn extract_into(&self, scan: &Scan, _rng: &mut GlmRng, out: &mut LineMap) {
+        let o = &self.options;
+        with_scratch(&SCRATCH, |s| {
+            s.cands.clear();
+            let v = scan.valid_indices();
+            let (x, y) = (scan.x(), scan.y());
+            let ok = o.alpha_resolution > 0.0
+                && o.alpha_resolution.is_finite()
+                && o.r_resolution > 0.0
+                && o.r_resolution.is_finite();
+            if v.len() < 2 || !ok {
+                finalize(scan, &mut s.cands, &o.post, out);
+                return;
+            }
+            let n_alpha =
+                ((std::f64::consts::TAU / o.alpha_resolution).round() as usize).clamp(4, 100_000);
+            let step = std::f64::consts::TAU / n_alpha as f64;
+            if s.cos_sin.len() != n_alpha || s.table_step != step {
+                s.cos_sin.clear();
+                s.cos_sin.extend((0..n_alpha).map(|k| {
+                    let (sn, c) = (k as f64 * step).sin_cos();
+                    (c, sn)
+                }));
+                s.table_step = step;
+            }
+            let r_max = v.iter().map(|&i| x[i].hypot(y[i])).fold(0.0, f64::max);
+            let inv_dr = 1.0 / o.r_resolution;
+            let n_r = ((r_max * inv_dr) as usize + 2).min(1 << 20);
+            s.acc.clear();
+            s.acc.resize(n_alpha * n_r, 0);
+            s.alive.clear();
+            s.alive.resize(scan.len(), false);
+            for &i in v {
+                s.alive[i] = true;
+                vote(&mut s.acc, &s.cos_sin, n_r, inv_dr, x[i], y[i], true);
+            }
+            for _ in 0..o.max_peaks {
+                // Two vectorisable passes: the maximum, then its first cell.
+                let votes = s.acc.iter().copied().max().unwrap_or(0);
+                let best = s.acc.iter().position(|&n| n == votes).unwrap_or(0);
+                if u32::from(votes) < o.min_votes.max(2) {
+                    break;
+                }
+                let (k, b) = (best / n_r, best % n_r);
+                let mut line = Line::new(k as f64 * step, b as f64 * o.r_resolution);
+                let mut band = o.r_resolution;
+                // Collect, refit, re-collect.
+                for _ in 0..3 {
+                    s.members.clear();
+                    s.members.extend(v.iter().copied().filter(|&i| {
+                        s.alive[i] && line.signed_distance_xy(x[i], y[i]).abs() <= band
+                    }));
+                    match moments_of(scan, &s.members).line() {
+                        Ok(l) => line = l,
+                        Err(_) => break,
+                    }
+                    band = o.t;
+                }
+                s.members
+                    .retain(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t);
+                if s.members.is_empty() {
+                    s.acc[best] = 0;
+                    continue;
+                }
+                s.segs.clear();
+                split_segments(scan, &s.members, &o.post.sld, &mut s.segs);
+                for r in &s.segs {
+                    if r.len() >= o.post.min_points.max(2) {
+                        s.cands.push_slice(&s.members[r.clone()]);
+                    }
+                }
+                for &i in &s.members {
+                    s.alive[i] = false;
+                    vote(&mut s.acc, &s.cos_sin, n_r, inv_dr, x[i], y[i], false);
+                }
+                if s.acc[best] >= votes {
+                    // The peak's own voters were not members: never revisit it.
+                    s.acc[best] = 0;
+                }
+            }
+            finalize(scan, &mut s.cands, &o.post, out);
+        });
+    }
+}

@@ -1,0 +1,190 @@
+//! Sequential RANSAC with SLD (SPEC §2.4, §1.3 [alg. 4–5]).
+//!
+//! On the remaining valid points: draw random pairs, keep the line through the pair
+//! with the most points within `t` (adaptive number of trials, eq. 2.29, via
+//! [`glm_fit::adaptive_trial_count`]); refit the winner by TLS on its inliers and
+//! re-collect them; cut them into segments with SLD; accept the segments with enough
+//! points; remove the inliers; repeat until the best consensus is below
+//! `PostOptions::min_points`.
+use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use glm_fit::{GlmRng, Line, adaptive_trial_count};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::ops::Range;
+
+/// Options of [`SequentialRansac`].
+///
+/// ```
+/// let o = glm_extract::RansacOptions::default();
+/// assert_eq!(o.probability, 0.99);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RansacOptions {
+    /// t: inlier band, metres. Default 0.05 m.
+    pub t: f64,
+    /// p of the adaptive trial count (eq. 2.29). Default 0.99 (SPEC §1.3).
+    pub probability: f64,
+    /// Upper bound of trials per line. Default 300.
+    pub max_trials: usize,
+    /// Largest number of lines searched for. Default 60.
+    pub max_lines: usize,
+    /// Shared clean-up and acceptance (defaults of [`PostOptions`]; its `sld` cuts
+    /// each line's inliers into segments, its `min_points` is the smallest consensus).
+    pub post: PostOptions,
+}
+
+impl Default for RansacOptions {
+    fn default() -> Self {
+        RansacOptions {
+            t: 0.05,
+            probability: 0.99,
+            max_trials: 300,
+            max_lines: 60,
+            post: PostOptions::default(),
+        }
+    }
+}
+
+/// The sequential RANSAC extractor (registry name `ransac`).
+///
+/// ```
+/// use glm_extract::{Extractor, Scan, SequentialRansac};
+/// use glm_fit::Point2;
+/// let mut pts: Vec<_> = (0..20).map(|i| Point2::new(0.1 * i as f64, 1.0)).collect();
+/// pts.extend((1..=20).map(|i| Point2::new(2.0, 1.0 - 0.1 * i as f64)));
+/// let map = SequentialRansac::default().extract(&Scan::from_points(&pts).unwrap(), &mut glm_fit::rng_from_seed(3));
+/// assert_eq!(map.len(), 2);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SequentialRansac {
+    /// The options.
+    pub options: RansacOptions,
+}
+
+impl SequentialRansac {
+    /// Sequential RANSAC with `options`.
+    ///
+    /// ```
+    /// let e = glm_extract::SequentialRansac::new(Default::default());
+    /// assert_eq!(e.options.t, 0.05);
+    /// ```
+    pub fn new(options: RansacOptions) -> Self {
+        SequentialRansac { options }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Scratch {
+    rem: Vec<usize>,
+    rx: Vec<f64>,
+    ry: Vec<f64>,
+    members: Vec<usize>,
+    segs: Vec<Range<usize>>,
+    cands: Cands,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+#[inline]
+fn count_within(rx: &[f64], ry: &[f64], c: f64, s: f64, r: f64, t: f64) -> usize {
+    rx.iter()
+        .zip(ry)
+        .map(|(&x, &y)| usize::from((x * c + y * s - r).abs() <= t))
+        .sum()
+}
+
+impl Extractor for SequentialRansac {
+    fn name(&self) -> &str {
+        "ransac"
+    }
+
+    fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {
+        let o = &self.options;
+        with_scratch(&SCRATCH, |s| {
+            s.cands.clear();
+            let (x, y) = (scan.x(), scan.y());
+            s.rem.clear();
+            s.rem.extend_from_slice(scan.valid_indices());
+            let min_points = o.post.min_points.max(2);
+            for _ in 0..o.max_lines {
+                let n = s.rem.len();
+                if n < min_points {
+                    break;
+                }
+                s.rx.clear();
+                s.ry.clear();
+                s.rx.extend(s.rem.iter().map(|&i| x[i]));
+                s.ry.extend(s.rem.iter().map(|&i| y[i]));
+                let (mut best, mut best_line) = (0usize, None);
+                let mut trials = o.max_trials;
+                let mut j = 0;
+                while j < trials {
+                    j += 1;
+                    let a = rng.random_range(0..n);
+                    let mut b = rng.random_range(0..n - 1);
+                    if b >= a {
+                        b += 1;
+                    }
+                    let Ok(line) = Line::through_points(scan.point(s.rem[a]), scan.point(s.rem[b]))
+                    else {
+                        continue;
+                    };
+                    let (sn, c) = line.alpha().sin_cos();
+                    let k = count_within(&s.rx, &s.ry, c, sn, line.r(), o.t);
+                    if k > best {
+                        best = k;
+                        best_line = Some(line);
+                        let eps = 1.0 - best as f64 / n as f64;
+                        let m = adaptive_trial_count(o.probability, eps, 2).ceil();
+                        if m.is_finite() && (m as usize) < trials {
+                            trials = m as usize;
+                        }
+                    }
+                }
+                let Some(mut line) = best_line else { break };
+                if best < min_points {
+                    break;
+                }
+                for _ in 0..2 {
+                    s.members.clear();
+                    s.members.extend(
+                        s.rem
+                            .iter()
+                            .copied()
+                            .filter(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t),
+                    );
+                    match moments_of(scan, &s.members).line() {
+                        Ok(l) => line = l,
+                        Err(_) => break,
+                    }
+                }
+                s.members
+                    .retain(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t);
+                if s.members.is_empty() {
+                    break;
+                }
+                s.segs.clear();
+                split_segments(scan, &s.members, &o.post.sld, &mut s.segs);
+                for r in &s.segs {
+                    if r.len() >= min_points {
+                        s.cands.push_slice(&s.members[r.clone()]);
+                    }
+                }
+                // Both lists are increasing: remove the members in one pass.
+                let mut m = 0;
+                let members = &s.members;
+                s.rem.retain(|&i| {
+                    while m < members.len() && members[m] < i {
+                        m += 1;
+                    }
+                    !(m < members.len() && members[m] == i)
+                });
+            }
+            finalize(scan, &mut s.cands, &o.post, out);
+        });
+    }
+}

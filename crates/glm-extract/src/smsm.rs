@@ -1,0 +1,167 @@
+//! SMSM, split–merge–split–merge after Zhang & Ghosh 2003 (SPEC §2.4, thesis §3.5.3).
+//!
+//! 1. Split the valid readings into groups with a breakpoint detector.
+//! 2. Set aside groups of fewer than `min_group` points (isolated readings, e.g.
+//!    short returns from small obstacles; they stay unassociated), then merge
+//!    consecutive groups when the distance from the last point of one to the first
+//!    point of the next is below `t_m`.
+//! 3. Split each group with IEPF (threshold `t`).
+//! 4. Merge consecutive segments whose TLS lines are similar (app. B) and whose
+//!    facing ends are closer than `t_m`, and refit; then the shared clean-up of
+//!    [`PostOptions`].
+use crate::iepf::{Reference, SplitScratch, split_run};
+use crate::post::{finalize, moments_of, with_scratch};
+use crate::{AnyBreakpoints, BreakpointDetector, Extractor, LineMap, PostOptions, Scan};
+use glm_fit::{GlmRng, LineSimilarity};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+
+/// Options of [`Smsm`].
+///
+/// ```
+/// let o = glm_extract::SmsmOptions::default();
+/// assert_eq!(o.t_m, 0.2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SmsmOptions {
+    /// Step 1 detector. Default Borges & Aldon's ABD (λ = 10°, σ_r = 0.02 m).
+    pub breakpoints: AnyBreakpoints,
+    /// Groups of fewer points are set aside before step 2. Default 3.
+    pub min_group: usize,
+    /// t_m: largest distance between the last point of a group (segment) and the
+    /// first of the next for them to merge in steps 2 and 4, metres. Default 0.2 m.
+    pub t_m: f64,
+    /// t: IEPF split threshold of step 3, metres. Default 0.05 m.
+    pub t: f64,
+    /// Similarity of step 4 (app. B). Default [`LineSimilarity::default`]
+    /// (3°, 5 cm, a ≥ 0.5).
+    pub similarity: LineSimilarity,
+    /// Shared clean-up and acceptance (defaults of [`PostOptions`]).
+    pub post: PostOptions,
+}
+
+impl Default for SmsmOptions {
+    fn default() -> Self {
+        SmsmOptions {
+            breakpoints: AnyBreakpoints::default(),
+            min_group: 3,
+            t_m: 0.2,
+            t: 0.05,
+            similarity: LineSimilarity::default(),
+            post: PostOptions::default(),
+        }
+    }
+}
+
+/// The SMSM extractor (registry name `smsm`).
+///
+/// ```
+/// use glm_extract::{Extractor, Scan, Smsm};
+/// use glm_fit::Point2;
+/// let mut pts: Vec<_> = (0..20).map(|i| Point2::new(0.1 * i as f64, 1.0)).collect();
+/// pts.extend((1..=20).map(|i| Point2::new(2.0, 1.0 - 0.1 * i as f64)));
+/// let map = Smsm::default().extract(&Scan::from_points(&pts).unwrap(), &mut glm_fit::rng_from_seed(0));
+/// assert_eq!(map.len(), 2);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Smsm {
+    /// The options.
+    pub options: SmsmOptions,
+}
+
+impl Smsm {
+    /// SMSM with `options`.
+    ///
+    /// ```
+    /// let e = glm_extract::Smsm::new(Default::default());
+    /// assert_eq!(e.options.min_group, 3);
+    /// ```
+    pub fn new(options: SmsmOptions) -> Self {
+        Smsm { options }
+    }
+}
+
+#[derive(Debug, Default)]
+struct Scratch {
+    breaks: Vec<usize>,
+    groups: Vec<(usize, usize)>,
+    split: SplitScratch,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+impl Extractor for Smsm {
+    fn name(&self) -> &str {
+        "smsm"
+    }
+
+    fn extract_into(&self, scan: &Scan, _rng: &mut GlmRng, out: &mut LineMap) {
+        let o = &self.options;
+        with_scratch(&SCRATCH, |s| {
+            let v = scan.valid_indices();
+            let (x, y) = (scan.x(), scan.y());
+            let dist = |i: usize, j: usize| (x[j] - x[i]).hypot(y[j] - y[i]);
+            // 1. Breakpoints → groups, as ranges of positions in `v`.
+            o.breakpoints.breakpoints(scan, &mut s.breaks);
+            s.groups.clear();
+            let mut start = 0;
+            let mut b = s.breaks.iter().peekable();
+            for k in 1..=v.len() {
+                if k == v.len() || b.next_if(|&&j| j == v[k]).is_some() {
+                    s.groups.push((start, k));
+                    start = k;
+                }
+            }
+            // 2. Drop tiny groups, merge close consecutive ones.
+            s.groups.retain(|&(a, b)| b - a >= o.min_group.max(1));
+            let mut w = 0;
+            for r in 0..s.groups.len() {
+                let g = s.groups[r];
+                if w > 0 && dist(v[s.groups[w - 1].1 - 1], v[g.0]) < o.t_m {
+                    s.groups[w - 1].1 = g.1;
+                } else {
+                    s.groups[w] = g;
+                    w += 1;
+                }
+            }
+            s.groups.truncate(w);
+            // 3. IEPF in each group. Merged groups may skip readings; the pieces keep
+            // only the group's members.
+            s.split.cands.clear();
+            for &(a, b) in &s.groups {
+                split_run(scan, &v[a..b], o.t, Reference::Chord, &mut s.split);
+            }
+            // 4. Merge similar consecutive segments.
+            let cands = &mut s.split.cands;
+            let sets = cands.sets_mut();
+            let mut w = 0;
+            for r in 0..sets.len() {
+                if w > 0 {
+                    let (prev, cur) = (&sets[w - 1], &sets[r]);
+                    let close = prev[prev.len() - 1] == cur[0]
+                        || dist(prev[prev.len() - 1], cur[0]) < o.t_m;
+                    let similar =
+                        match (moments_of(scan, prev).line(), moments_of(scan, cur).line()) {
+                            (Ok(a), Ok(b)) => o.similarity.are_similar(&a, &b),
+                            _ => false,
+                        };
+                    if close && similar {
+                        let (left, right) = sets.split_at_mut(r);
+                        let (dst, src) = (&mut left[w - 1], &right[0]);
+                        let skip = usize::from(dst.last() == src.first());
+                        dst.extend_from_slice(&src[skip..]);
+                        continue;
+                    }
+                }
+                sets.swap(w, r);
+                w += 1;
+            }
+            for set in &mut sets[w..] {
+                set.clear();
+            }
+            finalize(scan, cands, &o.post, out);
+        });
+    }
+}
