@@ -228,9 +228,9 @@ pub trait ConsensusCost {
         state: &mut Self::State,
     ) -> Evaluation;
 
-    /// Whether the winner is acceptable at all (MINIPRAN's randomness test); `true`
-    /// by default.
-    fn accepts(&self, _best: &Evaluation, _state: &Self::State) -> bool {
+    /// Whether the winner of `trials` hypotheses is acceptable at all (MINIPRAN's
+    /// randomness test); `true` by default.
+    fn accepts(&self, _best: &Evaluation, _state: &Self::State, _trials: usize) -> bool {
         true
     }
 }
@@ -393,7 +393,7 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
         }
         let (line, evaluation, best_trial) =
             best.ok_or(FitError::Degenerate("every sample had coincident points"))?;
-        if !self.cost.accepts(&evaluation, state) {
+        if !self.cost.accepts(&evaluation, state, trials) {
             return Err(FitError::NoConsensus(
                 "the best hypothesis fails the cost's acceptance test",
             ));

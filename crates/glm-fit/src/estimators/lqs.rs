@@ -150,7 +150,7 @@ impl ConsensusCost for LqsCost {
         } else {
             1.0
         };
-        let z = normal_quantile(0.5 * (1.0 + self.quantile).min(1.0 - 1e-12));
+        let z = normal_quantile((0.5 * (1.0 + self.quantile)).min(1.0 - 1e-12));
         state.scale = finite / z;
         state.e2.clear();
         state.e2.reserve(n);

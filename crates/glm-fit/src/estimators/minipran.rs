@@ -8,7 +8,9 @@
 //! points included) is `log P(X ≥ k_b − 2)`, X ~ Bin(n − 2, p_b), minimised over the candidate
 //! bands t_b = t·b/B, b = 1..B (B = 1 is the thesis's single band t; B > 1 adds
 //! MINPRAN's choice of the band). The winner must pass the randomness test
-//! `P < significance`, otherwise the fit fails with [`FitError::NoConsensus`].
+//! `P < significance / (m · B)` (Bonferroni over the m trials and B bands: the winner
+//! is the least random of m·B candidates), otherwise the fit fails with
+//! [`FitError::NoConsensus`].
 use crate::estimators::mlesac::bbox_diagonal;
 use crate::estimators::ransac::check_threshold;
 use crate::{
@@ -37,8 +39,8 @@ pub struct MinipranCost {
     /// Width ν of the uniform outlier window across the line, metres; `None`
     /// (default) uses the diagonal of the points' bounding box.
     pub window: Option<f64>,
-    /// The winner is rejected unless its probability of randomness is below this.
-    /// Default 0.01.
+    /// The winner is rejected unless its probability of randomness, times the number
+    /// of candidates m·B (Bonferroni), is below this. Default 0.01.
     pub significance: f64,
 }
 
@@ -204,8 +206,9 @@ impl ConsensusCost for MinipranCost {
         }
     }
 
-    fn accepts(&self, best: &Evaluation, _: &MinipranState) -> bool {
-        best.cost < self.significance.ln()
+    fn accepts(&self, best: &Evaluation, _: &MinipranState, trials: usize) -> bool {
+        // Bonferroni: the winner is the least random of trials × bands candidates.
+        best.cost < self.significance.ln() - ((trials * self.bands) as f64).ln()
     }
 }
 
