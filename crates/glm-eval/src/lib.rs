@@ -1,2 +1,35 @@
-//! Scoring of line extractors against simulator ground truth and the thesis comparison tables (SPEC §4).
+//! Scoring of line extractors against simulator ground truth, and the thesis's
+//! comparison tables (SPEC §4; thesis §5.1.1, tables 3.1, 5.3, 5.4).
+//!
+//! # Scoring
+//! - [`LabelledWall`], [`Scorer`], [`ScoreOptions`]: the SPEC §4 correspondence rule
+//!   between extracted lines and ground-truth walls, in the sensor frame of each scan.
+//! - [`visible_walls`], [`VisibilityOptions`], [`BeamTruth`]: which walls a scan sees
+//!   (for recall), from the simulator's per-beam truth; [`seen_parts`]: the ideal map.
+//!
+//! # Statistics and results
+//! - [`MethodAccumulator`] → [`MethodResult`], [`WallResult`]; [`Results`] is the
+//!   `results.json` file (docs/formats.md).
+//!
+//! # Running
+//! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
+//!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
+//!
+//! # Reports
+//! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
+//!   report.html; [`figures`]: SVG maps in the style of thesis fig. 5.3.
 #![warn(missing_docs)]
+
+mod error;
+pub mod figures;
+pub mod report;
+mod results;
+mod run;
+mod score;
+mod visibility;
+
+pub use error::EvalError;
+pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
+pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method, scan_rng, scan_seed};
+pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
+pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};
