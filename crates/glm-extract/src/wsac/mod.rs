@@ -1,0 +1,451 @@
+//! WSAC, window sample consensus (SPEC §2.5, thesis §4.1, algorithms 9–10), and
+//! WSAC-GE, window sample consensus with global evaluation (SPEC §2.6, thesis
+//! §4.2–4.6, algorithms 11–13): the thesis's own extractors.
+//!
+//! Both keep their per-scan buffers in a thread-local scratch, so that once warmed up
+//! an extraction allocates nothing (the output [`LineMap`] is reused by the caller).
+mod ge;
+mod refine;
+
+pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
+pub use refine::{RefineOptions, RefineScale};
+
+use crate::{Extractor, LineMap, Scan, SldOptions, split_segments};
+use glm_fit::{GlmRng, TUKEY_K, tukey_weight};
+use rand::RngExt;
+use refine::refine_tukey;
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::ops::Range;
+use thiserror::Error;
+
+/// Why a set of WSAC or WSAC-GE options was refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum WsacOptionsError {
+    /// A parameter is outside its domain.
+    #[error("invalid option {name}: {why}")]
+    Invalid {
+        /// The option's field name.
+        name: &'static str,
+        /// What it must satisfy.
+        why: &'static str,
+    },
+}
+
+pub(crate) fn check(
+    ok: bool,
+    name: &'static str,
+    why: &'static str,
+) -> Result<(), WsacOptionsError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(WsacOptionsError::Invalid { name, why })
+    }
+}
+
+/// Options of [`Wsac`]. Defaults follow SPEC §2.5 and the thesis's examples, scaled to
+/// the realistic window size; all lengths in metres.
+///
+/// ```
+/// let o = glm_extract::WsacOptions::default();
+/// assert_eq!((o.window, o.max_slide), (10, 2));
+/// assert_eq!(o.sigma, 0.02);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WsacOptions {
+    /// t_l: points per local window (unassociated valid points). Default 10 (thesis
+    /// example 5; "realistic: 10–20").
+    pub window: usize,
+    /// k_s: largest random slide of the window from the reference point (points).
+    /// Default 2 (thesis example).
+    pub max_slide: usize,
+    /// m: random two-point hypotheses per local search. Default 20.
+    pub trials: usize,
+    /// c_min: smallest window consensus Σ w_T(e/σ) for a local line (in units of
+    /// points, at most `window`). Default 5 (thesis: 4 of a 5-point window; here half
+    /// the window, since a quarter of the valid readings are short outliers).
+    pub min_consensus: f64,
+    /// σ: sensor noise (m) that scales residuals in the Tukey weights. Default 0.02 m
+    /// (SICK LMS209, SPEC vocabulary).
+    pub sigma: f64,
+    /// k: Beaton–Tukey constant (residuals in units of σ). Default 4.685 (95 %
+    /// efficiency, SPEC §1.2).
+    pub tukey_k: f64,
+    /// t: half-width of the band (m) in which the global gathering takes the
+    /// unassociated points of a line. Default 0.06 m (3σ).
+    pub band: f64,
+    /// SLD parameters for cutting the gathered points into segments (SPEC §2.3).
+    /// Default [`SldOptions::default`] (k_d = 2 beams, t_b = 0.25 m).
+    pub sld: SldOptions,
+    /// Segments with fewer points are dropped from the gathered set. Default 5.
+    pub min_segment_points: usize,
+    /// Segments whose first and last points are closer (m) are dropped. Default
+    /// 0.10 m (half the benchmark world's smallest wall).
+    pub min_segment_length: f64,
+    /// Gather–prune–refine passes (≥ 1). The thesis does one pass: gather with the
+    /// local two-point line, prune, refine. Further passes gather again with the
+    /// refined line (stopping early when the set no longer changes), which recovers
+    /// the far end of a wall the noisy local line missed. Default 3.
+    pub passes: usize,
+    /// IRLS refinement options.
+    pub refine: RefineOptions,
+    /// Beyond the thesis: report each surviving SLD segment of a line as its own map
+    /// line (refined on its points), instead of one line spanning all of them (e.g.
+    /// both sides of a door). Default true: segments are what SPEC §4 scores.
+    pub split_segments: bool,
+}
+
+impl Default for WsacOptions {
+    fn default() -> Self {
+        WsacOptions {
+            window: 10,
+            max_slide: 2,
+            trials: 20,
+            min_consensus: 5.0,
+            sigma: 0.02,
+            tukey_k: TUKEY_K,
+            band: 0.06,
+            sld: SldOptions::default(),
+            min_segment_points: 5,
+            min_segment_length: 0.10,
+            passes: 3,
+            refine: RefineOptions::default(),
+            split_segments: true,
+        }
+    }
+}
+
+impl WsacOptions {
+    /// Checks every parameter's domain.
+    ///
+    /// ```
+    /// let mut o = glm_extract::WsacOptions::default();
+    /// assert!(o.validate().is_ok());
+    /// o.window = 1;
+    /// assert!(o.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), WsacOptionsError> {
+        check(self.window >= 2, "window", "at least 2 points")?;
+        check(self.trials >= 1, "trials", "at least 1")?;
+        check(
+            self.min_consensus.is_finite() && self.min_consensus > 0.0,
+            "min_consensus",
+            "finite and positive",
+        )?;
+        check(
+            self.sigma.is_finite() && self.sigma > 0.0,
+            "sigma",
+            "finite and positive",
+        )?;
+        check(
+            self.tukey_k.is_finite() && self.tukey_k > 0.0,
+            "tukey_k",
+            "finite and positive",
+        )?;
+        check(
+            self.band.is_finite() && self.band > 0.0,
+            "band",
+            "finite and positive",
+        )?;
+        check(
+            self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
+            "min_segment_length",
+            "finite and non-negative",
+        )?;
+        check(self.passes >= 1, "passes", "at least 1")?;
+        check(
+            self.refine.tolerance.is_finite() && self.refine.tolerance >= 0.0,
+            "refine.tolerance",
+            "finite and non-negative",
+        )?;
+        check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")
+    }
+}
+
+/// WSAC, window sample consensus (SPEC §2.5, thesis algorithms 9–10).
+///
+/// A window of `window` unassociated points slides (randomly, by up to `max_slide`)
+/// from a reference point; the two-point line with the largest Tukey consensus in it
+/// is accepted when that consensus reaches `min_consensus`; then all unassociated
+/// points of the scan within `band` are gathered, small SLD segments dropped, the line
+/// refined by IRLS (Tukey) and its points associated irrevocably.
+///
+/// ```
+/// use glm_extract::{Extractor, Scan, Wsac};
+/// use glm_fit::{Point2, rng_from_seed};
+/// // A wall 1 m ahead, seen as 60 points.
+/// let pts: Vec<_> = (0..60).map(|i| Point2::new(1.0, -0.6 + 0.02 * i as f64)).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let map = Wsac::default().extract(&scan, &mut rng_from_seed(1));
+/// assert_eq!(map.len(), 1);
+/// assert!((map.lines()[0].line.r() - 1.0).abs() < 1e-9);
+/// assert!(map.unassociated().is_empty());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wsac {
+    options: WsacOptions,
+    name: String,
+}
+
+impl Default for Wsac {
+    fn default() -> Self {
+        Wsac {
+            options: WsacOptions::default(),
+            name: "wsac".to_string(),
+        }
+    }
+}
+
+#[derive(Default)]
+struct WsacScratch {
+    free: Vec<usize>,
+    assoc: Vec<bool>,
+    members: Vec<usize>,
+    kept: Vec<usize>,
+    prev: Vec<usize>,
+    segs: Vec<Range<usize>>,
+    kept_segs: Vec<Range<usize>>,
+    resid: Vec<f64>,
+}
+
+thread_local! {
+    static WSAC_SCRATCH: RefCell<WsacScratch> = RefCell::new(WsacScratch::default());
+}
+
+/// A line as (cos α, sin α, r) for fast residuals.
+#[derive(Debug, Clone, Copy)]
+struct Hyp {
+    c: f64,
+    s: f64,
+    r: f64,
+}
+
+impl Hyp {
+    /// The line through two points; `None` when they coincide or are not finite.
+    #[inline]
+    fn through(x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Hyp> {
+        let (dx, dy) = (x2 - x1, y2 - y1);
+        let len = dx.hypot(dy);
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        let (c, s) = (-dy / len, dx / len);
+        Some(Hyp {
+            c,
+            s,
+            r: c * x1 + s * y1,
+        })
+    }
+
+    #[inline]
+    fn e(&self, x: f64, y: f64) -> f64 {
+        x * self.c + y * self.s - self.r
+    }
+
+    fn line(&self) -> glm_fit::Line {
+        glm_fit::Line::new(self.s.atan2(self.c), self.r)
+    }
+}
+
+impl Wsac {
+    /// WSAC with the given options, named `"wsac"`.
+    ///
+    /// ```
+    /// let w = glm_extract::Wsac::new(glm_extract::WsacOptions::default()).unwrap();
+    /// assert_eq!(w.options().window, 10);
+    /// ```
+    pub fn new(options: WsacOptions) -> Result<Wsac, WsacOptionsError> {
+        Wsac::named("wsac", options)
+    }
+
+    /// WSAC with the given options and registry name.
+    ///
+    /// ```
+    /// use glm_extract::{Extractor, Wsac, WsacOptions};
+    /// let w = Wsac::named("wsac/t20", WsacOptions { window: 20, ..Default::default() }).unwrap();
+    /// assert_eq!(w.name(), "wsac/t20");
+    /// ```
+    pub fn named(name: &str, options: WsacOptions) -> Result<Wsac, WsacOptionsError> {
+        options.validate()?;
+        Ok(Wsac {
+            options,
+            name: name.to_string(),
+        })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::Wsac::default().options().max_slide, 2);
+    /// ```
+    pub fn options(&self) -> &WsacOptions {
+        &self.options
+    }
+
+    /// Algorithm 9: the best two-point line of the sliding window from position `l`
+    /// of the free list, and its consensus.
+    fn local_search(
+        &self,
+        scan: &Scan,
+        free: &[usize],
+        l: usize,
+        rng: &mut GlmRng,
+    ) -> Option<(Hyp, f64)> {
+        let o = &self.options;
+        let (x, y) = (scan.x(), scan.y());
+        let nf = free.len();
+        let inv_sigma = 1.0 / o.sigma;
+        let mut best: Option<(Hyp, f64)> = None;
+        for _ in 0..o.trials {
+            let k = rng.random_range(0..=o.max_slide);
+            let start = (l + k).min(nf - 2);
+            let end = (start + o.window).min(nf);
+            let win = &free[start..end];
+            let w = win.len();
+            let a = rng.random_range(0..w);
+            let mut b = rng.random_range(0..w - 1);
+            if b >= a {
+                b += 1;
+            }
+            let (ia, ib) = (win[a], win[b]);
+            let Some(h) = Hyp::through(x[ia], y[ia], x[ib], y[ib]) else {
+                continue;
+            };
+            let consensus: f64 = win
+                .iter()
+                .map(|&i| tukey_weight(h.e(x[i], y[i]) * inv_sigma, o.tukey_k))
+                .sum();
+            if consensus > best.map_or(0.0, |b| b.1) {
+                best = Some((h, consensus));
+            }
+        }
+        best
+    }
+
+    /// Algorithm 10 step 3: gather, prune, refine (repeated `passes` times), then
+    /// associate and add to the map. False when fewer than two points survive.
+    fn global(&self, scan: &Scan, hyp: Hyp, sc: &mut WsacScratch, out: &mut LineMap) -> bool {
+        let o = &self.options;
+        let (x, y) = (scan.x(), scan.y());
+        let WsacScratch {
+            free,
+            assoc,
+            members,
+            kept,
+            prev,
+            segs,
+            kept_segs,
+            resid,
+        } = sc;
+        let mut line = hyp.line();
+        let mut h = hyp;
+        let mut refined = None;
+        prev.clear();
+        for _ in 0..o.passes {
+            members.clear();
+            members.extend(
+                free.iter()
+                    .copied()
+                    .filter(|&i| h.e(x[i], y[i]).abs() < o.band),
+            );
+            segs.clear();
+            split_segments(scan, members, &o.sld, segs);
+            kept.clear();
+            kept_segs.clear();
+            for seg in segs.iter() {
+                let (first, last) = (members[seg.start], members[seg.end - 1]);
+                let len = (x[last] - x[first]).hypot(y[last] - y[first]);
+                if seg.len() >= o.min_segment_points.max(2) && len >= o.min_segment_length {
+                    let st = kept.len();
+                    kept.extend_from_slice(&members[seg.clone()]);
+                    kept_segs.push(st..kept.len());
+                }
+            }
+            if kept.len() < 2 {
+                return false;
+            }
+            let Some(r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &o.refine, resid)
+            else {
+                return false;
+            };
+            refined = Some(r);
+            line = r.line;
+            let (s, c) = line.alpha().sin_cos();
+            h = Hyp { c, s, r: line.r() };
+            if kept == prev {
+                break;
+            }
+            prev.clear();
+            prev.extend_from_slice(kept);
+        }
+        let Some(r) = refined else {
+            return false;
+        };
+        for &i in kept.iter() {
+            assoc[i] = true;
+        }
+        if o.split_segments && kept_segs.len() > 1 {
+            for seg in kept_segs.iter() {
+                let pts = &kept[seg.clone()];
+                if let Some(rs) =
+                    refine_tukey(x, y, pts, line, o.sigma, o.tukey_k, &o.refine, resid)
+                {
+                    // Cannot fail: at least two valid points.
+                    let _ = out.push(scan, rs.line, rs.covariance, pts.iter().copied());
+                }
+            }
+        } else {
+            let _ = out.push(scan, r.line, r.covariance, kept.iter().copied());
+        }
+        true
+    }
+
+    fn run(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap, sc: &mut WsacScratch) {
+        let o = &self.options;
+        sc.free.clear();
+        sc.free.extend_from_slice(scan.valid_indices());
+        sc.assoc.clear();
+        sc.assoc.resize(scan.len(), false);
+        let step = o.max_slide + 1;
+        let mut l = 0usize;
+        loop {
+            let nf = sc.free.len();
+            // No window from l can reach c_min (consensus ≤ points in the window).
+            if nf < 2 || l + 2 > nf || ((nf - l) as f64) < o.min_consensus {
+                break;
+            }
+            let mut success = false;
+            if let Some((h, c)) = self.local_search(scan, &sc.free, l, rng)
+                && c >= o.min_consensus
+            {
+                success = self.global(scan, h, sc, out);
+            }
+            if success {
+                // Next reference: the first unassociated point from the old one on.
+                let reference = sc.free[l];
+                let assoc = &sc.assoc;
+                sc.free.retain(|&i| !assoc[i]);
+                l = sc.free.partition_point(|&i| i < reference);
+            } else {
+                // The (k_s + 2)-th point of the previous window.
+                l += step;
+            }
+        }
+    }
+}
+
+impl Extractor for Wsac {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {
+        out.clear();
+        WSAC_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut sc) => self.run(scan, rng, out, &mut sc),
+            Err(_) => self.run(scan, rng, out, &mut WsacScratch::default()),
+        });
+        out.finish(scan);
+    }
+}

@@ -1,0 +1,182 @@
+//! The IRLS (Beaton–Tukey) refinement shared by WSAC and WSAC-GE (SPEC §1.2, §2.5 (c),
+//! §2.6 step 4; thesis §4.5.4).
+//!
+//! It works on reading indices of a [`Scan`](crate::Scan)'s struct-of-arrays points and
+//! accumulates into [`Moments`], so it never allocates once its residual buffer has
+//! grown.
+use glm_fit::{Line, Matrix2, Moments, tukey_weight, wrap_angle};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The scale that divides residuals before the Tukey weight in IRLS.
+///
+/// ```
+/// use glm_extract::RefineScale;
+/// assert_eq!(glm_extract::RefineOptions::default().scale, RefineScale::Robust);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RefineScale {
+    /// The sensor noise σ of the extractor's options.
+    Sensor,
+    /// `min(σ, 1.4826 · median |e|)` recomputed every iteration (SPEC §1.2's robust
+    /// scale, capped by the sensor σ so that contamination never widens the weights),
+    /// floored at 1 µm. On noise-free data this rejects the few points of a
+    /// neighbouring wall that fall inside the band near a corner, so that the fit is
+    /// exact; on noisy data it behaves like [`RefineScale::Sensor`].
+    Robust,
+}
+
+/// Options of the IRLS refinement with Beaton–Tukey weights.
+///
+/// ```
+/// let o = glm_extract::RefineOptions::default();
+/// assert_eq!(o.max_iterations, 20);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RefineOptions {
+    /// Largest number of IRLS iterations. Default 20.
+    pub max_iterations: usize,
+    /// Convergence tolerance on both |Δα| (rad) and |Δr| (m) between iterations.
+    /// Default 1e-10.
+    pub tolerance: f64,
+    /// Residual scale. Default [`RefineScale::Robust`].
+    pub scale: RefineScale,
+}
+
+impl Default for RefineOptions {
+    fn default() -> Self {
+        RefineOptions {
+            max_iterations: 20,
+            tolerance: 1e-10,
+            scale: RefineScale::Robust,
+        }
+    }
+}
+
+/// Smallest robust scale, metres.
+const SCALE_FLOOR: f64 = 1e-6;
+
+/// A refined line and its (α, r) covariance for noise `sigma`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Refined {
+    pub line: Line,
+    pub covariance: Matrix2,
+}
+
+/// Signed difference of two lines' parameters, accounting for the flip at r ≈ 0.
+fn changed(a: &Line, b: &Line, tol: f64) -> bool {
+    let mut da = wrap_angle(a.alpha() - b.alpha());
+    let mut dr = a.r() - b.r();
+    if da.abs() > PI / 2.0 {
+        da = wrap_angle(da + PI);
+        dr = a.r() + b.r();
+    }
+    da.abs() > tol || dr.abs() > tol
+}
+
+/// IRLS with Tukey weights `w_T(e / scale, k)` on the readings `idx` of the SoA
+/// points `x`, `y`, starting from `start`. `None` when fewer than two points keep a
+/// positive weight (or they coincide).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn refine_tukey(
+    x: &[f64],
+    y: &[f64],
+    idx: &[usize],
+    start: Line,
+    sigma: f64,
+    k: f64,
+    options: &RefineOptions,
+    resid: &mut Vec<f64>,
+) -> Option<Refined> {
+    if idx.len() < 2 {
+        return None;
+    }
+    let (sx, sy) = (x[idx[0]], y[idx[0]]);
+    let mut line = start;
+    let mut moments = None;
+    for _ in 0..options.max_iterations.max(1) {
+        let (s, c) = line.alpha().sin_cos();
+        let r = line.r();
+        let scale = match options.scale {
+            RefineScale::Sensor => sigma,
+            RefineScale::Robust => {
+                resid.clear();
+                resid.extend(idx.iter().map(|&i| (x[i] * c + y[i] * s - r).abs()));
+                let mid = resid.len() / 2;
+                let (_, med, _) = resid.select_nth_unstable_by(mid, f64::total_cmp);
+                (1.4826 * *med).min(sigma).max(SCALE_FLOOR)
+            }
+        };
+        let mut m = Moments::with_shift(sx, sy);
+        for &i in idx {
+            let w = tukey_weight((x[i] * c + y[i] * s - r) / scale, k);
+            if w > 0.0 {
+                m.add(x[i], y[i], w);
+            }
+        }
+        let Ok(next) = m.line() else {
+            break;
+        };
+        let moved = changed(&next, &line, options.tolerance);
+        line = next;
+        moments = Some(m);
+        if !moved {
+            break;
+        }
+    }
+    let m = moments?;
+    Some(Refined {
+        line,
+        covariance: m.covariance_unit(&line) * (sigma * sigma),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_on_noise_free_line_with_contamination() {
+        // 30 points on y = 1 plus 3 points 2–4 cm off (a neighbouring wall).
+        let mut x: Vec<f64> = (0..30).map(|i| -1.0 + 0.05 * i as f64).collect();
+        let mut y = vec![1.0; 30];
+        x.extend([0.5, 0.52, 0.54]);
+        y.extend([1.02, 1.03, 1.04]);
+        let idx: Vec<usize> = (0..33).collect();
+        let start = Line::new(1.55, 1.01);
+        let mut buf = Vec::new();
+        let o = RefineOptions::default();
+        let r = refine_tukey(&x, &y, &idx, start, 0.02, 4.685, &o, &mut buf).unwrap();
+        assert!((r.line.alpha() - PI / 2.0).abs() < 1e-9);
+        assert!((r.line.r() - 1.0).abs() < 1e-9);
+        // With the sensor scale the contamination biases the fit.
+        let o = RefineOptions {
+            scale: RefineScale::Sensor,
+            ..o
+        };
+        let s = refine_tukey(&x, &y, &idx, start, 0.02, 4.685, &o, &mut buf).unwrap();
+        assert!((s.line.r() - 1.0).abs() > 1e-4);
+    }
+
+    #[test]
+    fn too_few_points() {
+        let mut buf = Vec::new();
+        let o = RefineOptions::default();
+        let l = Line::new(0.0, 1.0);
+        assert!(refine_tukey(&[1.0], &[0.0], &[0], l, 0.02, 4.685, &o, &mut buf).is_none());
+        // Two points far outside the Tukey support of the start line.
+        assert!(
+            refine_tukey(
+                &[5.0, 5.0],
+                &[0.0, 1.0],
+                &[0, 1],
+                l,
+                0.02,
+                4.685,
+                &o,
+                &mut buf
+            )
+            .is_none()
+        );
+    }
+}

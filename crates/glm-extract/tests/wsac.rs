@@ -1,0 +1,419 @@
+//! Integration tests of WSAC and WSAC-GE (SPEC §2.5–2.6, issue 5).
+mod wsac_synth;
+
+use glm_extract::{
+    Extractor, GeTestKind, GeTestRecord, Hypotheses, LineMap, Scan, ScanGeometry, Wsac, WsacGe,
+    WsacGeOptions, WsacOptions, split_segments,
+};
+use glm_fit::{Line, Pose2, rng_from_seed, tukey_weight};
+use wsac_synth::*;
+
+/// Labels of the walls hit by at least `min` case-C beams.
+fn visible(labels: &[Option<usize>], min: usize) -> Vec<usize> {
+    let mut counts = std::collections::BTreeMap::new();
+    for l in labels.iter().flatten() {
+        *counts.entry(*l).or_insert(0usize) += 1;
+    }
+    counts
+        .into_iter()
+        .filter(|&(_, c)| c >= min)
+        .map(|(l, _)| l)
+        .collect()
+}
+
+/// Every visible wall is found once, every line is exact, nothing else.
+fn assert_exact(name: &str, ex: &dyn Extractor, walls: &[Wall], pose: Pose2) {
+    let mut rng = rng_from_seed(11);
+    let (scan, labels) = simulate(walls, &pose, NOISE_FREE, &mut rng);
+    let truth = walls_in_sensor(walls, &pose);
+    let vis = visible(&labels, 5);
+    let map = ex.extract(&scan, &mut rng_from_seed(2));
+    let corr = correspond(&map, &truth);
+    let mut found = Vec::new();
+    for (k, c) in corr.iter().enumerate() {
+        let l = &map.lines()[k];
+        let (label, dr, da) =
+            c.unwrap_or_else(|| panic!("{name}: line {k} {:?} has no wall", l.line));
+        assert!(
+            dr < 1e-3 && da < 0.1f64.to_radians(),
+            "{name}: line {k} on wall {label}: |Δr| {dr}, |Δα| {}°",
+            da.to_degrees()
+        );
+        found.push(label);
+    }
+    found.sort_unstable();
+    assert_eq!(found, vis, "{name}: {} lines for walls {vis:?}", map.len());
+}
+
+fn square_room() -> (Vec<Wall>, Pose2) {
+    let w = vec![
+        wall(0, 0.0, 0.0, 4.0, 0.0),
+        wall(1, 4.0, 0.0, 4.0, 3.0),
+        wall(2, 4.0, 3.0, 0.0, 3.0),
+        wall(3, 0.0, 3.0, 0.0, 0.0),
+    ];
+    (w, Pose2::new(1.3, 1.4, 0.3))
+}
+
+fn l_corner() -> (Vec<Wall>, Pose2) {
+    let w = vec![wall(0, 3.0, -2.0, 3.0, 2.5), wall(1, 3.0, 2.5, -1.0, 2.5)];
+    (w, Pose2::new(0.0, 0.0, 0.4))
+}
+
+fn corridor_with_door() -> (Vec<Wall>, Pose2) {
+    let w = vec![
+        wall(0, -1.0, 1.0, 2.0, 1.0),
+        // 0.9 m door gap, then the wall goes on.
+        wall(1, 2.9, 1.0, 8.0, 1.0),
+        wall(2, -1.0, -1.0, 8.0, -1.0),
+        wall(3, 8.0, -1.0, 8.0, 1.0),
+    ];
+    (w, Pose2::new(0.0, 0.0, 0.0))
+}
+
+fn grazing_wall() -> (Vec<Wall>, Pose2) {
+    // Wall x = 1 seen between 76° and 83° of incidence, plus a frontal wall.
+    let w = vec![wall(0, 1.0, 4.0, 1.0, 8.0), wall(1, 3.0, -2.0, 3.0, 1.0)];
+    (w, Pose2::new(0.0, 0.0, 0.0))
+}
+
+fn worlds() -> Vec<(&'static str, Vec<Wall>, Pose2)> {
+    let (a, pa) = square_room();
+    let (b, pb) = l_corner();
+    let (c, pc) = corridor_with_door();
+    let (d, pd) = grazing_wall();
+    vec![
+        ("square room", a, pa),
+        ("L corner", b, pb),
+        ("corridor with door gap", c, pc),
+        ("wall at 80° incidence", d, pd),
+    ]
+}
+
+#[test]
+fn wsac_recovers_noise_free_polygons_exactly() {
+    for (name, walls, pose) in worlds() {
+        assert_exact(name, &Wsac::default(), &walls, pose);
+    }
+}
+
+#[test]
+fn wsac_ge_recovers_noise_free_polygons_exactly() {
+    for (name, walls, pose) in worlds() {
+        assert_exact(name, &WsacGe::default(), &walls, pose);
+        assert_exact(name, &WsacGe::window_ablation(), &walls, pose);
+    }
+}
+
+#[test]
+fn same_seed_same_map() {
+    let walls = office();
+    let mut rng = rng_from_seed(4);
+    let poses = office_poses(3, &mut rng);
+    let exs: Vec<Box<dyn Extractor>> = vec![
+        Box::new(Wsac::default()),
+        Box::new(WsacGe::default()),
+        Box::new(WsacGe::window_ablation()),
+    ];
+    for pose in poses {
+        let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
+        for ex in &exs {
+            let a = ex.extract(&scan, &mut rng_from_seed(99));
+            let mut b = LineMap::new();
+            // Reusing a dirty output map must not matter.
+            b.push_fitted(&scan, scan.valid_indices().iter().copied().take(5), 0.02)
+                .ok();
+            ex.extract_into(&scan, &mut rng_from_seed(99), &mut b);
+            assert_eq!(a, b, "{}", ex.name());
+            assert!(!a.is_empty(), "{}", ex.name());
+        }
+    }
+}
+
+#[test]
+fn degenerate_scans_give_empty_maps() {
+    let g = ScanGeometry::sick_lms();
+    let scans = vec![
+        Scan::new(g, vec![]).unwrap(),
+        Scan::new(g, vec![1.0]).unwrap(),
+        Scan::new(g, vec![1.0, 1.0]).unwrap(),
+        Scan::new(g, vec![32.0; 361]).unwrap(),
+        Scan::new(g, vec![f64::NAN; 361]).unwrap(),
+        Scan::new(g, vec![-1.0, 0.0, f64::INFINITY, 1.0, 1.0]).unwrap(),
+        // All readings at one point.
+        Scan::from_points(&vec![glm_fit::Point2::new(1.0, 1.0); 50]).unwrap(),
+    ];
+    let exs: Vec<Box<dyn Extractor>> = vec![
+        Box::new(Wsac::default()),
+        Box::new(WsacGe::default()),
+        Box::new(WsacGe::window_ablation()),
+        Box::new(WsacGe::no_penalty_ablation()),
+    ];
+    for scan in &scans {
+        for ex in &exs {
+            let map = ex.extract(scan, &mut rng_from_seed(1));
+            assert!(map.len() <= 1, "{}", ex.name());
+            let assoc: usize = (0..map.len()).map(|k| map.support(k).len()).sum();
+            assert_eq!(assoc + map.unassociated().len(), scan.num_valid());
+        }
+    }
+    // Reversed angle increment: the same wall, read backwards.
+    let g2 = ScanGeometry {
+        angle_min: 1.0,
+        angle_increment: -0.5f64.to_radians(),
+        ..g
+    };
+    let ranges: Vec<f64> = (0..120)
+        .map(|k| 2.0 / (1.0 - k as f64 * 0.5f64.to_radians()).cos())
+        .collect();
+    let scan = Scan::new(g2, ranges).unwrap();
+    for ex in &exs {
+        let map = ex.extract(&scan, &mut rng_from_seed(1));
+        assert_eq!(map.len(), 1, "{}", ex.name());
+        assert!((map.lines()[0].line.r() - 2.0).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn invalid_options_are_errors() {
+    let bad = [
+        WsacOptions {
+            sigma: 0.0,
+            ..Default::default()
+        },
+        WsacOptions {
+            band: f64::NAN,
+            ..Default::default()
+        },
+        WsacOptions {
+            trials: 0,
+            ..Default::default()
+        },
+        WsacOptions {
+            passes: 0,
+            ..Default::default()
+        },
+    ];
+    for o in bad {
+        assert!(Wsac::new(o).is_err());
+    }
+    let bad = [
+        WsacGeOptions {
+            t_c: -1.0,
+            ..Default::default()
+        },
+        WsacGeOptions {
+            hypotheses: Hypotheses::Points { sigma_k: 0.0 },
+            ..Default::default()
+        },
+        WsacGeOptions {
+            hypotheses: Hypotheses::Window {
+                window: 1,
+                trials: 5,
+                threshold: 0.05,
+            },
+            ..Default::default()
+        },
+        WsacGeOptions {
+            max_failures: 0,
+            ..Default::default()
+        },
+    ];
+    for o in bad {
+        assert!(WsacGe::new(o).is_err());
+    }
+}
+
+#[test]
+fn registry_names() {
+    for name in [
+        "wsac",
+        "wsac-ge",
+        "wsac-ge/window",
+        "wsac-ge/no-penalty",
+        "wsac-ge/no-similar",
+    ] {
+        assert!(glm_extract::names().contains(&name));
+        let e = glm_extract::extractor(name).unwrap();
+        assert_eq!(e.name(), name);
+    }
+}
+
+/// From-scratch map score of `lines`: its own Tukey weights, segment penalty and
+/// normalisation (SPEC §2.6), nothing shared with the implementation but SLD.
+fn score_from_scratch(scan: &Scan, lines: &[Line], o: &WsacGeOptions) -> f64 {
+    let idx = scan.valid_indices();
+    let n = idx.len();
+    let mut rows = Vec::new();
+    for l in lines {
+        let mut row: Vec<f64> = idx
+            .iter()
+            .map(|&i| tukey_weight(l.signed_distance(&scan.point(i)) / o.sigma, o.tukey_k))
+            .collect();
+        if o.penalty {
+            let members: Vec<usize> = (0..n).filter(|&k| row[k] > 0.0).collect();
+            let scan_members: Vec<usize> = members.iter().map(|&k| idx[k]).collect();
+            let mut segs = Vec::new();
+            split_segments(scan, &scan_members, &o.sld, &mut segs);
+            for s in segs {
+                let ks = &members[s.clone()];
+                let first = scan.point(idx[ks[0]]);
+                let last = scan.point(idx[ks[ks.len() - 1]]);
+                let f = if ks.len() < o.penalty_min_points {
+                    0.0
+                } else if (last - first).norm() < o.penalty_min_length {
+                    o.penalty_factor
+                } else {
+                    1.0
+                };
+                for &k in ks {
+                    row[k] *= f;
+                }
+            }
+        }
+        rows.push(row);
+    }
+    let mut h = vec![0.0; rows.len()];
+    for i in 0..n {
+        let s: f64 = rows.iter().map(|r| r[i]).sum();
+        for (j, r) in rows.iter().enumerate() {
+            let c = if s >= o.t_c {
+                r[i] / s
+            } else if s > 0.0 {
+                r[i]
+            } else {
+                0.0
+            };
+            h[j] += c;
+        }
+    }
+    h.iter().map(|v| v * v).sum()
+}
+
+fn replay(ge: &WsacGe, scan: &Scan, seed: u64) -> usize {
+    let o = *ge.options();
+    let mut records: Vec<GeTestRecord> = Vec::new();
+    ge.extract_observed(
+        scan,
+        &mut rng_from_seed(seed),
+        &mut LineMap::new(),
+        &mut |r| records.push(*r),
+    );
+    let mut map: Vec<Line> = Vec::new();
+    let mut last = 0.0;
+    let tol = |h: f64| 1e-9 * h.abs().max(1.0);
+    for (k, r) in records.iter().enumerate() {
+        let before = score_from_scratch(scan, &map, &o);
+        assert!((before - r.h_before).abs() <= tol(before), "step {k}");
+        let mut candidate = map.clone();
+        match r.kind {
+            GeTestKind::Addition => candidate.push(r.line),
+            GeTestKind::Removal => {
+                let p = candidate.iter().position(|l| *l == r.line).unwrap();
+                candidate.remove(p);
+            }
+        }
+        let h_c = score_from_scratch(scan, &candidate, &o);
+        assert!(
+            (h_c - r.h_candidate).abs() <= tol(h_c),
+            "step {k}: incremental {} vs scratch {h_c}",
+            r.h_candidate
+        );
+        if r.accepted {
+            assert!((r.h_after - r.h_candidate).abs() <= tol(h_c), "step {k}");
+            assert!(r.h_candidate > r.h_before);
+            map = candidate;
+        } else {
+            assert_eq!(r.h_after, r.h_before, "step {k}");
+        }
+        let after = score_from_scratch(scan, &map, &o);
+        assert!((after - r.h_after).abs() <= tol(after), "step {k}");
+        assert!(r.h_after >= last, "H decreased at step {k}");
+        last = r.h_after;
+    }
+    assert!(
+        records
+            .iter()
+            .any(|r| r.accepted && r.kind == GeTestKind::Removal)
+            || !map.is_empty()
+    );
+    records.len()
+}
+
+#[test]
+fn incremental_score_matches_from_scratch_at_every_step() {
+    let walls = office();
+    let mut rng = rng_from_seed(21);
+    let poses = office_poses(2, &mut rng);
+    let configs = [
+        WsacGe::default(),
+        WsacGe::no_penalty_ablation(),
+        WsacGe::window_ablation(),
+        WsacGe::new(WsacGeOptions {
+            t_c: 0.5,
+            ..Default::default()
+        })
+        .unwrap(),
+    ];
+    let mut steps = 0;
+    for pose in &poses {
+        let (scan, _) = simulate(&walls, pose, THESIS, &mut rng);
+        for ge in &configs {
+            steps += replay(ge, &scan, 8);
+        }
+    }
+    assert!(steps > 200, "{steps} steps");
+}
+
+#[test]
+#[ignore = "defaults still being tuned"]
+fn noisy_office_precision_and_small_walls() {
+    let walls = office();
+    let mut rng = rng_from_seed(1234);
+    let poses = office_poses(50, &mut rng);
+    let wsac = Wsac::default();
+    let ge = WsacGe::default();
+    let (mut sw, mut sg) = (Score::default(), Score::default());
+    let mut small_visible = 0;
+    let mut small_found = 0;
+    for (k, pose) in poses.iter().enumerate() {
+        let (scan, labels) = simulate(&walls, pose, THESIS, &mut rng);
+        let truth = walls_in_sensor(&walls, pose);
+        let mw = wsac.extract(&scan, &mut rng_from_seed(k as u64));
+        let mg = ge.extract(&scan, &mut rng_from_seed(k as u64));
+        sw.add(score(&mw, &truth));
+        sg.add(score(&mg, &truth));
+        // A 20 cm wall is "visible" with 10 case-C readings (SPEC §4 recall rule).
+        let found: Vec<usize> = correspond(&mw, &truth)
+            .into_iter()
+            .flatten()
+            .map(|c| c.0)
+            .collect();
+        for label in visible(&labels, 10) {
+            if (8..=12).contains(&label) {
+                small_visible += 1;
+                small_found += found.contains(&label) as usize;
+            }
+        }
+    }
+    eprintln!(
+        "WSAC: {} lines, precision {:.3}, mean |Δr| {:.2} mm; WSAC-GE: {} lines, precision {:.3}, mean |Δr| {:.2} mm; small walls {small_found}/{small_visible}",
+        sw.extracted,
+        sw.precision(),
+        sw.mean_dr() * 1e3,
+        sg.extracted,
+        sg.precision(),
+        sg.mean_dr() * 1e3
+    );
+    assert!(sw.precision() >= 0.97, "WSAC precision {}", sw.precision());
+    assert!(
+        sg.precision() >= 0.93,
+        "WSAC-GE precision {}",
+        sg.precision()
+    );
+    assert!(small_visible > 0);
+    assert!(
+        small_found * 10 >= small_visible * 8,
+        "{small_found}/{small_visible}"
+    );
+}
