@@ -362,3 +362,134 @@ pub fn detect_beams_per_shot<R: BufRead>(input: R) -> Option<usize> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read_all(text: &str, beams: usize) -> Result<Vec<DatShot>, DatError> {
+        DatReader::new(text.as_bytes(), beams)?.collect()
+    }
+
+    #[test]
+    fn reads_the_thesis_example() {
+        let text = "1000.0 5000.0 71.6\n\n-90.0 3161.5 -89.5 4288.7 -89.0 3336.7\n\n1031.3 5093.8 71.6\n\n-90.0 3935.6 -89.5 3553.0 -89.0 3649.5\n";
+        let shots = read_all(text, 3).unwrap();
+        assert_eq!(shots.len(), 2);
+        assert!((shots[1].pose.x() - 1.0313).abs() < 1e-12);
+        assert!((shots[1].pose.theta() - 71.6f64.to_radians()).abs() < 1e-12);
+        assert!((shots[0].ranges[1] - 4.2887).abs() < 1e-12);
+        assert!((shots[0].angles[2] - (-89.0f64).to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tolerant_of_wrapping_crlf_blank_lines_and_spaces() {
+        let a = "0 0 0\n1 100 2 200 3 300\n5 5 10\n1 10 2 20 3 30\n";
+        let b = "  0\t0 0 1\r\n\r\n100 2 \r\n 200 3 300 5 5\n\n\n10 1 10 2 20 3     30   \r\n\n";
+        assert_eq!(read_all(a, 3).unwrap(), read_all(b, 3).unwrap());
+        assert_eq!(detect_beams_per_shot(b.as_bytes()), Some(3));
+    }
+
+    #[test]
+    fn malformed_input_names_the_line() {
+        let e = read_all("0 0 0\n1 100\n2 abc\n", 2).unwrap_err();
+        assert!(matches!(e, DatError::NotANumber { line: 3, .. }), "{e}");
+        assert!(e.to_string().contains("line 3"));
+        let e = read_all("0 0 0\n1 100\n2\n", 2).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                DatError::Truncated {
+                    line: 3,
+                    expected: 7,
+                    got: 6
+                }
+            ),
+            "{e}"
+        );
+        let e = read_all("0 0\n", 2).unwrap_err();
+        assert!(matches!(e, DatError::Truncated { got: 2, .. }), "{e}");
+        let e = read_all("0 0 0\n\n1 -100\n", 1).unwrap_err();
+        assert!(matches!(e, DatError::InvalidValue { line: 3, .. }), "{e}");
+        let e = read_all("0 0 NaN 1 100\n", 1).unwrap_err();
+        assert!(matches!(e, DatError::InvalidValue { line: 1, .. }), "{e}");
+        assert!(matches!(
+            DatReader::new(&b""[..], 0),
+            Err(DatError::ZeroBeams)
+        ));
+        assert!(read_all("", 5).unwrap().is_empty());
+        assert!(read_all("\n \r\n", 5).unwrap().is_empty());
+        let e = DatReader::new(&[0xff, 0xfe, b'\n'][..], 1)
+            .unwrap()
+            .next()
+            .unwrap();
+        assert!(matches!(e, Err(DatError::Io(_))));
+    }
+
+    #[test]
+    fn round_trip_is_exact_at_the_written_precision() {
+        use rand::RngExt;
+        let mut rng = glm_fit::rng_from_seed(5);
+        let format = DatFormat::default();
+        let mut text = Vec::new();
+        let mut shots = Vec::new();
+        for _ in 0..20 {
+            let pose = Pose2::new(
+                rng.random_range(-50.0..50.0),
+                rng.random_range(-50.0..50.0),
+                rng.random_range(-3.2..3.2),
+            );
+            let angles: Vec<f64> = (0..37)
+                .map(|k| (-90.0 + 5.0 * k as f64).to_radians())
+                .collect();
+            let ranges: Vec<f64> = (0..37).map(|_| rng.random_range(0.0..32.0)).collect();
+            write_dat_shot(&mut text, &pose, &angles, &ranges, &format).unwrap();
+            shots.push((pose, angles, ranges));
+        }
+        let read: Vec<DatShot> = DatReader::new(&text[..], 37)
+            .unwrap()
+            .collect::<Result<_, _>>()
+            .unwrap();
+        assert_eq!(read.len(), 20);
+        let mut again = Vec::new();
+        for (s, (pose, _, ranges)) in read.iter().zip(&shots) {
+            assert!((s.pose.x() - pose.x()).abs() <= 0.5e-4 + 1e-12);
+            for (a, b) in s.ranges.iter().zip(ranges) {
+                assert!((a - b).abs() <= 0.5e-4 + 1e-12);
+            }
+            write_dat_shot(&mut again, &s.pose, &s.angles, &s.ranges, &format).unwrap();
+        }
+        assert_eq!(
+            String::from_utf8(again).unwrap(),
+            String::from_utf8(text).unwrap()
+        );
+    }
+
+    #[test]
+    fn writer_checks_lengths_and_avoids_negative_zero() {
+        let mut out = Vec::new();
+        assert!(matches!(
+            write_dat_shot(
+                &mut out,
+                &Pose2::identity(),
+                &[0.0],
+                &[],
+                &DatFormat::default()
+            ),
+            Err(DatError::LengthMismatch { .. })
+        ));
+        let mut out = Vec::new();
+        write_dat_shot(
+            &mut out,
+            &Pose2::new(-1e-9, 0.0, -1e-9),
+            &[-1e-9],
+            &[1.0],
+            &DatFormat::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "0.0 0.0 0.00\n0.00 1000.0\n"
+        );
+    }
+}

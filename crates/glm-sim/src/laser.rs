@@ -246,3 +246,115 @@ impl Laser {
         (range, case)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_thesis_laser() {
+        let l = Laser::default();
+        assert_eq!(l.beam_count(), 361);
+        assert!((l.beam_angle(360) - l.angle_max).abs() < 1e-12);
+        assert_eq!((l.p_a, l.p_b, l.p_c), (0.10, 0.25, 0.65));
+        assert_eq!((l.sigma, l.max_range), (0.02, 32.0));
+    }
+
+    #[test]
+    fn validation_rejects_bad_fields() {
+        let ok = Laser::default();
+        let cases = [
+            Laser {
+                resolution: 0.0,
+                ..ok
+            },
+            Laser {
+                resolution: -0.1,
+                ..ok
+            },
+            Laser {
+                angle_max: -2.0,
+                ..ok
+            },
+            Laser {
+                angle_min: -10.0,
+                ..ok
+            },
+            Laser { sigma: -1.0, ..ok },
+            Laser {
+                sigma: f64::NAN,
+                ..ok
+            },
+            Laser {
+                max_range: 0.0,
+                ..ok
+            },
+            Laser {
+                p_a: -0.1,
+                p_c: 0.85,
+                ..ok
+            },
+            Laser { p_a: 0.5, ..ok },
+            Laser {
+                resolution: 1e-9,
+                ..ok
+            },
+        ];
+        for l in cases {
+            assert!(l.validate().is_err(), "{l:?}");
+            assert_eq!(l.beam_count(), 0);
+        }
+        assert!(matches!(
+            Laser::from_json("{\"sigma\": 1}"),
+            Err(LaserError::Json(_))
+        ));
+    }
+
+    #[test]
+    fn each_case_reads_as_specified() {
+        let mut rng = glm_fit::rng_from_seed(11);
+        let a = Laser {
+            p_a: 1.0,
+            p_b: 0.0,
+            p_c: 0.0,
+            ..Laser::default()
+        };
+        for _ in 0..100 {
+            assert_eq!(a.read(Some(3.0), &mut rng), (32.0, Case::A));
+        }
+        let b = Laser {
+            p_a: 0.0,
+            p_b: 1.0,
+            p_c: 0.0,
+            ..Laser::default()
+        };
+        let mut mean = 0.0;
+        for _ in 0..4000 {
+            let (r, c) = b.read(Some(3.0), &mut rng);
+            assert_eq!(c, Case::B);
+            assert!((0.0..3.0).contains(&r));
+            mean += r / 4000.0;
+        }
+        assert!((mean - 1.5).abs() < 0.05, "uniform mean {mean}");
+        let c = Laser {
+            p_a: 0.0,
+            p_b: 0.0,
+            p_c: 1.0,
+            sigma: 0.5,
+            ..Laser::default()
+        };
+        for _ in 0..1000 {
+            let (r, _) = c.read(Some(0.2), &mut rng);
+            assert!((0.0..=32.0).contains(&r));
+            let (r, _) = c.read(Some(31.9), &mut rng);
+            assert!((0.0..=32.0).contains(&r));
+        }
+        // No wall within range: max range whatever the case.
+        for _ in 0..100 {
+            assert_eq!(b.read(None, &mut rng).0, 32.0);
+            assert_eq!(c.read(Some(40.0), &mut rng).0, 32.0);
+        }
+        // B at distance 0 reads 0 (no empty-range panic).
+        assert_eq!(b.read(Some(0.0), &mut rng).0, 0.0);
+    }
+}

@@ -1,6 +1,304 @@
-//! The `glm-sim` command-line tool.
+//! The `glm-sim` command-line tool: simulate the benchmark or any world, and render
+//! worlds as SVG (SPEC §3; docs/simulator.md).
+//!
+//! Every error prints one line on stderr and exits with code 2.
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use glm_fit::Point2;
+use glm_sim::{
+    BENCHMARK_SEED, DatFormat, DatReader, Laser, SvgOptions, SvgScan, Trajectory, Truth, World,
+};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "glm-sim",
+    version,
+    about = "2D robot and laser simulator with ground truth (thesis app. C)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Simulate the embedded benchmark world: writes DIR/scans.dat, DIR/truth.json, DIR/world.svg.
+    Benchmark {
+        /// Output directory (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Random seed.
+        #[arg(long, default_value_t = BENCHMARK_SEED)]
+        seed: u64,
+        /// Scan drawn in world.svg (default: the middle scan).
+        #[arg(long)]
+        scan: Option<usize>,
+    },
+    /// Simulate any world and trajectory: writes DIR/scans.dat, DIR/truth.json, DIR/world.svg.
+    Run {
+        /// World file (JSON: {"walls": [{"label", "x0", "y0", "x1", "y1", "name"?}]}).
+        #[arg(long)]
+        world: PathBuf,
+        /// Trajectory file (JSON: start + path or macro).
+        #[arg(long)]
+        trajectory: PathBuf,
+        /// Laser file (JSON: the laser object of truth.json); default: the thesis laser.
+        #[arg(long)]
+        laser: Option<PathBuf>,
+        /// Output directory (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Random seed.
+        #[arg(long, default_value_t = BENCHMARK_SEED)]
+        seed: u64,
+        /// Scan drawn in world.svg (default: the middle scan).
+        #[arg(long)]
+        scan: Option<usize>,
+    },
+    /// Render a world (and optionally the trajectory and one scan of a run) as SVG.
+    Render {
+        /// World file.
+        #[arg(long)]
+        world: PathBuf,
+        /// truth.json of a run: draws its trajectory.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        /// Draw scan K (0-based) of the run, read from scans.dat beside truth.json.
+        #[arg(long, requires = "truth")]
+        scan: Option<usize>,
+        /// Output SVG file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
 
 fn main() {
-    eprintln!("glm-sim: not built yet");
-    std::process::exit(2);
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            std::process::exit(code);
+        }
+    };
+    if let Err(e) = run(cli) {
+        let msg = format!("{e:#}").replace('\n', " ");
+        eprintln!("glm-sim: error: {msg}");
+        std::process::exit(2);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Cmd::Benchmark { out, seed, scan } => {
+            let b = glm_sim::benchmark();
+            simulate_to_dir(
+                &b.world,
+                &b.trajectory,
+                &b.laser,
+                seed,
+                &out,
+                scan,
+                "benchmark",
+            )
+        }
+        Cmd::Run {
+            world,
+            trajectory,
+            laser,
+            out,
+            seed,
+            scan,
+        } => {
+            let w = read_world(&world)?;
+            let text = read_text(&trajectory)?;
+            let t = Trajectory::from_json(&text)
+                .with_context(|| format!("{}", trajectory.display()))?;
+            let l = match laser {
+                Some(p) => {
+                    let text = read_text(&p)?;
+                    Laser::from_json(&text).with_context(|| format!("{}", p.display()))?
+                }
+                None => Laser::default(),
+            };
+            simulate_to_dir(&w, &t, &l, seed, &out, scan, "run")
+        }
+        Cmd::Render {
+            world,
+            truth,
+            scan,
+            out,
+        } => render(&world, truth.as_deref(), scan, &out),
+    }
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn read_world(path: &Path) -> Result<World> {
+    let text = read_text(path)?;
+    World::from_json(&text).with_context(|| format!("{}", path.display()))
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then
+/// a rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file path", path.display()))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("cannot write {}", path.display()));
+    }
+    tracing::info!("wrote {}", path.display());
+    Ok(())
+}
+
+fn simulate_to_dir(
+    world: &World,
+    trajectory: &Trajectory,
+    laser: &Laser,
+    seed: u64,
+    out: &Path,
+    scan: Option<usize>,
+    what: &str,
+) -> Result<()> {
+    laser.validate()?;
+    fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} scans ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("simulating {what}"));
+    let started = Instant::now();
+    let mut shown = false;
+    let mut rng = glm_fit::rng_from_seed(seed);
+    let scans = glm_sim::simulate_with_rng(world, trajectory, laser, &mut rng, |done, total| {
+        if !shown && started.elapsed() > Duration::from_secs(1) {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    let sim = glm_sim::Simulation {
+        seed,
+        laser: *laser,
+        scans,
+    };
+    tracing::info!("{} scans simulated", sim.scans.len());
+
+    let mut dat = Vec::new();
+    glm_sim::write_dat(&mut dat, &sim.scans, &DatFormat::default())?;
+    write_atomic(&out.join("scans.dat"), &dat)?;
+    let truth = Truth::new(world, &sim);
+    write_atomic(&out.join("truth.json"), truth.to_json().as_bytes())?;
+
+    let k = scan.unwrap_or(sim.scans.len() / 2);
+    let svg_scan = match sim.scans.get(k) {
+        Some(s) => Some(scan_points(&s.pose, &s.angles, &s.ranges, laser.max_range)),
+        None if scan.is_some() => bail!("--scan {k}: the run has {} scans", sim.scans.len()),
+        None => None,
+    };
+    let path: Vec<_> = sim.scans.iter().map(|s| s.pose).collect();
+    let options = SvgOptions {
+        title: format!(
+            "glm-sim {what}, seed {seed}: {} scans, scan {k} shown",
+            sim.scans.len()
+        ),
+        ..SvgOptions::default()
+    };
+    let svg = glm_sim::render_svg(world, &path, svg_scan.as_ref(), &options);
+    write_atomic(&out.join("world.svg"), svg.as_bytes())?;
+    Ok(())
+}
+
+fn scan_points(pose: &glm_fit::Pose2, angles: &[f64], ranges: &[f64], max_range: f64) -> SvgScan {
+    let points = angles
+        .iter()
+        .zip(ranges)
+        .filter(|(_, r)| **r < max_range)
+        .map(|(a, r)| pose * &Point2::new(r * a.cos(), r * a.sin()))
+        .collect();
+    SvgScan {
+        pose: *pose,
+        points,
+    }
+}
+
+fn render(world: &Path, truth: Option<&Path>, scan: Option<usize>, out: &Path) -> Result<()> {
+    let w = read_world(world)?;
+    let mut path = Vec::new();
+    let mut svg_scan = None;
+    let mut title = format!("{}", world.display());
+    if let Some(tp) = truth {
+        let text = read_text(tp)?;
+        let t = Truth::from_json(&text).with_context(|| format!("{}", tp.display()))?;
+        t.laser
+            .validate()
+            .with_context(|| format!("{}", tp.display()))?;
+        path = t.scans.iter().map(|s| s.pose.pose()).collect();
+        title = format!("{title}: {} scans, seed {}", t.scans.len(), t.seed);
+        if let Some(k) = scan {
+            if k >= t.scans.len() {
+                bail!("--scan {k}: {} has {} scans", tp.display(), t.scans.len());
+            }
+            let dat_path = tp.with_file_name("scans.dat");
+            let file = fs::File::open(&dat_path)
+                .with_context(|| format!("cannot read {}", dat_path.display()))?;
+            let reader = DatReader::new(std::io::BufReader::new(file), t.laser.beam_count())?;
+            let mut found = None;
+            for (i, shot) in reader.enumerate() {
+                let shot = shot.with_context(|| format!("{}", dat_path.display()))?;
+                if i == k {
+                    found = Some(shot);
+                    break;
+                }
+            }
+            let shot = found.with_context(|| {
+                format!("{} has fewer than {} shots", dat_path.display(), k + 1)
+            })?;
+            // Draw from the true pose of truth.json (full precision).
+            svg_scan = Some(scan_points(
+                &t.scans[k].pose.pose(),
+                &shot.angles,
+                &shot.ranges,
+                t.laser.max_range,
+            ));
+            title = format!("{title}, scan {k} shown");
+        }
+    }
+    let options = SvgOptions {
+        title,
+        ..SvgOptions::default()
+    };
+    let svg = glm_sim::render_svg(&w, &path, svg_scan.as_ref(), &options);
+    write_atomic(out, svg.as_bytes())
 }

@@ -107,3 +107,29 @@ impl Robot {
         self.odometry = self.odometry * Pose2::new(0.0, 0.0, a + self.noise.sigma_theta * zt);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn truth_is_exact_and_odometry_drifts() {
+        let mut rng = glm_fit::rng_from_seed(2);
+        let noise = OdometryNoise {
+            sigma_d: 0.01,
+            sigma_theta: 0.01,
+        };
+        let mut r = Robot::new(Pose2::new(0.0, 0.0, 0.0), noise);
+        for _ in 0..100 {
+            r.step(0.1, &mut rng);
+        }
+        r.turn(std::f64::consts::PI, &mut rng);
+        for _ in 0..50 {
+            r.step(-0.1, &mut rng);
+        }
+        assert!((r.pose().x() - 15.0).abs() < 1e-9 && r.pose().y().abs() < 1e-9);
+        let err = (r.odometry().translation() - r.pose().translation()).norm();
+        assert!(err > 1e-3, "odometry should drift, err {err}");
+        assert!(err < 2.0, "drift should stay moderate, err {err}");
+    }
+}

@@ -386,3 +386,78 @@ fn path_steps(l: f64, step: f64) -> usize {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn path_turns_toward_waypoints_and_steps_evenly() {
+        let t = Trajectory::from_json(
+            r#"{"start": {"x": 0, "y": 0, "theta": 0},
+                "path": {"waypoints": [[1.0, 0.0], [1.0, 0.0], [1.0, 0.25]], "step": 0.3}}"#,
+        )
+        .unwrap();
+        let c = t.commands();
+        // 1 m in 4 steps of 0.25 (no initial turn), the duplicate waypoint skipped,
+        // then a quarter turn and one step of 0.25.
+        let mut expected = vec![];
+        for _ in 0..4 {
+            expected.push(Command::Move(0.25));
+            expected.push(Command::Fire);
+        }
+        expected.push(Command::Turn(FRAC_PI_2));
+        expected.push(Command::Move(0.25));
+        expected.push(Command::Fire);
+        assert_eq!(c, expected);
+        assert_eq!(t.scan_count(), 5);
+    }
+
+    #[test]
+    fn invalid_trajectories() {
+        let start = r#""start": {"x": 0, "y": 0, "theta": 0}"#;
+        let both = format!(
+            r#"{{{start}, "path": {{"waypoints": [], "step": 1}}, "macro": {{"step": 1, "turn": 1, "actions": []}}}}"#
+        );
+        assert_eq!(
+            Trajectory::from_json(&both).unwrap_err(),
+            TrajectoryError::PlanChoice
+        );
+        let neither = format!("{{{start}}}");
+        assert_eq!(
+            Trajectory::from_json(&neither).unwrap_err(),
+            TrajectoryError::PlanChoice
+        );
+        let bad_step = format!(r#"{{{start}, "path": {{"waypoints": [[1, 1]], "step": -1}}}}"#);
+        assert!(matches!(
+            Trajectory::from_json(&bad_step),
+            Err(TrajectoryError::Invalid { field: "step", .. })
+        ));
+        let bad_turn = format!(r#"{{{start}, "macro": {{"step": 1, "turn": 0, "actions": []}}}}"#);
+        assert!(matches!(
+            Trajectory::from_json(&bad_turn),
+            Err(TrajectoryError::Invalid { field: "turn", .. })
+        ));
+        let unknown = format!(
+            r#"{{{start}, "macro": {{"step": 1, "turn": 1, "actions": ["forward", "moonwalk"]}}}}"#
+        );
+        let e = Trajectory::from_json(&unknown).unwrap_err();
+        assert!(e.to_string().contains("moonwalk"), "{e}");
+        let huge = format!(r#"{{{start}, "path": {{"waypoints": [[1e9, 0]], "step": 1e-6}}}}"#);
+        assert!(Trajectory::from_json(&huge).is_err());
+        let noise = format!(
+            r#"{{{start}, "path": {{"waypoints": [], "step": 1}}, "odometry": {{"sigma_d": -1, "sigma_theta": 0}}}}"#
+        );
+        assert!(Trajectory::from_json(&noise).is_err());
+    }
+
+    #[test]
+    fn empty_plans_give_no_scans() {
+        let t = Trajectory::from_json(
+            r#"{"start": {"x": 0, "y": 0, "theta": 0}, "macro": {"step": 1, "turn": 1, "actions": []}}"#,
+        )
+        .unwrap();
+        assert_eq!(t.scan_count(), 0);
+    }
+}

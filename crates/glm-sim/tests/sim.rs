@@ -1,0 +1,574 @@
+//! Integration tests of glm-sim: the benchmark world, the error model, files,
+//! determinism and the CLI (including the issue's independent check).
+use glm_sim::{Case, CastRays, DatFormat, DatReader, Truth, benchmark, simulate};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_glm-sim"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glm-sim-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn fixtures_are_identical_to_the_embedded_benchmark() {
+    let root = workspace_root();
+    let world = std::fs::read_to_string(root.join("fixtures/worlds/office.json")).unwrap();
+    let traj = std::fs::read_to_string(root.join("fixtures/trajectories/office.json")).unwrap();
+    assert_eq!(world, glm_sim::OFFICE_WORLD_JSON);
+    assert_eq!(traj, glm_sim::OFFICE_TRAJECTORY_JSON);
+}
+
+#[test]
+fn benchmark_world_has_the_thesis_features() {
+    let b = benchmark();
+    let labels: Vec<u32> = b.world.walls().iter().map(|w| w.label()).collect();
+    assert_eq!(labels, (0..29).collect::<Vec<_>>());
+    assert_eq!(b.trajectory.scan_count(), 350);
+    assert_eq!(b.laser.beam_count(), 361);
+    for l in glm_sim::SHORT_WALLS {
+        let len = b.world.wall_by_label(l).unwrap().length();
+        assert!((len - 0.2).abs() < 1e-9, "wall {l} is {len} m");
+    }
+    // The recessed door: parallel to two corridor-wall pieces, 4 cm behind them,
+    // overlapping each of them along the wall.
+    let door = b.world.wall_by_label(glm_sim::RECESSED_DOOR).unwrap();
+    let door_seg = door.segment().unwrap();
+    let mut close_parallel = 0;
+    for w in b.world.walls() {
+        if w.label() == door.label() {
+            continue;
+        }
+        let s = w.segment().unwrap();
+        let da = door_seg.line().alpha() - s.line().alpha();
+        let parallel = glm_fit::wrap_angle(2.0 * da).abs() < 1e-9;
+        let gap = door_seg.line().distance(&s.midpoint());
+        if parallel && (gap - 0.04).abs() < 1e-9 && s.overlap_on(&door_seg) > 0.1 {
+            close_parallel += 1;
+        }
+    }
+    assert_eq!(close_parallel, 2);
+}
+
+/// Per wall: total hits, and the largest number of case-C hits in one scan.
+fn hit_stats(sim: &glm_sim::Simulation) -> (BTreeMap<u32, usize>, BTreeMap<u32, usize>) {
+    let mut total = BTreeMap::new();
+    let mut best_c = BTreeMap::new();
+    for s in &sim.scans {
+        let mut c: BTreeMap<u32, usize> = BTreeMap::new();
+        for (h, case) in s.hits.iter().zip(&s.cases) {
+            if let Some(l) = h {
+                *total.entry(*l).or_insert(0) += 1;
+                if *case == Case::C {
+                    *c.entry(*l).or_insert(0) += 1;
+                }
+            }
+        }
+        for (l, n) in c {
+            let e = best_c.entry(l).or_insert(0);
+            *e = (*e).max(n);
+        }
+    }
+    (total, best_c)
+}
+
+#[test]
+fn unseen_walls_are_never_hit_and_all_others_are() {
+    let b = benchmark();
+    let sim = simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+    let (total, best_c) = hit_stats(&sim);
+    let seen: BTreeSet<u32> = total.keys().copied().collect();
+    let unseen: BTreeSet<u32> = (0..29).filter(|l| !seen.contains(l)).collect();
+    assert_eq!(unseen, glm_sim::UNSEEN_WALLS.into_iter().collect());
+    // The 20 cm walls are measurable: some scan has at least 10 case-C hits on each.
+    for l in glm_sim::SHORT_WALLS {
+        assert!(
+            best_c[&l] >= 10,
+            "wall {l}: at most {} case-C hits per scan",
+            best_c[&l]
+        );
+    }
+    // The door is seen well.
+    assert!(best_c[&glm_sim::RECESSED_DOOR] >= 30);
+}
+
+#[test]
+fn case_frequencies_and_noise_match_the_laser() {
+    let b = benchmark();
+    let sim = simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+    let mut counts = [0usize; 3];
+    let mut n = 0usize;
+    let (mut sum, mut sum2, mut nc) = (0.0, 0.0, 0usize);
+    for s in &sim.scans {
+        for k in 0..s.ranges.len() {
+            n += 1;
+            counts[s.cases[k] as usize] += 1;
+            let r = s.ranges[k];
+            match (s.cases[k], s.true_ranges[k]) {
+                (_, None) => assert_eq!(r, b.laser.max_range),
+                (Case::A, Some(_)) => assert_eq!(r, b.laser.max_range),
+                (Case::B, Some(d)) => assert!((0.0..d).contains(&r), "B {r} {d}"),
+                (Case::C, Some(d)) => {
+                    let e = r - d;
+                    sum += e;
+                    sum2 += e * e;
+                    nc += 1;
+                }
+            }
+        }
+    }
+    for (i, p) in [b.laser.p_a, b.laser.p_b, b.laser.p_c].iter().enumerate() {
+        let f = counts[i] as f64 / n as f64;
+        assert!((f - p).abs() <= 0.015, "case {i}: {f} vs {p}");
+    }
+    let mean = sum / nc as f64;
+    let sd = (sum2 / nc as f64 - mean * mean).sqrt();
+    assert!(mean.abs() < 0.001, "mean residual {mean}");
+    assert!((sd / b.laser.sigma - 1.0).abs() <= 0.05, "residual sd {sd}");
+}
+
+#[test]
+fn hits_agree_with_single_ray_casting() {
+    let b = benchmark();
+    let sim = simulate(&b.world, &b.trajectory, &b.laser, 3).unwrap();
+    for s in sim.scans.iter().step_by(17) {
+        for k in (0..s.angles.len()).step_by(7) {
+            let origin = glm_fit::Point2::new(s.pose.x(), s.pose.y());
+            let hit = b.world.cast_ray(origin, s.pose.theta() + s.angles[k]);
+            assert_eq!(hit.map(|h| h.label), s.hits[k]);
+            if let (Some(h), Some(d)) = (hit, s.true_ranges[k]) {
+                assert!((h.distance - d).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn simulation_is_deterministic() {
+    let b = benchmark();
+    let a = simulate(&b.world, &b.trajectory, &b.laser, 11).unwrap();
+    let c = simulate(&b.world, &b.trajectory, &b.laser, 11).unwrap();
+    let d = simulate(&b.world, &b.trajectory, &b.laser, 12).unwrap();
+    assert_eq!(a, c);
+    assert_ne!(a.scans[0].ranges, d.scans[0].ranges);
+    // The true path does not depend on the seed; odometry does.
+    assert_eq!(a.scans[100].pose, d.scans[100].pose);
+    assert_ne!(a.scans[100].odometry, d.scans[100].odometry);
+}
+
+#[test]
+fn dat_round_trip_of_a_simulation() {
+    let b = benchmark();
+    let sim = simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+    let mut text = Vec::new();
+    glm_sim::write_dat(&mut text, &sim.scans, &DatFormat::default()).unwrap();
+    assert_eq!(glm_sim::detect_beams_per_shot(&text[..]), Some(361));
+    let shots: Vec<_> = DatReader::new(&text[..], 361)
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(shots.len(), 350);
+    let mut again = Vec::new();
+    for (shot, scan) in shots.iter().zip(&sim.scans) {
+        assert!((shot.pose.x() - scan.pose.x()).abs() <= 0.5e-4 + 1e-12);
+        assert!((shot.pose.y() - scan.pose.y()).abs() <= 0.5e-4 + 1e-12);
+        for k in 0..361 {
+            assert!((shot.ranges[k] - scan.ranges[k]).abs() <= 0.5e-4 + 1e-12);
+            assert!((shot.angles[k] - scan.angles[k]).abs() <= (0.005f64).to_radians() + 1e-12);
+        }
+        glm_sim::write_dat_shot(
+            &mut again,
+            &shot.pose,
+            &shot.angles,
+            &shot.ranges,
+            &DatFormat::default(),
+        )
+        .unwrap();
+    }
+    assert!(
+        again == text,
+        "rewriting what was read gives the same bytes"
+    );
+}
+
+#[test]
+fn truth_json_round_trip_and_schema() {
+    let b = benchmark();
+    let sim = simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+    let truth = Truth::new(&b.world, &sim);
+    let text = truth.to_json();
+    assert_eq!(Truth::from_json(&text).unwrap(), truth);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    assert_eq!(keys.len(), 4);
+    for k in ["seed", "laser", "walls", "scans"] {
+        assert!(keys.contains(&k));
+    }
+    let scan = &v["scans"][0];
+    assert_eq!(scan.as_object().unwrap().len(), 4);
+    assert!(
+        scan["cases"]
+            .as_str()
+            .unwrap()
+            .chars()
+            .all(|c| "ABC".contains(c))
+    );
+    assert_eq!(scan["hit"].as_array().unwrap().len(), 361);
+    assert_eq!(v["laser"].as_object().unwrap().len(), 8);
+    assert_eq!(v["walls"][0].as_object().unwrap().len(), 5);
+}
+
+// ---------------------------------------------------------------------------
+// The issue's check: an independent ray caster reads truth.json and scans.dat.
+
+/// Distance along the ray o + t (cos φ, sin φ) to the segment a–b, solving
+/// o + t d = a + u (b − a) by Cramer's rule (independent of glm-sim's code). A ray
+/// running along the segment's own line meets it at its nearest point ahead.
+fn independent_distance(o: (f64, f64), phi: f64, [x0, y0, x1, y1]: [f64; 4]) -> Option<f64> {
+    let (d0, d1) = (phi.cos(), phi.sin());
+    // [d, −(b − a)] [t, u]ᵀ = a − o
+    let (m00, m01, m10, m11) = (d0, -(x1 - x0), d1, -(y1 - y0));
+    let det = m00 * m11 - m01 * m10;
+    let (r0, r1) = (x0 - o.0, y0 - o.1);
+    if det.abs() < 1e-12 {
+        let len = (x1 - x0).hypot(y1 - y0);
+        let off = (r0 * d1 - r1 * d0).abs();
+        if off > 1e-9 * len.max(1.0) {
+            return None;
+        }
+        let ta = r0 * d0 + r1 * d1;
+        let tb = (x1 - o.0) * d0 + (y1 - o.1) * d1;
+        return (ta.max(tb) >= 0.0).then(|| ta.min(tb).max(0.0));
+    }
+    let t = (r0 * m11 - m01 * r1) / det;
+    let u = (m00 * r1 - r0 * m10) / det;
+    (t >= 0.0 && (-1e-9..=1.0 + 1e-9).contains(&u)).then_some(t)
+}
+
+/// The nearest distance over all walls, and the labels within 1e-9 of it (ties).
+fn independent_cast(o: (f64, f64), phi: f64, walls: &[(i64, [f64; 4])]) -> Option<(f64, Vec<i64>)> {
+    let d: Vec<(i64, f64)> = walls
+        .iter()
+        .filter_map(|&(l, w)| independent_distance(o, phi, w).map(|t| (l, t)))
+        .collect();
+    let best = d.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+    if best.is_infinite() {
+        return None;
+    }
+    Some((
+        best,
+        d.iter()
+            .filter(|x| x.1 <= best + 1e-9)
+            .map(|x| x.0)
+            .collect(),
+    ))
+}
+
+fn parse_dat_numbers(text: &str) -> Vec<f64> {
+    text.split_whitespace()
+        .map(|t| t.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn cli_benchmark_passes_an_independent_check_and_is_reproducible() {
+    let dir = temp_dir("check");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for d in [&a, &b] {
+        let out = bin()
+            .args(["benchmark", "--out", d.to_str().unwrap(), "--seed", "7"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for f in ["scans.dat", "truth.json", "world.svg"] {
+        let x = std::fs::read(a.join(f)).unwrap();
+        let y = std::fs::read(b.join(f)).unwrap();
+        assert!(x == y, "{f} differs between two runs with the same seed");
+    }
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("truth.json")).unwrap()).unwrap();
+    assert_eq!(truth["seed"], 7);
+    let laser = &truth["laser"];
+    let g = |k: &str| laser[k].as_f64().unwrap();
+    let (amin, amax, res, sigma, max_range) = (
+        g("angle_min"),
+        g("angle_max"),
+        g("resolution"),
+        g("sigma"),
+        g("max_range"),
+    );
+    let n = ((amax - amin) / res).round() as usize + 1;
+    assert_eq!(n, 361);
+    let walls: Vec<(i64, [f64; 4])> = truth["walls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| {
+            let f = |k: &str| w[k].as_f64().unwrap();
+            (
+                w["label"].as_i64().unwrap(),
+                [f("x0"), f("y0"), f("x1"), f("y1")],
+            )
+        })
+        .collect();
+    let scans = truth["scans"].as_array().unwrap();
+    assert_eq!(scans.len(), 350);
+    let numbers = parse_dat_numbers(&std::fs::read_to_string(a.join("scans.dat")).unwrap());
+    assert_eq!(numbers.len(), 350 * (3 + 2 * n));
+
+    let mut counts = BTreeMap::new();
+    let (mut sum2, mut nc, mut label_mismatch) = (0.0, 0usize, 0usize);
+    for (i, scan) in scans.iter().enumerate() {
+        let shot = &numbers[i * (3 + 2 * n)..(i + 1) * (3 + 2 * n)];
+        let pose = &scan["pose"];
+        let (x, y, th) = (
+            pose["x"].as_f64().unwrap(),
+            pose["y"].as_f64().unwrap(),
+            pose["theta"].as_f64().unwrap(),
+        );
+        // The pose line holds the true pose in mm and degrees.
+        assert!((shot[0] - 1000.0 * x).abs() <= 0.05 + 1e-9);
+        assert!((shot[1] - 1000.0 * y).abs() <= 0.05 + 1e-9);
+        let dth = (shot[2] - th.to_degrees() + 180.0).rem_euclid(360.0) - 180.0;
+        assert!(dth.abs() <= 0.005 + 1e-9);
+        let cases: Vec<char> = scan["cases"].as_str().unwrap().chars().collect();
+        let hits = scan["hit"].as_array().unwrap();
+        assert_eq!((cases.len(), hits.len()), (n, n));
+        for k in 0..n {
+            let rel = amin + k as f64 * res;
+            assert!((shot[3 + 2 * k] - rel.to_degrees()).abs() <= 0.005 + 1e-9);
+            let range = shot[4 + 2 * k] / 1000.0;
+            *counts.entry(cases[k]).or_insert(0usize) += 1;
+            let mine = independent_cast((x, y), th + rel, &walls).filter(|h| h.0 < max_range);
+            let label = hits[k].as_i64().unwrap();
+            let agrees = match &mine {
+                None => label == -1,
+                Some((_, labels)) => labels.contains(&label),
+            };
+            if !agrees {
+                eprintln!("scan {i} beam {k}: mine {mine:?} truth {label}");
+                label_mismatch += 1;
+                continue;
+            }
+            let mine = mine.map(|(d, _)| (label, d));
+            match (cases[k], mine) {
+                (_, None) | ('A', _) => assert_eq!(range, max_range),
+                ('B', Some((_, d))) => assert!(range < d + 0.5e-4, "B reading {range} ≥ {d}"),
+                ('C', Some((_, d))) => {
+                    sum2 += (range - d) * (range - d);
+                    nc += 1;
+                }
+                (c, _) => panic!("bad case letter {c}"),
+            }
+        }
+    }
+    // Ties at corners may be labelled either way; they are vanishingly rare.
+    assert!(
+        label_mismatch <= 5,
+        "{label_mismatch} beams disagree on the wall hit"
+    );
+    let total = (350 * n) as f64;
+    for (c, p) in [('A', 0.10), ('B', 0.25), ('C', 0.65)] {
+        let f = counts[&c] as f64 / total;
+        assert!((f - p).abs() <= 0.015, "case {c}: {f}");
+    }
+    let sd = (sum2 / nc as f64).sqrt();
+    assert!((sd / sigma - 1.0).abs() <= 0.05, "case-C noise sd {sd}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cli_run_and_render() {
+    let dir = temp_dir("run");
+    let root = workspace_root();
+    let laser = dir.join("laser.json");
+    let l = glm_sim::Laser {
+        resolution: 1f64.to_radians(),
+        ..glm_sim::Laser::default()
+    };
+    std::fs::write(&laser, l.to_json()).unwrap();
+    let out = bin()
+        .args(["run", "--world"])
+        .arg(root.join("fixtures/worlds/office.json"))
+        .arg("--trajectory")
+        .arg(root.join("fixtures/trajectories/office.json"))
+        .arg("--laser")
+        .arg(&laser)
+        .arg("--out")
+        .arg(dir.join("r"))
+        .args(["--seed", "3"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let truth =
+        Truth::from_json(&std::fs::read_to_string(dir.join("r/truth.json")).unwrap()).unwrap();
+    assert_eq!(truth.seed, 3);
+    assert_eq!(truth.scans[0].hit.len(), 181);
+    let svg = dir.join("fig.svg");
+    let out = bin()
+        .args(["render", "--world"])
+        .arg(root.join("fixtures/worlds/office.json"))
+        .arg("--truth")
+        .arg(dir.join("r/truth.json"))
+        .args(["--scan", "20", "--out"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    assert!(text.contains("<polyline") && text.contains("<circle"));
+    // No temporary files are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Runs the CLI, expects exit code 2 and a one-line error mentioning `needle`.
+fn expect_error(args: &[&str], needle: &str) {
+    let out = bin().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "{err:?} should mention {needle:?}");
+}
+
+#[test]
+fn cli_errors_exit_with_code_2() {
+    let dir = temp_dir("errors");
+    let root = workspace_root();
+    let traj = root.join("fixtures/trajectories/office.json");
+    let traj = traj.to_str().unwrap();
+    let world = root.join("fixtures/worlds/office.json");
+    let world = world.to_str().unwrap();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let missing = dir.join("missing.json");
+    let missing = missing.to_str().unwrap();
+    expect_error(
+        &[
+            "run",
+            "--world",
+            missing,
+            "--trajectory",
+            traj,
+            "--out",
+            out,
+        ],
+        "cannot read",
+    );
+    let bad = write("bad.json", "{\"walls\": [");
+    expect_error(
+        &["run", "--world", &bad, "--trajectory", traj, "--out", out],
+        "bad world JSON",
+    );
+    let nan = write(
+        "nan.json",
+        r#"{"walls": [{"label": 0, "x0": NaN, "y0": 0, "x1": 1, "y1": 0}]}"#,
+    );
+    expect_error(
+        &["run", "--world", &nan, "--trajectory", traj, "--out", out],
+        "bad world JSON",
+    );
+    let huge = write(
+        "huge.json",
+        r#"{"walls": [{"label": 0, "x0": 1e999, "y0": 0, "x1": 1, "y1": 0}]}"#,
+    );
+    expect_error(
+        &["run", "--world", &huge, "--trajectory", traj, "--out", out],
+        "huge.json",
+    );
+    let zero = write(
+        "zero.json",
+        r#"{"walls": [{"label": 4, "x0": 1, "y0": 2, "x1": 1, "y1": 2}]}"#,
+    );
+    expect_error(
+        &["run", "--world", &zero, "--trajectory", traj, "--out", out],
+        "zero length",
+    );
+    let empty = write("empty.json", r#"{"walls": []}"#);
+    expect_error(
+        &["run", "--world", &empty, "--trajectory", traj, "--out", out],
+        "no walls",
+    );
+    let dup = write(
+        "dup.json",
+        r#"{"walls": [{"label": 1, "x0": 0, "y0": 0, "x1": 1, "y1": 0}, {"label": 1, "x0": 0, "y0": 1, "x1": 1, "y1": 1}]}"#,
+    );
+    expect_error(
+        &["run", "--world", &dup, "--trajectory", traj, "--out", out],
+        "duplicate",
+    );
+    let action = write(
+        "action.json",
+        r#"{"start": {"x": 1, "y": 1, "theta": 0}, "macro": {"step": 0.1, "turn": 0.1, "actions": ["fire", "teleport"]}}"#,
+    );
+    expect_error(
+        &[
+            "run",
+            "--world",
+            world,
+            "--trajectory",
+            &action,
+            "--out",
+            out,
+        ],
+        "teleport",
+    );
+    let laser = write("laser.json", r#"{"angle_min": 0}"#);
+    expect_error(
+        &[
+            "run",
+            "--world",
+            world,
+            "--trajectory",
+            traj,
+            "--laser",
+            &laser,
+            "--out",
+            out,
+        ],
+        "bad laser JSON",
+    );
+    expect_error(&["render", "--world", &empty, "--out", out], "no walls");
+    expect_error(
+        &[
+            "render", "--world", world, "--truth", missing, "--scan", "1", "--out", out,
+        ],
+        "cannot read",
+    );
+    assert!(!Path::new(out).exists(), "nothing is written on error");
+    let _ = std::fs::remove_dir_all(&dir);
+}
