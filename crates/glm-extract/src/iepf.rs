@@ -3,11 +3,12 @@
 //! The valid readings are first cut where consecutive points are farther apart than
 //! `max_gap`; each run is then split recursively at the point farthest from the
 //! chord joining its first and last points while that distance exceeds `t`. The
-//! split point starts both halves; the shared clean-up of [`PostOptions`] gives it
-//! to the closer line.
+//! split point starts both halves. Neighbouring pieces whose union passes the split
+//! test again are merged back (the merge of split-and-merge); the shared clean-up of
+//! [`PostOptions`] gives each split point to the closer line.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
-use glm_fit::GlmRng;
+use glm_fit::{GlmRng, Line};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
@@ -165,6 +166,56 @@ pub(crate) fn split_run(
     }
 }
 
+/// Largest distance of the points of `a` and `b` to the reference line of their
+/// union (chord from the first point of `a` to the last of `b`, or TLS fit).
+fn union_spread(scan: &Scan, a: &[usize], b: &[usize], reference: Reference) -> f64 {
+    let (x, y) = (scan.x(), scan.y());
+    let line = match reference {
+        Reference::Chord => Line::through_points(scan.point(a[0]), scan.point(b[b.len() - 1])).ok(),
+        Reference::Fit => {
+            let mut m = moments_of(scan, a);
+            for &i in b {
+                m.add(x[i], y[i], 1.0);
+            }
+            m.line().ok()
+        }
+    };
+    let Some(line) = line else {
+        return f64::INFINITY;
+    };
+    a.iter()
+        .chain(b)
+        .map(|&i| line.signed_distance_xy(x[i], y[i]).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The merge step of split-and-merge: neighbouring pieces that share their split
+/// point are joined again while their union passes the split test. (A split at a
+/// point in the middle of a wall, farthest from a long chord across other walls,
+/// is undone here.)
+pub(crate) fn merge_pieces(scan: &Scan, cands: &mut Cands, t: f64, reference: Reference) {
+    let sets = cands.sets_mut();
+    let mut w = 0;
+    for r in 0..sets.len() {
+        if w > 0 {
+            let (prev, cur) = (&sets[w - 1], &sets[r]);
+            if !prev.is_empty()
+                && prev.last() == cur.first()
+                && union_spread(scan, prev, &cur[1..], reference) <= t
+            {
+                let (left, right) = sets.split_at_mut(r);
+                left[w - 1].extend_from_slice(&right[0][1..]);
+                continue;
+            }
+        }
+        sets.swap(w, r);
+        w += 1;
+    }
+    for set in &mut sets[w..] {
+        set.clear();
+    }
+}
+
 /// Cuts `valid` at gaps wider than `max_gap` and splits every run.
 pub(crate) fn split_all(
     scan: &Scan,
@@ -203,6 +254,7 @@ pub(crate) fn extract_split(
     with_scratch(key, |s| {
         s.cands.clear();
         split_all(scan, scan.valid_indices(), o.t, o.max_gap, reference, s);
+        merge_pieces(scan, &mut s.cands, o.t, reference);
         finalize(scan, &mut s.cands, &o.post, out);
     });
 }

@@ -3,7 +3,8 @@
 //! Walks the valid readings in scan order and grows a line point by point: the next
 //! point joins while it is within `t` of the TLS line fitted so far (and no farther
 //! than `max_gap` from the previous point); otherwise the line is closed and a new one
-//! starts at that point. The shared clean-up of [`PostOptions`] follows.
+//! starts at that point. Optionally (`max_outliers`) a few outlying points are
+//! skipped before the line is closed. The shared clean-up of [`PostOptions`] follows.
 use crate::post::{Cands, finalize, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
 use glm_fit::{GlmRng, Moments};
@@ -27,6 +28,11 @@ pub struct LtOptions {
     /// Largest distance between consecutive points of one line, metres. Default
     /// 0.25 m (the SLD t_b).
     pub max_gap: f64,
+    /// Consecutive points farther than `t` (or than `max_gap`) that are skipped (left unassociated)
+    /// before the line is closed; 0 is the plain alg. 7. Short returns from small
+    /// obstacles (the simulator's case B) would otherwise cut every wall into
+    /// pieces of a few points. Default 2.
+    pub max_outliers: usize,
     /// Shared clean-up and acceptance (defaults of [`PostOptions`]).
     pub post: PostOptions,
 }
@@ -37,6 +43,7 @@ impl Default for LtOptions {
             t: 0.05,
             seed_points: 3,
             max_gap: 0.25,
+            max_outliers: 2,
             post: PostOptions::default(),
         }
     }
@@ -81,26 +88,31 @@ pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Can
     let seed = o.seed_points.max(2);
     let mut start = 0;
     while start < valid.len() {
+        let set = cands.push_new();
         let mut m = Moments::new();
-        m.add(x[valid[start]], y[valid[start]], 1.0);
-        let mut end = start + 1;
-        while end < valid.len() {
-            let (p, q) = (valid[end - 1], valid[end]);
+        let p0 = valid[start];
+        m.add(x[p0], y[p0], 1.0);
+        set.push(p0);
+        let (mut last, mut fails) = (start, 0);
+        for (k, &q) in valid.iter().enumerate().skip(start + 1) {
+            let p = valid[last];
             let gap = (x[q] - x[p]).hypot(y[q] - y[p]);
-            if gap.is_nan() || gap > o.max_gap {
-                break;
-            }
-            if m.count() >= seed {
-                match m.line() {
-                    Ok(l) if l.signed_distance_xy(x[q], y[q]).abs() <= o.t => {}
-                    _ => break,
+            let close = gap <= o.max_gap;
+            let near = m.count() < seed
+                || matches!(m.line(), Ok(l) if l.signed_distance_xy(x[q], y[q]).abs() <= o.t);
+            if !(close && near) {
+                fails += 1;
+                if fails > o.max_outliers {
+                    break;
                 }
+                continue;
             }
             m.add(x[q], y[q], 1.0);
-            end += 1;
+            set.push(q);
+            (last, fails) = (k, 0);
         }
-        cands.push_slice(&valid[start..end]);
-        start = end;
+        // Skipped points after the last accepted one start the next line.
+        start = last + 1;
     }
 }
 

@@ -29,6 +29,17 @@ pub struct PostOptions {
     /// End points of a segment farther than this from the segment's TLS line are
     /// trimmed (repeatedly, worst end first), metres. Default 0.05 m (2.5 σ).
     pub max_end_residual: f64,
+    /// Largest standard deviation of α of an accepted line, radians, from its
+    /// covariance (`sigma` above): short or sparse segments whose direction the
+    /// noise leaves undetermined are rejected. Default 2°.
+    pub max_alpha_std: f64,
+    /// Largest standard deviation of r of an accepted line, metres. Default 0.04 m.
+    pub max_r_std: f64,
+    /// Smallest angle between a line and the beam to its segment's midpoint,
+    /// radians: a laser cannot read a surface at such grazing incidence (Borges &
+    /// Aldon's λ), so nearly radial "lines" are clutter (e.g. short returns on
+    /// neighbouring beams). Default 5°.
+    pub min_grazing: f64,
     /// Segments whose supports are at most `sld.max_skipped + 1` readings apart in
     /// scan order exchange boundary points: a boundary point goes to the line it is
     /// closer to. `sld` also decides seam adjacency on 360° scans (default SLD
@@ -46,6 +57,9 @@ impl Default for PostOptions {
             min_points: 5,
             min_length: 0.1,
             max_end_residual: 0.05,
+            max_alpha_std: 2f64.to_radians(),
+            max_r_std: 0.04,
+            min_grazing: 5f64.to_radians(),
             sld: SldOptions::default(),
             seam_similarity: LineSimilarity::default(),
         }
@@ -195,6 +209,18 @@ fn trim_ends(scan: &Scan, set: &mut Vec<usize>, t: f64) {
     set.drain(..lo);
 }
 
+/// Whether a line's covariance passes the precision gate of `opts`.
+fn precise(cov: &glm_fit::Matrix2, opts: &PostOptions) -> bool {
+    cov[(0, 0)] <= opts.max_alpha_std * opts.max_alpha_std
+        && cov[(1, 1)] <= opts.max_r_std * opts.max_r_std
+}
+
+/// Whether the beam to the segment's midpoint meets the line at `min_grazing` or more.
+fn observable(seg: &Segment, opts: &PostOptions) -> bool {
+    let d = seg.midpoint().coords.norm();
+    d == 0.0 || seg.line().r() >= d * opts.min_grazing.sin()
+}
+
 /// Turns the candidates into the map: refine boundaries, trim ends, merge across the
 /// seam of 360° scans, drop small segments, fit and push (with covariance), finish.
 pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: &mut LineMap) {
@@ -254,8 +280,8 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
             && let Ok(line) = m.line()
         {
             let seg = Segment::new(line, scan.point(start), scan.point(end));
-            if seg.length() >= opts.min_length {
-                let cov = m.covariance_unit(&line) * (opts.sigma * opts.sigma);
+            let cov = m.covariance_unit(&line) * (opts.sigma * opts.sigma);
+            if seg.length() >= opts.min_length && precise(&cov, opts) && observable(&seg, opts) {
                 let _ = out.push_with_segment(scan, line, cov, later_set.iter().copied(), seg);
             }
         }
@@ -272,6 +298,9 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
             continue;
         }
         let cov = m.covariance_unit(&line) * (opts.sigma * opts.sigma);
+        if !precise(&cov, opts) || !observable(&seg, opts) {
+            continue;
+        }
         let _ = out.push(scan, line, cov, s.iter().copied());
     }
     out.finish(scan);

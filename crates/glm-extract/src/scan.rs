@@ -176,7 +176,12 @@ impl Scan {
         if let (Some(first), Some(last)) = (angles.first(), angles.last()) {
             g.angle_min = *first;
             if angles.len() > 1 {
-                g.angle_increment = (last - first) / (angles.len() - 1) as f64;
+                let inc = (last - first) / (angles.len() - 1) as f64;
+                // Explicit angles need no regular increment: keep the given one when
+                // the mean is zero (e.g. coincident points).
+                if inc != 0.0 {
+                    g.angle_increment = inc;
+                }
             }
         }
         g.validate(ranges.len())?;

@@ -85,6 +85,8 @@ impl Smsm {
 struct Scratch {
     breaks: Vec<usize>,
     groups: Vec<(usize, usize)>,
+    members: Vec<usize>,
+    merged: Vec<(usize, usize)>,
     split: SplitScratch,
 }
 
@@ -114,24 +116,25 @@ impl Extractor for Smsm {
                     start = k;
                 }
             }
-            // 2. Drop tiny groups, merge close consecutive ones.
-            s.groups.retain(|&(a, b)| b - a >= o.min_group.max(1));
-            let mut w = 0;
-            for r in 0..s.groups.len() {
-                let g = s.groups[r];
-                if w > 0 && dist(v[s.groups[w - 1].1 - 1], v[g.0]) < o.t_m {
-                    s.groups[w - 1].1 = g.1;
-                } else {
-                    s.groups[w] = g;
-                    w += 1;
+            // 2. Drop tiny groups, merge close consecutive ones (the merged group
+            // keeps only the members of its parts).
+            s.members.clear();
+            s.merged.clear();
+            for &(a, b) in &s.groups {
+                if b - a < o.min_group.max(1) {
+                    continue;
+                }
+                let close = s.members.last().is_some_and(|&l| dist(l, v[a]) < o.t_m);
+                s.members.extend_from_slice(&v[a..b]);
+                match s.merged.last_mut() {
+                    Some(last) if close => last.1 = s.members.len(),
+                    _ => s.merged.push((s.members.len() - (b - a), s.members.len())),
                 }
             }
-            s.groups.truncate(w);
-            // 3. IEPF in each group. Merged groups may skip readings; the pieces keep
-            // only the group's members.
+            // 3. IEPF in each group.
             s.split.cands.clear();
-            for &(a, b) in &s.groups {
-                split_run(scan, &v[a..b], o.t, Reference::Chord, &mut s.split);
+            for &(a, b) in &s.merged {
+                split_run(scan, &s.members[a..b], o.t, Reference::Chord, &mut s.split);
             }
             // 4. Merge similar consecutive segments.
             let cands = &mut s.split.cands;

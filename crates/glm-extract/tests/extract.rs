@@ -1,0 +1,14 @@
+//! Integration tests of the scans, breakpoint detectors and baseline extractors
+//! (SPEC §2.1–2.4, issue 4). Each topic is one module under `tests/extract/`.
+#[path = "extract/breakpoints.rs"]
+mod breakpoints;
+#[path = "extract/common.rs"]
+mod common;
+#[path = "extract/degenerate.rs"]
+mod degenerate;
+#[path = "extract/moving.rs"]
+mod moving;
+#[path = "extract/noise.rs"]
+mod noise;
+#[path = "extract/polygons.rs"]
+mod polygons;
