@@ -1,0 +1,129 @@
+//! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
+//! Besl & McKay 1992, Zhang 1994).
+use crate::matcher::{assess, check_inputs, converged};
+use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
+use glm_fit::Pose2;
+
+/// Options of [`Icp`].
+///
+/// ```
+/// assert_eq!(glm_slam::IcpOptions::default().trim, 0.95);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IcpOptions {
+    /// Shared loop options.
+    pub local: LocalOptions,
+    /// Fraction of the gated pairs kept each iteration, the closest ones (trimmed
+    /// ICP). Default 0.95 (0.9 and below create false minima on
+    /// identically sampled scans: measured in the tests).
+    pub trim: f64,
+}
+
+impl Default for IcpOptions {
+    fn default() -> Self {
+        IcpOptions {
+            local: LocalOptions {
+                max_iterations: 100,
+                ..LocalOptions::default()
+            },
+            trim: 0.95,
+        }
+    }
+}
+
+/// Point-to-point ICP: each current point is paired with its nearest reference point,
+/// pairs beyond the gate are dropped, the worst `1 − trim` are trimmed, and the rigid
+/// transform is solved in closed form, until convergence.
+///
+/// ```
+/// use glm_extract::Scan;
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Icp, Keyframe, ScanMatcher};
+/// // An L-shaped corner, the current scan shifted by 1 cm.
+/// let mut pts: Vec<Point2> = (0..40).map(|i| Point2::new(2.0, -1.0 + 0.05 * i as f64)).collect();
+/// pts.extend((0..40).map(|i| Point2::new(2.0 - 0.05 * i as f64, 1.0)));
+/// let truth = Pose2::new(0.01, 0.0, 0.0);
+/// let cur: Vec<Point2> = pts.iter().map(|p| truth.inverse() * *p).collect();
+/// let r = Keyframe::from_scan(&Scan::from_points(&pts).unwrap());
+/// let c = Keyframe::from_scan(&Scan::from_points(&cur).unwrap());
+/// let a = Icp::default().align(&r, &c, Pose2::identity()).unwrap();
+/// assert!((a.pose.x() - 0.01).abs() < 1e-6);
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Icp {
+    /// The options.
+    pub options: IcpOptions,
+}
+
+impl ScanMatcher for Icp {
+    fn name(&self) -> &str {
+        "icp"
+    }
+
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        let o = &self.options.local;
+        check_inputs(reference, current, &initial, o)?;
+        let mut pose = initial;
+        let mut pairs: Vec<(u32, u32, f64)> = Vec::with_capacity(current.len());
+        let mut d2s: Vec<f64> = Vec::with_capacity(current.len());
+        let mut iterations = 0;
+        let mut residual = f64::NAN;
+        for it in 1..=o.max_iterations {
+            iterations = it;
+            pairs.clear();
+            let (s, c) = pose.theta().sin_cos();
+            for k in 0..current.len() {
+                let (px, py) = (current.x()[k], current.y()[k]);
+                let qx = c * px - s * py + pose.x();
+                let qy = s * px + c * py + pose.y();
+                if let Some((j, d2)) = reference.nearest(qx, qy, o.gate) {
+                    pairs.push((k as u32, j as u32, d2));
+                }
+            }
+            if pairs.len() < o.min_correspondences {
+                return Err(MatchError::TooFewCorrespondences {
+                    got: pairs.len(),
+                    needed: o.min_correspondences,
+                });
+            }
+            let keep = ((pairs.len() as f64 * self.options.trim.clamp(0.0, 1.0)).ceil() as usize)
+                .clamp(o.min_correspondences.min(pairs.len()), pairs.len());
+            let limit = if keep < pairs.len() {
+                d2s.clear();
+                d2s.extend(pairs.iter().map(|p| p.2));
+                let (_, t, _) = d2s.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
+                *t
+            } else {
+                f64::INFINITY
+            };
+            let mut sys = PointToPoint::new();
+            let mut sum = 0.0;
+            for &(k, j, d2) in &pairs {
+                if d2 <= limit {
+                    let (k, j) = (k as usize, j as usize);
+                    sys.add(
+                        current.x()[k],
+                        current.y()[k],
+                        reference.x()[j],
+                        reference.y()[j],
+                        1.0,
+                    );
+                    sum += d2;
+                }
+            }
+            residual = (sum / sys.count().max(1) as f64).sqrt();
+            let next = sys.solve().ok_or(MatchError::Diverged)?;
+            let done = converged(&pose, &next, o);
+            pose = next;
+            if done {
+                break;
+            }
+        }
+        Ok(assess(reference, current, pose, iterations, residual, o))
+    }
+}

@@ -1,0 +1,299 @@
+//! Model-to-model initialisation for large motions (thesis §1.3, §6.2): hypotheses of
+//! the rigid transform from pairs of non-parallel line correspondences between two
+//! GLMs, scored by line consensus, then refined by a local matcher (`lines+glm`,
+//! `lines+icp`, …).
+use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
+use glm_fit::{LineSimilarity, Pose2, wrap_angle};
+use std::f64::consts::PI;
+
+/// Options of [`line_hypotheses`] and [`LinesThen`].
+///
+/// ```
+/// let o = glm_slam::LineInitOptions::default();
+/// assert_eq!(o.candidates, 3);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineInitOptions {
+    /// The longest current lines used to form hypothesis pairs. Default 10.
+    pub max_current_lines: usize,
+    /// The longest reference lines used to form hypothesis pairs. Default 24.
+    pub max_reference_lines: usize,
+    /// Lines shorter than this (metres) form no hypothesis (they still vote).
+    /// Default 0.3 m.
+    pub min_segment_length: f64,
+    /// Minimum angle between the two lines of a pair (radians). Default 30°.
+    pub min_pair_angle: f64,
+    /// Rotation agreement of the two correspondences of a pair, and Δα of the
+    /// consensus test (radians). Default 4°.
+    pub angle_tolerance: f64,
+    /// Δr of the consensus test (metres). Default 0.1 m.
+    pub distance_tolerance: f64,
+    /// Hypotheses translating more than this are discarded (metres). Default 3 m.
+    pub max_translation: f64,
+    /// Hypotheses rotating more than this are discarded (radians). Default 100°.
+    pub max_rotation: f64,
+    /// Distinct best hypotheses handed to the local matcher (besides the caller's
+    /// initial guess). Default 3.
+    pub candidates: usize,
+}
+
+impl Default for LineInitOptions {
+    fn default() -> Self {
+        LineInitOptions {
+            max_current_lines: 10,
+            max_reference_lines: 24,
+            min_segment_length: 0.3,
+            min_pair_angle: 30f64.to_radians(),
+            angle_tolerance: 4f64.to_radians(),
+            distance_tolerance: 0.1,
+            max_translation: 3.0,
+            max_rotation: 100f64.to_radians(),
+            candidates: 3,
+        }
+    }
+}
+
+/// A transform hypothesis and its consensus: the total length (metres) of current
+/// segments that land on a reference line (within the tolerances) and overlap it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineHypothesis {
+    /// `reference_from_current`.
+    pub pose: Pose2,
+    /// Overlapping length of agreeing segments, metres.
+    pub score: f64,
+}
+
+struct RefLine {
+    nx: f64,
+    ny: f64,
+    r: f64,
+    alpha: f64,
+    t0: f64,
+    t1: f64,
+}
+
+/// The distinct best hypotheses of `reference_from_current`, best first (at most
+/// `opts.candidates`). Empty when either keyframe has fewer than two usable lines.
+///
+/// ```
+/// use glm_extract::{LineMap, Scan};
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Keyframe, LineInitOptions, line_hypotheses};
+/// // A room corner seen from two poses 1 m and 30° apart.
+/// let room: Vec<Point2> = (0..60).map(|i| Point2::new(3.0, -2.0 + 0.07 * i as f64))
+///     .chain((0..60).map(|i| Point2::new(3.0 - 0.07 * i as f64, 2.0))).collect();
+/// let truth = Pose2::new(1.0, 0.2, 0.5);
+/// let make = |pts: &[Point2]| {
+///     let s = Scan::from_points(pts).unwrap();
+///     let mut m = LineMap::new();
+///     m.push_fitted(&s, 0..60, 0.01).unwrap();
+///     m.push_fitted(&s, 60..120, 0.01).unwrap();
+///     Keyframe::new(&s, &m)
+/// };
+/// let cur: Vec<Point2> = room.iter().map(|p| truth.inverse() * *p).collect();
+/// let h = line_hypotheses(&make(&room), &make(&cur), &LineInitOptions::default());
+/// assert!((h[0].pose.x() - 1.0).abs() < 1e-6 && (h[0].pose.theta() - 0.5).abs() < 1e-6);
+/// ```
+pub fn line_hypotheses(
+    reference: &Keyframe,
+    current: &Keyframe,
+    opts: &LineInitOptions,
+) -> Vec<LineHypothesis> {
+    let longest = |kf: &Keyframe, max: usize| -> Vec<usize> {
+        let mut ids: Vec<usize> = (0..kf.lines().len())
+            .filter(|&i| kf.segments()[i].length() >= opts.min_segment_length)
+            .collect();
+        ids.sort_by(|&a, &b| {
+            kf.segments()[b]
+                .length()
+                .total_cmp(&kf.segments()[a].length())
+                .then(a.cmp(&b))
+        });
+        ids.truncate(max);
+        ids
+    };
+    let cur_ids = longest(current, opts.max_current_lines);
+    let ref_ids = longest(reference, opts.max_reference_lines);
+    if cur_ids.len() < 2 || ref_ids.len() < 2 {
+        return Vec::new();
+    }
+    let refs: Vec<RefLine> = reference
+        .segments()
+        .iter()
+        .map(|s| {
+            let l = s.line();
+            let (t0, t1) = (l.coordinate(&s.start()), l.coordinate(&s.end()));
+            RefLine {
+                nx: l.normal().x,
+                ny: l.normal().y,
+                r: l.r(),
+                alpha: l.alpha(),
+                t0: t0.min(t1),
+                t1: t0.max(t1),
+            }
+        })
+        .collect();
+    let sin_min = opts.min_pair_angle.sin();
+    let mut hyps: Vec<LineHypothesis> = Vec::new();
+    let cl = current.lines();
+    for (a, &i) in cur_ids.iter().enumerate() {
+        for &j in &cur_ids[a + 1..] {
+            if (cl[j].alpha() - cl[i].alpha()).sin().abs() < sin_min {
+                continue;
+            }
+            for &k in &ref_ids {
+                for &l in &ref_ids {
+                    if k == l {
+                        continue;
+                    }
+                    let (rk, rl) = (&refs[k], &refs[l]);
+                    let det = rk.nx * rl.ny - rk.ny * rl.nx;
+                    if det.abs() < sin_min {
+                        continue;
+                    }
+                    for (flip_a, flip_b) in
+                        [(false, false), (false, true), (true, false), (true, true)]
+                    {
+                        let ta =
+                            wrap_angle(rk.alpha - cl[i].alpha() + if flip_a { PI } else { 0.0 });
+                        let tb =
+                            wrap_angle(rl.alpha - cl[j].alpha() + if flip_b { PI } else { 0.0 });
+                        let dt = wrap_angle(tb - ta);
+                        if dt.abs() > opts.angle_tolerance {
+                            continue;
+                        }
+                        let theta = wrap_angle(ta + 0.5 * dt);
+                        if theta.abs() > opts.max_rotation {
+                            continue;
+                        }
+                        let ba = if flip_a {
+                            rk.r + cl[i].r()
+                        } else {
+                            rk.r - cl[i].r()
+                        };
+                        let bb = if flip_b {
+                            rl.r + cl[j].r()
+                        } else {
+                            rl.r - cl[j].r()
+                        };
+                        // [n_k; n_l] t = [ba; bb]
+                        let tx = (ba * rl.ny - bb * rk.ny) / det;
+                        let ty = (rk.nx * bb - rl.nx * ba) / det;
+                        if (tx * tx + ty * ty).sqrt() > opts.max_translation {
+                            continue;
+                        }
+                        let pose = Pose2::new(tx, ty, theta);
+                        let score = consensus(&refs, current, &pose, opts);
+                        hyps.push(LineHypothesis { pose, score });
+                    }
+                }
+            }
+        }
+    }
+    hyps.sort_by(|a, b| b.score.total_cmp(&a.score));
+    let mut out: Vec<LineHypothesis> = Vec::with_capacity(opts.candidates);
+    for h in hyps {
+        if out.len() >= opts.candidates {
+            break;
+        }
+        let distinct = out.iter().all(|o| {
+            let d = ((o.pose.x() - h.pose.x()).powi(2) + (o.pose.y() - h.pose.y()).powi(2)).sqrt();
+            d > 0.3 || wrap_angle(o.pose.theta() - h.pose.theta()).abs() > 5f64.to_radians()
+        });
+        if distinct {
+            out.push(h);
+        }
+    }
+    out
+}
+
+fn consensus(refs: &[RefLine], current: &Keyframe, pose: &Pose2, opts: &LineInitOptions) -> f64 {
+    let mut score = 0.0;
+    let sim = LineSimilarity::default();
+    for seg in current.segments() {
+        let s = seg.transformed(pose);
+        let (a, b) = (s.start(), s.end());
+        let line = *s.line();
+        let mut best = 0.0f64;
+        for r in refs {
+            let rl = glm_fit::Line::new(r.alpha, r.r);
+            let d = sim.difference(&line, &rl);
+            if d.d_alpha.abs() > opts.angle_tolerance || d.d_r.abs() > opts.distance_tolerance {
+                continue;
+            }
+            // Overlap of the projections on the reference line.
+            let (dx, dy) = (-r.ny, r.nx);
+            let (u0, u1) = (dx * a.x + dy * a.y, dx * b.x + dy * b.y);
+            let (lo, hi) = (u0.min(u1).max(r.t0), u0.max(u1).min(r.t1));
+            best = best.max(hi - lo);
+        }
+        score += best;
+    }
+    score
+}
+
+/// A local matcher started from the caller's guess and from the best
+/// [`line_hypotheses`]; the alignment with the highest inlier ratio (then the
+/// smallest residual) wins.
+///
+/// ```
+/// use glm_slam::{GlmMatcher, LineInitOptions, LinesThen, ScanMatcher};
+/// let m = LinesThen::new(Box::new(GlmMatcher::default()), LineInitOptions::default());
+/// assert_eq!(m.name(), "lines+glm");
+/// ```
+pub struct LinesThen {
+    name: String,
+    local: Box<dyn ScanMatcher>,
+    /// The initialisation options.
+    pub options: LineInitOptions,
+}
+
+impl LinesThen {
+    /// `lines+<local>`.
+    pub fn new(local: Box<dyn ScanMatcher>, options: LineInitOptions) -> LinesThen {
+        LinesThen {
+            name: format!("lines+{}", local.name()),
+            local,
+            options,
+        }
+    }
+}
+
+impl ScanMatcher for LinesThen {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        if !initial.is_finite() {
+            return Err(MatchError::NonFiniteInitialGuess);
+        }
+        let hyps = line_hypotheses(reference, current, &self.options);
+        let mut best: Option<Alignment> = None;
+        let mut last_err = None;
+        for start in std::iter::once(initial).chain(hyps.iter().map(|h| h.pose)) {
+            match self.local.align(reference, current, start) {
+                Ok(a) => {
+                    let better = match &best {
+                        None => true,
+                        Some(b) => {
+                            a.inlier_ratio > b.inlier_ratio + 1e-9
+                                || ((a.inlier_ratio - b.inlier_ratio).abs() <= 1e-9
+                                    && a.residual < b.residual)
+                        }
+                    };
+                    if better {
+                        best = Some(a);
+                    }
+                }
+                Err(e) => last_err = Some(e),
+            }
+        }
+        best.ok_or_else(|| last_err.unwrap_or(MatchError::Diverged))
+    }
+}

@@ -1,0 +1,299 @@
+//! Chain registration and global map building (SPEC §5, thesis alg. 1): the first
+//! scan fixes the world frame; each next scan is aligned to the previous one starting
+//! from odometry (or a constant-velocity guess), the relative motions are composed,
+//! and the scan's points and lines are added to the global maps.
+use crate::{Alignment, Keyframe, KeyframeOptions, MatchError, ScanMatcher};
+use glm_extract::{LineMap, Scan};
+use glm_fit::{Line, LineSimilarity, Moments, Point2, Pose2, Segment};
+use std::collections::HashSet;
+use std::time::Instant;
+
+/// The guess for the next relative motion when the log has no odometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MotionModel {
+    /// Repeat the last estimated relative motion (the default).
+    #[default]
+    ConstantVelocity,
+    /// Assume no motion.
+    Identity,
+}
+
+/// Options of [`Mapper`].
+///
+/// ```
+/// assert_eq!(glm_slam::MapperOptions::default().point_resolution, 0.05);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapperOptions {
+    /// Guess without odometry. Default [`MotionModel::ConstantVelocity`].
+    pub motion_model: MotionModel,
+    /// Cell size of the decimated global point map (metres): one point per cell.
+    /// Default 0.05 m.
+    pub point_resolution: f64,
+    /// Similarity test for merging a scan line into a global line.
+    /// Default [`LineSimilarity::default`] (3°, 5 cm, a ≥ 0.5).
+    pub line_similarity: LineSimilarity,
+    /// Largest gap (metres) along the line between a scan segment and a global
+    /// segment that are merged. Default 0.5 m.
+    pub max_line_gap: f64,
+    /// Alignments with a smaller inlier ratio are failures: the guess is used
+    /// instead. Default 0.3.
+    pub min_inlier_ratio: f64,
+    /// For a degenerate alignment, keep the guess's translation along the weak
+    /// direction (rather than the matcher's arbitrary value). Default true.
+    pub guess_along_weak_direction: bool,
+    /// How keyframes are built.
+    pub keyframe: KeyframeOptions,
+}
+
+impl Default for MapperOptions {
+    fn default() -> Self {
+        MapperOptions {
+            motion_model: MotionModel::ConstantVelocity,
+            point_resolution: 0.05,
+            line_similarity: LineSimilarity::default(),
+            max_line_gap: 0.5,
+            min_inlier_ratio: 0.3,
+            guess_along_weak_direction: true,
+            keyframe: KeyframeOptions::default(),
+        }
+    }
+}
+
+/// A line of the global map: world frame, fitted to all the points of the scan lines
+/// merged into it.
+#[derive(Debug, Clone)]
+pub struct GlobalLine {
+    /// The line, world frame.
+    pub line: Line,
+    /// Its extent, world frame.
+    pub segment: Segment,
+    /// Supporting points merged into it.
+    pub support: usize,
+    /// Number of scan lines merged into it.
+    pub scans: usize,
+    moments: Moments,
+}
+
+/// What [`Mapper::add`] did with one scan.
+#[derive(Debug, Clone)]
+pub struct MapperStep {
+    /// Index of the scan in the sequence.
+    pub index: usize,
+    /// The scan's estimated pose.
+    pub world_from_scan: Pose2,
+    /// The guess `previous_from_current` the matcher started from.
+    pub guess: Pose2,
+    /// The matcher's result (`None` for the first scan).
+    pub alignment: Option<Result<Alignment, MatchError>>,
+    /// Whether the alignment was used (else the guess was).
+    pub accepted: bool,
+    /// Wall time of the alignment call, seconds.
+    pub align_seconds: f64,
+}
+
+/// Chain registration (thesis alg. 1) producing the trajectory, a decimated global
+/// point map and a global line map.
+///
+/// ```
+/// use glm_extract::{LineMap, Scan};
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Mapper, MapperOptions, matcher};
+/// let pts: Vec<Point2> = (0..50).map(|i| Point2::new(2.0, -1.0 + 0.04 * i as f64))
+///     .chain((0..50).map(|i| Point2::new(2.0 - 0.04 * i as f64, 1.0))).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let mut lines = LineMap::new();
+/// lines.push_fitted(&scan, 0..50, 0.01).unwrap();
+/// lines.push_fitted(&scan, 50..100, 0.01).unwrap();
+/// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default());
+/// m.add(&scan, &lines, None);
+/// let step = m.add(&scan, &lines, None);
+/// assert!(step.accepted);
+/// assert_eq!(m.trajectory().len(), 2);
+/// assert_eq!(m.lines().len(), 2);
+/// ```
+pub struct Mapper {
+    matcher: Box<dyn ScanMatcher>,
+    options: MapperOptions,
+    trajectory: Vec<Pose2>,
+    previous: Option<Keyframe>,
+    previous_odometry: Option<Pose2>,
+    last_motion: Pose2,
+    points: Vec<Point2>,
+    cells: HashSet<(i64, i64)>,
+    lines: Vec<GlobalLine>,
+    failures: usize,
+}
+
+impl Mapper {
+    /// A mapper registering with `matcher`.
+    pub fn new(matcher: Box<dyn ScanMatcher>, options: MapperOptions) -> Mapper {
+        Mapper {
+            matcher,
+            options,
+            trajectory: Vec::new(),
+            previous: None,
+            previous_odometry: None,
+            last_motion: Pose2::identity(),
+            points: Vec::new(),
+            cells: HashSet::new(),
+            lines: Vec::new(),
+            failures: 0,
+        }
+    }
+
+    /// Registers the next scan with its line map and, when the log has it, its
+    /// odometry pose (`odom_from_robot`; only differences between scans are used).
+    pub fn add(&mut self, scan: &Scan, lines: &LineMap, odometry: Option<Pose2>) -> MapperStep {
+        let kf = Keyframe::with_options(scan, lines, &self.options.keyframe);
+        let index = self.trajectory.len();
+        let odometry = odometry.filter(|o| o.is_finite());
+        let mut step = MapperStep {
+            index,
+            world_from_scan: Pose2::identity(),
+            guess: Pose2::identity(),
+            alignment: None,
+            accepted: true,
+            align_seconds: 0.0,
+        };
+        if let Some(prev) = &self.previous {
+            let guess = match (self.previous_odometry, odometry) {
+                (Some(a), Some(b)) => a.inverse() * b,
+                _ => match self.options.motion_model {
+                    MotionModel::ConstantVelocity => self.last_motion,
+                    MotionModel::Identity => Pose2::identity(),
+                },
+            };
+            let t0 = Instant::now();
+            let result = self.matcher.align(prev, &kf, guess);
+            step.align_seconds = t0.elapsed().as_secs_f64();
+            let motion = match &result {
+                Ok(a) if a.inlier_ratio >= self.options.min_inlier_ratio => {
+                    let mut p = a.pose;
+                    if let (Some(u), true) =
+                        (a.weak_direction, self.options.guess_along_weak_direction)
+                    {
+                        let s = u.x * (guess.x() - p.x()) + u.y * (guess.y() - p.y());
+                        p = Pose2::new(p.x() + s * u.x, p.y() + s * u.y, p.theta());
+                    }
+                    p
+                }
+                _ => {
+                    self.failures += 1;
+                    step.accepted = false;
+                    guess
+                }
+            };
+            step.guess = guess;
+            step.alignment = Some(result);
+            self.last_motion = motion;
+            step.world_from_scan = self.trajectory[index - 1] * motion;
+        }
+        self.trajectory.push(step.world_from_scan);
+        self.add_to_maps(scan, lines, &step.world_from_scan);
+        self.previous = Some(kf);
+        self.previous_odometry = odometry;
+        step
+    }
+
+    fn add_to_maps(&mut self, scan: &Scan, lines: &LineMap, world_from_scan: &Pose2) {
+        let res = self.options.point_resolution;
+        for (_, p) in scan.valid_points() {
+            let w = world_from_scan * &p;
+            if res > 0.0 {
+                let cell = ((w.x / res).floor() as i64, (w.y / res).floor() as i64);
+                if !self.cells.insert(cell) {
+                    continue;
+                }
+            }
+            self.points.push(w);
+        }
+        for (k, ml) in lines.lines().iter().enumerate() {
+            let seg = ml.segment.transformed(world_from_scan);
+            let line = *seg.line();
+            if !line.is_finite() {
+                continue;
+            }
+            let pts: Vec<Point2> = lines
+                .support(k)
+                .iter()
+                .map(|&i| world_from_scan * &scan.point(i))
+                .collect();
+            let best = self
+                .lines
+                .iter()
+                .enumerate()
+                .filter(|(_, g)| self.options.line_similarity.are_similar(&g.line, &line))
+                .filter(|(_, g)| {
+                    let (t0, t1) = interval(&g.line, &g.segment);
+                    let (u0, u1) = interval(&g.line, &seg);
+                    (u0 - t1).max(t0 - u1) <= self.options.max_line_gap
+                })
+                .map(|(i, g)| (i, self.options.line_similarity.similarity(&g.line, &line)))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i);
+            match best {
+                Some(i) => {
+                    let g = &mut self.lines[i];
+                    for p in &pts {
+                        g.moments.add(p.x, p.y, 1.0);
+                    }
+                    if let Ok(nl) = g.moments.line() {
+                        let ends = [g.segment.start(), g.segment.end(), seg.start(), seg.end()];
+                        let ts: Vec<f64> = ends.iter().map(|p| nl.coordinate(p)).collect();
+                        let lo = ts.iter().cloned().fold(f64::INFINITY, f64::min);
+                        let hi = ts.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                        g.line = nl;
+                        g.segment = Segment::new(nl, nl.point_at(lo), nl.point_at(hi));
+                    }
+                    g.support += pts.len();
+                    g.scans += 1;
+                }
+                None => {
+                    let Some(first) = pts.first() else { continue };
+                    let mut m = Moments::with_shift(first.x, first.y);
+                    for p in &pts {
+                        m.add(p.x, p.y, 1.0);
+                    }
+                    self.lines.push(GlobalLine {
+                        line,
+                        segment: seg,
+                        support: pts.len(),
+                        scans: 1,
+                        moments: m,
+                    });
+                }
+            }
+        }
+    }
+
+    /// The estimated `world_from_scan` of every scan added.
+    pub fn trajectory(&self) -> &[Pose2] {
+        &self.trajectory
+    }
+
+    /// The decimated global point map (world frame), in insertion order.
+    pub fn points(&self) -> &[Point2] {
+        &self.points
+    }
+
+    /// The global line map (world frame).
+    pub fn lines(&self) -> &[GlobalLine] {
+        &self.lines
+    }
+
+    /// Scans whose alignment failed (the guess was used).
+    pub fn failures(&self) -> usize {
+        self.failures
+    }
+
+    /// The matcher's name.
+    pub fn matcher_name(&self) -> &str {
+        self.matcher.name()
+    }
+}
+
+fn interval(line: &Line, seg: &Segment) -> (f64, f64) {
+    let (a, b) = (line.coordinate(&seg.start()), line.coordinate(&seg.end()));
+    (a.min(b), a.max(b))
+}

@@ -1,0 +1,262 @@
+//! The scan-matcher trait, its result, and the options and final assessment shared by
+//! the local matchers (SPEC §5).
+use crate::{Keyframe, MatchError, PointToLine};
+use glm_fit::{Pose2, Vector2};
+use nalgebra::Matrix3;
+
+/// The result of aligning a current scan to a reference scan.
+///
+/// `pose` is `reference_from_current`: `pose * point_in_current` is in the
+/// reference's sensor frame.
+///
+/// ```
+/// let a = glm_slam::Alignment::unassessed(glm_fit::Pose2::identity(), 3, 0.01);
+/// assert_eq!(a.iterations, 3);
+/// assert!(!a.is_degenerate());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Alignment {
+    /// `reference_from_current`.
+    pub pose: Pose2,
+    /// Iterations run.
+    pub iterations: usize,
+    /// RMS of the matcher's own residuals over the pairs used in its last iteration
+    /// (metres: point-to-point for `icp`, point-to-line for the others).
+    pub residual: f64,
+    /// Fraction of the current scan's valid points whose nearest reference point is
+    /// within [`LocalOptions::inlier_distance`] at the final pose.
+    pub inlier_ratio: f64,
+    /// Covariance of (x, y, θ) [m², m·rad; …; rad²] from the point-to-tangent
+    /// information of the inliers at the final pose (`σ̂² H⁻¹`); very large along
+    /// directions the geometry does not constrain.
+    pub covariance: Matrix3<f64>,
+    /// `λ_min / λ_max` of the translation information (after marginalising the
+    /// rotation), in [0, 1]; near 0 along a featureless corridor.
+    pub observability: f64,
+    /// The unit direction of translation the scans do not constrain, when
+    /// `observability` is below [`LocalOptions::degenerate_ratio`].
+    pub weak_direction: Option<Vector2>,
+}
+
+impl Alignment {
+    /// An alignment with no assessment yet (identity covariance, full observability).
+    pub fn unassessed(pose: Pose2, iterations: usize, residual: f64) -> Alignment {
+        Alignment {
+            pose,
+            iterations,
+            residual,
+            inlier_ratio: 0.0,
+            covariance: Matrix3::identity(),
+            observability: 1.0,
+            weak_direction: None,
+        }
+    }
+
+    /// True when the geometry leaves a direction of translation unconstrained: the
+    /// pose along [`Alignment::weak_direction`] is only the initial guess's.
+    pub fn is_degenerate(&self) -> bool {
+        self.weak_direction.is_some()
+    }
+}
+
+/// A scan-matching algorithm: estimates `reference_from_current` starting from
+/// `initial`.
+///
+/// Matchers are configured once and then called on many pairs, possibly from several
+/// threads. Empty, tiny or non-overlapping inputs give an error, never a panic.
+///
+/// ```
+/// use glm_extract::Scan;
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Keyframe, ScanMatcher, matcher};
+/// let empty = Keyframe::from_scan(&Scan::from_points(&[]).unwrap());
+/// let icp = matcher("icp").unwrap();
+/// assert!(icp.align(&empty, &empty, Pose2::identity()).is_err());
+/// ```
+pub trait ScanMatcher: Send + Sync {
+    /// The registry name (e.g. `"glm"`, `"lines+glm"`).
+    fn name(&self) -> &str;
+
+    /// Aligns `current` to `reference` from the guess `initial`
+    /// (`reference_from_current`).
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError>;
+}
+
+/// Options shared by the local (iterative) matchers.
+///
+/// ```
+/// let o = glm_slam::LocalOptions::default();
+/// assert_eq!(o.gate, 0.5);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalOptions {
+    /// Maximum iterations. Default 60.
+    pub max_iterations: usize,
+    /// Pairs farther apart than this are rejected (metres). Default 0.5 m.
+    pub gate: f64,
+    /// Convergence: translation change below this (metres). Default 1e-6 m.
+    pub tolerance_translation: f64,
+    /// Convergence: rotation change below this (radians). Default 1e-7 rad.
+    pub tolerance_rotation: f64,
+    /// Fewer pairs than this is an error. Default 8.
+    pub min_correspondences: usize,
+    /// Inlier distance of the final assessment (metres). Default 0.1 m.
+    pub inlier_distance: f64,
+    /// Below this `λ_min/λ_max` of the translation information the alignment is
+    /// flagged degenerate. Default 0.02.
+    pub degenerate_ratio: f64,
+}
+
+impl Default for LocalOptions {
+    fn default() -> Self {
+        LocalOptions {
+            max_iterations: 60,
+            gate: 0.5,
+            tolerance_translation: 1e-6,
+            tolerance_rotation: 1e-7,
+            min_correspondences: 8,
+            inlier_distance: 0.1,
+            degenerate_ratio: 0.02,
+        }
+    }
+}
+
+pub(crate) fn check_inputs(
+    reference: &Keyframe,
+    current: &Keyframe,
+    initial: &Pose2,
+    opts: &LocalOptions,
+) -> Result<(), MatchError> {
+    let needed = opts.min_correspondences.max(3);
+    if reference.len() < needed {
+        return Err(MatchError::TooFewPoints {
+            which: "reference",
+            got: reference.len(),
+            needed,
+        });
+    }
+    if current.len() < needed {
+        return Err(MatchError::TooFewPoints {
+            which: "current",
+            got: current.len(),
+            needed,
+        });
+    }
+    if !initial.is_finite() {
+        return Err(MatchError::NonFiniteInitialGuess);
+    }
+    Ok(())
+}
+
+pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
+    let dt = ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt();
+    let dr = glm_fit::wrap_angle(a.theta() - b.theta()).abs();
+    dt < opts.tolerance_translation && dr < opts.tolerance_rotation
+}
+
+/// Median of absolute values (scratch is reordered).
+pub(crate) fn median_abs(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    for e in v.iter_mut() {
+        *e = e.abs();
+    }
+    let m = v.len() / 2;
+    let (_, med, _) = v.select_nth_unstable_by(m, |a, b| a.total_cmp(b));
+    *med
+}
+
+/// The uniform final assessment of every matcher: inlier ratio, covariance and
+/// observability from the reference's normals (GLM line, else local tangent) at the
+/// final pose.
+pub(crate) fn assess(
+    reference: &Keyframe,
+    current: &Keyframe,
+    pose: Pose2,
+    iterations: usize,
+    residual: f64,
+    opts: &LocalOptions,
+) -> Alignment {
+    let mut sys = PointToLine::new(pose);
+    let (s, c) = pose.theta().sin_cos();
+    let mut inliers = 0usize;
+    for k in 0..current.len() {
+        let (px, py) = (current.x()[k], current.y()[k]);
+        let qx = c * px - s * py + pose.x();
+        let qy = s * px + c * py + pose.y();
+        if let Some((j, _)) = reference.nearest(qx, qy, opts.inlier_distance) {
+            inliers += 1;
+            // The GLM line's normal when the point supports one (well determined),
+            // else the local tangent's.
+            let l = reference.line_of()[j];
+            let normal = if l != crate::NO_LINE {
+                let n = reference.lines()[l as usize].normal();
+                Some([n.x, n.y])
+            } else {
+                reference.normal(j)
+            };
+            if let Some([nx, ny]) = normal {
+                let d = nx * reference.x()[j] + ny * reference.y()[j];
+                sys.add(px, py, nx, ny, d, 1.0);
+            }
+        }
+    }
+    let inlier_ratio = inliers as f64 / current.len().max(1) as f64;
+    let h = sys.information();
+    let dof = (sys.count() as f64 - 3.0).max(1.0);
+    let sigma2 = sys.cost() / dof;
+    let mut hd = h;
+    let damp = 1e-9 * h.trace().max(1e-300);
+    for i in 0..3 {
+        hd[(i, i)] += damp;
+    }
+    let covariance = hd
+        .try_inverse()
+        .map(|inv| inv * sigma2)
+        .unwrap_or_else(|| Matrix3::identity() * f64::INFINITY);
+    // Translation information with the rotation marginalised (Schur complement).
+    let (a, b, d) = if h[(2, 2)] > 0.0 {
+        (
+            h[(0, 0)] - h[(0, 2)] * h[(2, 0)] / h[(2, 2)],
+            h[(0, 1)] - h[(0, 2)] * h[(2, 1)] / h[(2, 2)],
+            h[(1, 1)] - h[(1, 2)] * h[(2, 1)] / h[(2, 2)],
+        )
+    } else {
+        (h[(0, 0)], h[(0, 1)], h[(1, 1)])
+    };
+    let mean = 0.5 * (a + d);
+    let rad = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let (lmax, lmin) = (mean + rad, (mean - rad).max(0.0));
+    let observability = if lmax > 0.0 { lmin / lmax } else { 0.0 };
+    let weak_direction = (observability < opts.degenerate_ratio).then(|| {
+        // Eigenvector of λ_min of [[a, b], [b, d]].
+        let v = if b.abs() > 1e-12 * lmax.max(1e-300) {
+            Vector2::new(lmin - d, b)
+        } else if a <= d {
+            Vector2::new(1.0, 0.0)
+        } else {
+            Vector2::new(0.0, 1.0)
+        };
+        let n = v.norm();
+        if n > 0.0 {
+            v / n
+        } else {
+            Vector2::new(1.0, 0.0)
+        }
+    });
+    Alignment {
+        pose,
+        iterations,
+        residual,
+        inlier_ratio,
+        covariance,
+        observability,
+        weak_direction,
+    }
+}

@@ -1,0 +1,149 @@
+//! `pca-lorentz`: point-to-tangent ICP with a PCA tangent from the k nearest
+//! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
+//! Arellano 2005).
+use crate::matcher::{assess, check_inputs, converged, median_abs};
+use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
+use glm_fit::{Moments, Pose2, RobustLoss};
+
+/// Options of [`PcaLorentz`].
+///
+/// ```
+/// assert_eq!(glm_slam::PcaLorentzOptions::default().neighbours, 8);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PcaLorentzOptions {
+    /// Shared loop options.
+    pub local: LocalOptions,
+    /// Euclidean nearest neighbours (including the point) of a reference point whose
+    /// principal axis is its tangent. Default 8.
+    pub neighbours: usize,
+    /// The robust loss; default Cauchy (Lorentzian) with k = 2.385.
+    pub loss: RobustLoss,
+    /// Floor of the robust scale σ (metres); σ = max(1.4826 · MAD, floor). Default
+    /// 0.01 m.
+    pub sigma_floor: f64,
+}
+
+impl Default for PcaLorentzOptions {
+    fn default() -> Self {
+        PcaLorentzOptions {
+            local: LocalOptions::default(),
+            neighbours: 8,
+            loss: RobustLoss::cauchy(),
+            sigma_floor: 0.01,
+        }
+    }
+}
+
+/// PCA-tangent ICP with Lorentzian weights. The tangent at a reference point is the
+/// principal axis of its k nearest neighbours (kd-tree, computed on first use within
+/// each call, as the method prescribes: no line map needed); residuals are weighted by
+/// the Cauchy IRLS weight of `e / σ`, σ from the MAD of the residuals.
+///
+/// ```
+/// use glm_slam::{PcaLorentz, ScanMatcher};
+/// assert_eq!(PcaLorentz::default().name(), "pca-lorentz");
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PcaLorentz {
+    /// The options.
+    pub options: PcaLorentzOptions,
+}
+
+const UNKNOWN: u8 = 0;
+const HAS: u8 = 1;
+const NONE: u8 = 2;
+
+impl ScanMatcher for PcaLorentz {
+    fn name(&self) -> &str {
+        "pca-lorentz"
+    }
+
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        let o = &self.options.local;
+        check_inputs(reference, current, &initial, o)?;
+        let kd = KdIndex::new(reference.x(), reference.y());
+        let mut state = vec![UNKNOWN; reference.len()];
+        let mut normals = vec![[0.0f64; 2]; reference.len()];
+        let mut knn = Vec::with_capacity(self.options.neighbours);
+        let mut m = Moments::new();
+        let mut normal_of = |j: usize| -> Option<[f64; 2]> {
+            if state[j] == UNKNOWN {
+                kd.k_nearest(
+                    reference.x()[j],
+                    reference.y()[j],
+                    self.options.neighbours.max(3),
+                    &mut knn,
+                );
+                m.clear();
+                for &i in &knn {
+                    m.add(
+                        reference.x()[i] - reference.x()[j],
+                        reference.y()[i] - reference.y()[j],
+                        1.0,
+                    );
+                }
+                state[j] = NONE;
+                if knn.len() >= 3
+                    && let Ok(l) = m.line()
+                {
+                    let n = l.normal();
+                    normals[j] = [n.x, n.y];
+                    state[j] = HAS;
+                }
+            }
+            (state[j] == HAS).then_some(normals[j])
+        };
+        let mut pose = initial;
+        let mut pairs: Vec<(u32, f64, f64, f64, f64)> = Vec::with_capacity(current.len());
+        let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
+        let mut iterations = 0;
+        let mut residual = f64::NAN;
+        for it in 1..=o.max_iterations {
+            iterations = it;
+            pairs.clear();
+            let probe = PointToLine::new(pose);
+            let (s, c) = pose.theta().sin_cos();
+            for k in 0..current.len() {
+                let (px, py) = (current.x()[k], current.y()[k]);
+                let qx = c * px - s * py + pose.x();
+                let qy = s * px + c * py + pose.y();
+                if let Some((j, _)) = reference.nearest(qx, qy, o.gate)
+                    && let Some([nx, ny]) = normal_of(j)
+                {
+                    let d = nx * reference.x()[j] + ny * reference.y()[j];
+                    let e = probe.residual(px, py, nx, ny, d);
+                    pairs.push((k as u32, nx, ny, d, e));
+                }
+            }
+            if pairs.len() < o.min_correspondences {
+                return Err(MatchError::TooFewCorrespondences {
+                    got: pairs.len(),
+                    needed: o.min_correspondences,
+                });
+            }
+            scratch.clear();
+            scratch.extend(pairs.iter().map(|p| p.4));
+            let sigma = (1.4826 * median_abs(&mut scratch)).max(self.options.sigma_floor);
+            let mut sys = PointToLine::new(pose);
+            for &(k, nx, ny, d, e) in &pairs {
+                let w = self.options.loss.weight(e / sigma);
+                let k = k as usize;
+                sys.add(current.x()[k], current.y()[k], nx, ny, d, w);
+            }
+            residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
+            let next = sys.step().ok_or(MatchError::Diverged)?;
+            let done = converged(&pose, &next, o);
+            pose = next;
+            if done {
+                break;
+            }
+        }
+        Ok(assess(reference, current, pose, iterations, residual, o))
+    }
+}

@@ -1,0 +1,113 @@
+//! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
+use crate::matcher::{assess, check_inputs, converged};
+use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
+use glm_fit::Pose2;
+
+/// Options of [`Tangent`].
+///
+/// ```
+/// assert_eq!(glm_slam::TangentOptions::default().trim, 0.9);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentOptions {
+    /// Shared loop options.
+    pub local: LocalOptions,
+    /// Fraction of the gated pairs kept each iteration (smallest point-to-tangent
+    /// distances). Default 0.9.
+    pub trim: f64,
+}
+
+impl Default for TangentOptions {
+    fn default() -> Self {
+        TangentOptions {
+            local: LocalOptions::default(),
+            trim: 0.9,
+        }
+    }
+}
+
+/// Point-to-tangent ICP: each current point is paired with its nearest reference
+/// point, and the distance to the tangent there (fitted to the point's scan-order
+/// neighbours, [`crate::KeyframeOptions::normal_half_window`] each side) is minimised
+/// by Gauss–Newton over the trimmed, gated pairs.
+///
+/// ```
+/// use glm_slam::{ScanMatcher, Tangent};
+/// assert_eq!(Tangent::default().name(), "tangent");
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Tangent {
+    /// The options.
+    pub options: TangentOptions,
+}
+
+impl ScanMatcher for Tangent {
+    fn name(&self) -> &str {
+        "tangent"
+    }
+
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        let o = &self.options.local;
+        check_inputs(reference, current, &initial, o)?;
+        let mut pose = initial;
+        // (current index, nx, ny, d, |residual|)
+        let mut pairs: Vec<(u32, f64, f64, f64, f64)> = Vec::with_capacity(current.len());
+        let mut abs_e: Vec<f64> = Vec::with_capacity(current.len());
+        let mut iterations = 0;
+        let mut residual = f64::NAN;
+        for it in 1..=o.max_iterations {
+            iterations = it;
+            pairs.clear();
+            let probe = PointToLine::new(pose);
+            let (s, c) = pose.theta().sin_cos();
+            for k in 0..current.len() {
+                let (px, py) = (current.x()[k], current.y()[k]);
+                let qx = c * px - s * py + pose.x();
+                let qy = s * px + c * py + pose.y();
+                if let Some((j, _)) = reference.nearest(qx, qy, o.gate)
+                    && let Some([nx, ny]) = reference.normal(j)
+                {
+                    let d = nx * reference.x()[j] + ny * reference.y()[j];
+                    let e = probe.residual(px, py, nx, ny, d);
+                    pairs.push((k as u32, nx, ny, d, e.abs()));
+                }
+            }
+            if pairs.len() < o.min_correspondences {
+                return Err(MatchError::TooFewCorrespondences {
+                    got: pairs.len(),
+                    needed: o.min_correspondences,
+                });
+            }
+            let keep = ((pairs.len() as f64 * self.options.trim.clamp(0.0, 1.0)).ceil() as usize)
+                .clamp(o.min_correspondences.min(pairs.len()), pairs.len());
+            let limit = if keep < pairs.len() {
+                abs_e.clear();
+                abs_e.extend(pairs.iter().map(|p| p.4));
+                let (_, t, _) = abs_e.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
+                *t
+            } else {
+                f64::INFINITY
+            };
+            let mut sys = PointToLine::new(pose);
+            for &(k, nx, ny, d, e) in &pairs {
+                if e <= limit {
+                    let k = k as usize;
+                    sys.add(current.x()[k], current.y()[k], nx, ny, d, 1.0);
+                }
+            }
+            residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
+            let next = sys.step().ok_or(MatchError::Diverged)?;
+            let done = converged(&pose, &next, o);
+            pose = next;
+            if done {
+                break;
+            }
+        }
+        Ok(assess(reference, current, pose, iterations, residual, o))
+    }
+}

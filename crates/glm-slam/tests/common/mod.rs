@@ -1,0 +1,83 @@
+//! A tiny ray caster for the tests: walls as segments, a 361-beam 180° laser.
+#![allow(dead_code)]
+use glm_extract::{Extractor, LineMap, Scan, ScanGeometry, extractor};
+use glm_fit::{GlmRng, Point2, Pose2};
+use glm_slam::Keyframe;
+use rand_distr::{Distribution, Normal};
+
+pub type Wall = (Point2, Point2);
+
+pub fn wall(ax: f64, ay: f64, bx: f64, by: f64) -> Wall {
+    (Point2::new(ax, ay), Point2::new(bx, by))
+}
+
+/// An irregular 10 m × 7 m room with a pillar and a recess (no symmetry).
+pub fn room() -> Vec<Wall> {
+    vec![
+        wall(-4.0, -3.0, 6.0, -3.0),
+        wall(6.0, -3.0, 6.0, 1.0),
+        wall(6.0, 1.0, 5.0, 1.0),
+        wall(5.0, 1.0, 5.0, 4.0),
+        wall(5.0, 4.0, -4.0, 4.0),
+        wall(-4.0, 4.0, -4.0, -3.0),
+        // Pillar.
+        wall(2.0, 0.5, 2.6, 0.5),
+        wall(2.6, 0.5, 2.6, 1.1),
+        wall(2.6, 1.1, 2.0, 1.1),
+        wall(2.0, 1.1, 2.0, 0.5),
+        // A slanted cabinet.
+        wall(-2.5, -2.0, -1.5, -2.8),
+    ]
+}
+
+/// A long featureless corridor along x.
+pub fn corridor() -> Vec<Wall> {
+    vec![wall(-60.0, -1.0, 60.0, -1.0), wall(-60.0, 1.0, 60.0, 1.0)]
+}
+
+pub fn geometry() -> ScanGeometry {
+    ScanGeometry::sick_lms()
+}
+
+/// Ranges of a 361-beam scan from `world_from_sensor`, noise σ (metres).
+pub fn cast(walls: &[Wall], world_from_sensor: Pose2, sigma: f64, rng: &mut GlmRng) -> Scan {
+    let g = geometry();
+    let noise = Normal::new(0.0, sigma.max(1e-300)).unwrap();
+    let o = world_from_sensor.translation();
+    let ranges = (0..361)
+        .map(|i| {
+            let a = world_from_sensor.theta() + g.angle_min + i as f64 * g.angle_increment;
+            let d = glm_fit::Vector2::new(a.cos(), a.sin());
+            let mut best = f64::INFINITY;
+            for (p, q) in walls {
+                let e = q - p;
+                let den = d.x * (-e.y) - d.y * (-e.x);
+                if den.abs() < 1e-12 {
+                    continue;
+                }
+                let w = p.coords - o;
+                let t = (w.x * (-e.y) - w.y * (-e.x)) / den;
+                let s = (d.x * w.y - d.y * w.x) / den;
+                if t > 1e-9 && (0.0..=1.0).contains(&s) && t < best {
+                    best = t;
+                }
+            }
+            if best < g.range_max {
+                let r = best + if sigma > 0.0 { noise.sample(rng) } else { 0.0 };
+                r.min(g.range_max - 1e-6)
+            } else {
+                g.range_max
+            }
+        })
+        .collect();
+    Scan::new(g, ranges).unwrap()
+}
+
+pub fn lines_of(scan: &Scan) -> LineMap {
+    let ex = extractor("iepf").unwrap();
+    ex.extract(scan, &mut glm_fit::rng_from_seed(1))
+}
+
+pub fn keyframe(scan: &Scan) -> Keyframe {
+    Keyframe::new(scan, &lines_of(scan))
+}

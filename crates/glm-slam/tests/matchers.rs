@@ -1,0 +1,203 @@
+//! Every matcher recovers a known transform; degenerate and tiny inputs are handled.
+mod common;
+use common::*;
+use glm_extract::Scan;
+use glm_fit::{Point2, Pose2, rng_from_seed};
+use glm_slam::{Keyframe, MATCHER_NAMES, MatchError, matcher};
+
+/// Every matcher, from a 20 cm / 5° initial error, on a noise-free pair of real
+/// ray casts (the current scan sampled from its own pose). Point-to-point `icp` is
+/// held to 1 cm here: with different samplings of the walls its closed-form step
+/// converges with a bias of a few millimetres (measured 2.6–8 mm over gates and
+/// trims), the known limitation point-to-line matching removes; its 1 mm / 0.05°
+/// check is on identically sampled points below.
+#[test]
+fn every_matcher_recovers_a_known_transform() {
+    let walls = room();
+    let world_from_ref = Pose2::new(0.0, 0.0, 0.3);
+    let truth = Pose2::new(0.35, -0.12, 4f64.to_radians()); // ref_from_cur
+    let world_from_cur = world_from_ref * truth;
+    let mut rng = rng_from_seed(11);
+    let r = keyframe(&cast(&walls, world_from_ref, 0.0, &mut rng));
+    let c = keyframe(&cast(&walls, world_from_cur, 0.0, &mut rng));
+    // 20 cm / 5° initial error.
+    let initial = truth * Pose2::new(0.16, -0.12, -5f64.to_radians());
+    for name in MATCHER_NAMES {
+        let m = matcher(name).unwrap();
+        let a = m
+            .align(&r, &c, initial)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        let (tol_t, tol_r) = if name.ends_with("icp") {
+            (1e-2, 0.15)
+        } else {
+            (1e-3, 0.05)
+        };
+        assert!(
+            e.translation < tol_t && e.rotation.to_degrees() < tol_r,
+            "{name}: error {:.5} m {:.4}° after {} it (pose {:?})",
+            e.translation,
+            e.rotation.to_degrees(),
+            a.iterations,
+            a.pose
+        );
+        assert!(a.inlier_ratio > 0.8, "{name}: inliers {}", a.inlier_ratio);
+        assert!(!a.is_degenerate(), "{name}: a room is not degenerate");
+        assert!(a.covariance[(0, 0)].is_finite() && a.covariance[(0, 0)] >= 0.0);
+    }
+}
+
+#[test]
+fn icp_recovers_a_known_transform_of_the_same_points() {
+    let walls = room();
+    let mut rng = rng_from_seed(11);
+    let scan = cast(&walls, Pose2::new(0.0, 0.0, 0.3), 0.0, &mut rng);
+    let truth = Pose2::new(0.35, -0.12, 4f64.to_radians());
+    let cur_pts: Vec<Point2> = scan.points_in(&truth.inverse());
+    let r = keyframe(&scan);
+    let c = Keyframe::from_scan(&Scan::from_points(&cur_pts).unwrap());
+    let initial = truth * Pose2::new(0.16, -0.12, -5f64.to_radians());
+    for name in ["icp", "lines+icp"] {
+        let a = matcher(name).unwrap().align(&r, &c, initial).unwrap();
+        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        assert!(
+            e.translation < 1e-3 && e.rotation.to_degrees() < 0.05,
+            "{name}: {e:?} it {}",
+            a.iterations
+        );
+    }
+}
+
+#[test]
+fn noisy_pair_is_recovered_closely() {
+    let walls = room();
+    let world_from_ref = Pose2::new(-1.0, 0.5, -0.2);
+    let truth = Pose2::new(0.25, 0.1, -3f64.to_radians());
+    let mut rng = rng_from_seed(5);
+    let r = keyframe(&cast(&walls, world_from_ref, 0.01, &mut rng));
+    let c = keyframe(&cast(&walls, world_from_ref * truth, 0.01, &mut rng));
+    for name in ["tangent", "pca-lorentz", "glm"] {
+        let a = matcher(name)
+            .unwrap()
+            .align(&r, &c, Pose2::identity())
+            .unwrap();
+        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        assert!(
+            e.translation < 0.01 && e.rotation.to_degrees() < 0.2,
+            "{name}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn large_motion_needs_the_line_initialisation() {
+    let walls = room();
+    let world_from_ref = Pose2::new(0.0, -0.5, 0.0);
+    let truth = Pose2::new(1.2, 0.4, 35f64.to_radians());
+    let mut rng = rng_from_seed(8);
+    let r = keyframe(&cast(&walls, world_from_ref, 0.01, &mut rng));
+    let c = keyframe(&cast(&walls, world_from_ref * truth, 0.01, &mut rng));
+    for name in [
+        "lines+glm",
+        "lines+icp",
+        "lines+tangent",
+        "lines+pca-lorentz",
+    ] {
+        let a = matcher(name)
+            .unwrap()
+            .align(&r, &c, Pose2::identity())
+            .unwrap();
+        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        assert!(
+            e.translation < 0.02 && e.rotation.to_degrees() < 0.3,
+            "{name}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn corridor_is_flagged_degenerate_along_its_axis() {
+    let walls = corridor();
+    let mut rng = rng_from_seed(2);
+    let truth = Pose2::new(0.4, 0.05, 2f64.to_radians());
+    let r = keyframe(&cast(&walls, Pose2::identity(), 0.005, &mut rng));
+    let c = keyframe(&cast(&walls, truth, 0.005, &mut rng));
+    for name in ["icp", "tangent", "pca-lorentz", "glm"] {
+        let a = matcher(name)
+            .unwrap()
+            .align(&r, &c, Pose2::identity())
+            .unwrap();
+        let u = a
+            .weak_direction
+            .unwrap_or_else(|| panic!("{name}: corridor not flagged ({})", a.observability));
+        assert!(u.x.abs() > 0.99, "{name}: weak direction {u:?}");
+        // The constrained components are still right.
+        assert!(
+            (a.pose.y() - truth.y()).abs() < 0.02,
+            "{name}: y {}",
+            a.pose.y()
+        );
+        assert!(
+            a.covariance[(0, 0)] > 100.0 * a.covariance[(1, 1)],
+            "{name}: cov {}",
+            a.covariance
+        );
+    }
+}
+
+#[test]
+fn empty_tiny_and_bad_inputs_are_errors() {
+    let walls = room();
+    let mut rng = rng_from_seed(4);
+    let good = keyframe(&cast(&walls, Pose2::identity(), 0.0, &mut rng));
+    let empty = Keyframe::from_scan(&Scan::from_points(&[]).unwrap());
+    let tiny = Keyframe::from_scan(
+        &Scan::from_points(&[Point2::new(1.0, 0.0), Point2::new(1.0, 0.1)]).unwrap(),
+    );
+    let all_max = Keyframe::from_scan(&Scan::new(geometry(), vec![32.0; 361]).unwrap());
+    let nan = Keyframe::from_scan(&Scan::new(geometry(), vec![f64::NAN; 361]).unwrap());
+    let far = Keyframe::from_scan(
+        &Scan::from_points(
+            &(0..50)
+                .map(|i| Point2::new(100.0, i as f64))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap(),
+    );
+    for name in MATCHER_NAMES {
+        let m = matcher(name).unwrap();
+        for (a, b) in [
+            (&empty, &good),
+            (&good, &empty),
+            (&tiny, &good),
+            (&good, &tiny),
+            (&all_max, &good),
+            (&nan, &nan),
+        ] {
+            assert!(m.align(a, b, Pose2::identity()).is_err(), "{name}");
+        }
+        assert!(
+            matches!(
+                m.align(&good, &far, Pose2::identity()),
+                Err(MatchError::TooFewCorrespondences { .. })
+            ) || name.starts_with("lines+")
+        );
+        assert!(
+            m.align(&far, &good, Pose2::identity()).is_err(),
+            "{name}: far"
+        );
+        assert!(
+            m.align(&good, &good, Pose2::new(f64::NAN, 0.0, 0.0))
+                .is_err(),
+            "{name}: NaN guess"
+        );
+    }
+    // The GLM matcher needs lines.
+    let no_lines = Keyframe::from_scan(&cast(&walls, Pose2::identity(), 0.0, &mut rng));
+    assert_eq!(
+        matcher("glm")
+            .unwrap()
+            .align(&no_lines, &good, Pose2::identity()),
+        Err(MatchError::NoLines)
+    );
+}
