@@ -1,2 +1,61 @@
-//! File formats in and out: thesis .dat, CARMEN, ROS 2 bags, MCAP, CSV, JSON, CSM laser_data and SVG.
+//! File formats in and out: real laser logs in, line maps and figures out.
+//!
+//! Every reader streams: it yields one [`LogScan`] at a time (a scan plus what the log
+//! says about it: timestamp, reference pose, odometry, frame), so a 5000-scan log never
+//! sits in memory. Errors ([`ReadError`]) name the file and the line, byte offset or
+//! message number. [`open_log`] detects the format by content ([`detect_format`]).
+//! Formats are described in `docs/formats.md`, section "Real logs and line maps".
+//!
+//! # Readers
+//! - Any format: [`open_log`] with [`ReadOptions`] → [`LogReader`]; [`LogFormat`].
+//! - CARMEN (`FLASER`, `ROBOTLASER1`, `ODOM`; plain or gzip): [`CarmenReader`],
+//!   [`CarmenOptions`], [`FlaserStep`], [`CarmenRecord`].
+//! - ROS 2 bags (sqlite3): [`Ros2BagReader`], [`bag_topics`], [`BagMetadata`].
+//! - MCAP (ROS 2 LaserScan, CDR): [`McapReader`]; writer [`write_mcap_laser_scans`].
+//! - CDR `sensor_msgs/msg/LaserScan`: [`LaserScanMsg`].
+//! - CSV (angle,range or x,y): [`CsvReader`], [`CsvOptions`], [`AngleUnit`], [`CsvColumns`].
+//! - LaserScan-shaped JSON: [`LaserScanJsonReader`].
+//! - CSM `laser_data` JSON stream: [`CsmReader`].
+//! - Thesis `.dat` (through glm-sim): [`DatReader`], [`DatOptions`].
+//!
+//! # Writers (all atomic: temporary file + rename, see [`AtomicFile`])
+//! - Scans: [`ScanWriter`] with [`ScanFormat`] (`.dat`, LaserScan JSON Lines, CSV).
+//! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
+//!   `LineSegment` field names, CSV), fed [`ScanLines`].
+//! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
+//!   [`map_svg`], [`SvgStyle`].
+//!
+//! # Errors
+//! [`ReadError`] ([`Location`], [`ReadErrorKind`]) and [`WriteError`].
 #![warn(missing_docs)]
+
+mod atomic;
+mod carmen;
+mod cdr;
+mod csm;
+mod dat;
+mod error;
+mod linemap_out;
+mod log;
+mod mcap_file;
+mod rosbag2;
+mod scan_csv;
+mod scan_json;
+mod scan_out;
+mod source;
+mod svg;
+
+pub use atomic::AtomicFile;
+pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
+pub use cdr::LaserScanMsg;
+pub use csm::CsmReader;
+pub use dat::{DatOptions, DatReader};
+pub use error::{Location, ReadError, ReadErrorKind, WriteError};
+pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
+pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
+pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};
+pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_topics};
+pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
+pub use scan_json::LaserScanJsonReader;
+pub use scan_out::{ScanFormat, ScanWriter};
+pub use svg::{SvgFigure, SvgStyle, map_svg, scan_svg};

@@ -1,0 +1,186 @@
+//! The thesis simulator's `.dat` range images, read and written through glm-sim's
+//! implementation (one copy of the format; see `glm_sim::DatReader`).
+//!
+//! Each shot: the robot pose `x y θ` (mm, mm, degrees), then n pairs `angle range`
+//! (degrees relative to the heading, mm), wrapped at any width. The beam count n is
+//! [`DatOptions::beams`] or, when `None`, detected from the first shot's regular angle
+//! sequence. Ranges at or above [`DatOptions::range_max`] (32 m, the thesis laser) are
+//! "no return".
+use crate::error::{Location, ReadError, ReadErrorKind};
+use crate::log::LogScan;
+use crate::source::open_text;
+use glm_extract::{Scan, ScanGeometry};
+use glm_sim::{DatError, DatShot};
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+/// Options of the `.dat` reader.
+///
+/// ```
+/// let o = glm_io::DatOptions::default();
+/// assert_eq!((o.beams, o.range_max), (None, 32.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DatOptions {
+    /// Beams per shot; `None` detects it from the first shot. Default `None`.
+    pub beams: Option<usize>,
+    /// Smallest valid range, metres. Default 0.
+    pub range_min: f64,
+    /// No-return range, metres. Default 32 (SICK LMS209-S02 of the thesis).
+    pub range_max: f64,
+}
+
+impl Default for DatOptions {
+    fn default() -> Self {
+        DatOptions {
+            beams: None,
+            range_min: 0.0,
+            range_max: 32.0,
+        }
+    }
+}
+
+/// Streaming reader of `.dat` files as [`LogScan`]s (`pose` = the shot's robot pose,
+/// `world_from_sensor`; no timestamps).
+pub struct DatReader {
+    path: PathBuf,
+    inner: glm_sim::DatReader<Box<dyn BufRead + Send>>,
+    options: DatOptions,
+    index: usize,
+}
+
+impl DatReader {
+    /// Opens a `.dat` file (plain or gzipped).
+    ///
+    /// ```no_run
+    /// let r = glm_io::DatReader::open("run.dat".as_ref(), Default::default())?;
+    /// println!("{} beams per shot", r.beams_per_shot());
+    /// # Ok::<(), glm_io::ReadError>(())
+    /// ```
+    pub fn open(path: &Path, options: DatOptions) -> Result<DatReader, ReadError> {
+        let beams = match options.beams {
+            Some(n) => n,
+            None => glm_sim::detect_beams_per_shot(open_text(path)?).ok_or_else(|| {
+                ReadError::new(
+                    path,
+                    Location::Line(1),
+                    ReadErrorKind::Syntax(
+                        "cannot find the beam count of the first .dat shot (no regular angle sequence); give it explicitly"
+                            .into(),
+                    ),
+                )
+            })?,
+        };
+        if beams > crate::MAX_BEAMS {
+            return Err(ReadError::new(
+                path,
+                Location::File,
+                ReadErrorKind::TooManyBeams {
+                    declared: beams as u64,
+                    limit: crate::MAX_BEAMS,
+                },
+            ));
+        }
+        let inner =
+            glm_sim::DatReader::new(open_text(path)?, beams).map_err(|e| convert_error(path, e))?;
+        Ok(DatReader {
+            path: path.to_path_buf(),
+            inner,
+            options,
+            index: 0,
+        })
+    }
+
+    /// Beams per shot (given or detected).
+    pub fn beams_per_shot(&self) -> usize {
+        self.inner.beams_per_shot()
+    }
+
+    fn convert(&mut self, shot: DatShot) -> Result<LogScan, ReadError> {
+        let g = ScanGeometry {
+            angle_min: 0.0,
+            angle_increment: 1.0,
+            range_min: self.options.range_min,
+            range_max: self.options.range_max,
+        };
+        let scan = Scan::from_polar(g, shot.angles, shot.ranges).map_err(|e| {
+            ReadError::new(&self.path, Location::Message(self.index as u64), e.into())
+        })?;
+        let mut s = LogScan::new(self.index, scan);
+        s.pose = Some(shot.pose);
+        self.index += 1;
+        Ok(s)
+    }
+}
+
+fn convert_error(path: &Path, e: DatError) -> ReadError {
+    let (at, kind) = match e {
+        DatError::Io(e) => (Location::File, ReadErrorKind::Io(e)),
+        DatError::NotANumber { line, token } => (
+            Location::Line(line as u64),
+            ReadErrorKind::Syntax(format!("{token:?} is not a number")),
+        ),
+        DatError::InvalidValue {
+            line,
+            token,
+            reason,
+        } => (
+            Location::Line(line as u64),
+            ReadErrorKind::Syntax(format!("invalid value {token:?} ({reason})")),
+        ),
+        DatError::Truncated {
+            line,
+            expected,
+            got,
+        } => (
+            Location::Line(line as u64),
+            ReadErrorKind::Syntax(format!(
+                "the file ends in the middle of a shot ({got} of {expected} numbers)"
+            )),
+        ),
+        other => (Location::File, ReadErrorKind::Syntax(other.to_string())),
+    };
+    ReadError::new(path, at, kind)
+}
+
+impl Iterator for DatReader {
+    type Item = Result<LogScan, ReadError>;
+    fn next(&mut self) -> Option<Self::Item> {
+        match self.inner.next()? {
+            Ok(shot) => Some(self.convert(shot)),
+            Err(e) => Some(Err(convert_error(&self.path, e))),
+        }
+    }
+}
+
+/// Writes one record as a `.dat` shot (pose or the origin; invalid readings as the
+/// scan's `range_max` when finite, else 0, both "no return" to a reader).
+pub(crate) fn write_dat_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> std::io::Result<()> {
+    let g = s.scan.geometry();
+    let no_return = if g.range_max.is_finite() {
+        g.range_max
+    } else {
+        0.0
+    };
+    let ranges: Vec<f64> = (0..s.scan.len())
+        .map(|i| {
+            if s.scan.is_valid(i) {
+                s.scan.range(i)
+            } else {
+                no_return
+            }
+        })
+        .collect();
+    let pose = s.pose.unwrap_or_default();
+    glm_sim::write_dat_shot(
+        out,
+        &pose,
+        s.scan.angles(),
+        &ranges,
+        &glm_sim::DatFormat::default(),
+    )
+    .map_err(|e| match e {
+        DatError::Io(e) => e,
+        other => std::io::Error::other(other.to_string()),
+    })
+}

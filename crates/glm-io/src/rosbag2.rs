@@ -1,0 +1,341 @@
+//! ROS 2 bags with sqlite3 storage: a directory with `metadata.yaml` and one or more
+//! `.db3` files whose `messages` table holds CDR payloads (see [`crate::LaserScanMsg`]).
+//!
+//! Messages of the chosen `sensor_msgs/msg/LaserScan` topic are read in bag time order,
+//! a page at a time, so a long bag never sits in memory. The topic is the one given,
+//! else the only LaserScan topic, else `/scan`.
+use crate::cdr::LaserScanMsg;
+use crate::error::{Location, ReadError, ReadErrorKind};
+use crate::log::LogScan;
+use rusqlite::{Connection, OpenFlags};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+
+/// The ROS 2 type name of laser scans.
+pub const LASER_SCAN_TYPE: &str = "sensor_msgs/msg/LaserScan";
+
+const PAGE: i64 = 128;
+
+/// The parts of a bag's `metadata.yaml` that the reader needs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BagMetadata {
+    /// `storage_identifier` (`sqlite3` or `mcap`).
+    pub storage: String,
+    /// `relative_file_paths`, relative to the bag directory.
+    pub files: Vec<String>,
+}
+
+impl BagMetadata {
+    /// Parses the few fields needed from the text of `metadata.yaml` (a line-based
+    /// reading of the fixed layout rosbag2 writes; unknown keys are ignored).
+    ///
+    /// ```
+    /// let m = glm_io::BagMetadata::parse("rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths:\n    - b_0.db3\n  files: []\n");
+    /// assert_eq!(m.storage, "sqlite3");
+    /// assert_eq!(m.files, vec!["b_0.db3"]);
+    /// ```
+    pub fn parse(text: &str) -> BagMetadata {
+        let mut m = BagMetadata::default();
+        let mut in_files = false;
+        for line in text.lines() {
+            let trimmed = line.trim();
+            if let Some(v) = trimmed.strip_prefix("storage_identifier:") {
+                m.storage = unquote(v);
+                in_files = false;
+            } else if trimmed.starts_with("relative_file_paths:") {
+                in_files = true;
+            } else if in_files {
+                match trimmed.strip_prefix("- ") {
+                    Some(v) => m.files.push(unquote(v)),
+                    None => in_files = false,
+                }
+            }
+        }
+        m
+    }
+}
+
+fn unquote(v: &str) -> String {
+    v.trim().trim_matches(|c| c == '"' || c == '\'').to_string()
+}
+
+/// Resolves what the user named (a bag directory, its `metadata.yaml`, or one `.db3`)
+/// into the bag's metadata and its database files.
+pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), ReadError> {
+    let meta_path = if path.is_dir() {
+        Some(path.join("metadata.yaml"))
+    } else if path.file_name().is_some_and(|n| n == "metadata.yaml") {
+        Some(path.to_path_buf())
+    } else {
+        None
+    };
+    match meta_path {
+        Some(mp) => {
+            let text = std::fs::read_to_string(&mp)
+                .map_err(|e| ReadError::new(&mp, Location::File, ReadErrorKind::Io(e)))?;
+            let meta = BagMetadata::parse(&text);
+            if meta.files.is_empty() {
+                return Err(ReadError::new(
+                    &mp,
+                    Location::File,
+                    ReadErrorKind::Syntax("no relative_file_paths in bag metadata".into()),
+                ));
+            }
+            let dir = mp.parent().unwrap_or(Path::new(".")).to_path_buf();
+            let files = meta.files.iter().map(|f| dir.join(f)).collect();
+            Ok((meta, files))
+        }
+        None => Ok((
+            BagMetadata {
+                storage: "sqlite3".into(),
+                files: vec![path.display().to_string()],
+            },
+            vec![path.to_path_buf()],
+        )),
+    }
+}
+
+/// A topic of a bag database.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BagTopic {
+    /// Topic name, e.g. `/scan`.
+    pub name: String,
+    /// ROS type, e.g. `sensor_msgs/msg/LaserScan`.
+    pub type_name: String,
+    /// Messages on the topic in this database.
+    pub count: u64,
+}
+
+/// Streaming reader of the LaserScan messages of a ROS 2 sqlite3 bag.
+///
+/// ```no_run
+/// let reader = glm_io::Ros2BagReader::open("bags/run1".as_ref(), None)?;
+/// println!("topic {}", reader.topic());
+/// for scan in reader {
+///     let scan = scan?;
+///     println!("{:?}: {} beams", scan.timestamp, scan.scan.len());
+/// }
+/// # Ok::<(), glm_io::ReadError>(())
+/// ```
+pub struct Ros2BagReader {
+    files: VecDeque<PathBuf>,
+    wanted: Option<String>,
+    topic: String,
+    current: Option<(PathBuf, Connection, i64)>,
+    cursor: (i64, i64),
+    page: VecDeque<(i64, Vec<u8>)>,
+    index: usize,
+    failed: bool,
+}
+
+fn sql_err(path: &Path, e: rusqlite::Error) -> ReadError {
+    ReadError::new(path, Location::File, ReadErrorKind::Sqlite(e.to_string()))
+}
+
+/// The topics of one bag database.
+pub fn bag_topics(db: &Path) -> Result<Vec<BagTopic>, ReadError> {
+    let conn = open_db(db)?;
+    topics_of(db, &conn)
+}
+
+fn open_db(db: &Path) -> Result<Connection, ReadError> {
+    if !db.is_file() {
+        return Err(ReadError::new(
+            db,
+            Location::File,
+            ReadErrorKind::Io(std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "bag database not found",
+            )),
+        ));
+    }
+    Connection::open_with_flags(
+        db,
+        OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+    )
+    .map_err(|e| sql_err(db, e))
+}
+
+fn topics_of(db: &Path, conn: &Connection) -> Result<Vec<BagTopic>, ReadError> {
+    let mut stmt = conn
+        .prepare(
+            "SELECT t.name, t.type, (SELECT COUNT(*) FROM messages m WHERE m.topic_id = t.id) \
+             FROM topics t ORDER BY t.id",
+        )
+        .map_err(|e| sql_err(db, e))?;
+    let rows = stmt
+        .query_map([], |r| {
+            Ok(BagTopic {
+                name: r.get(0)?,
+                type_name: r.get(1)?,
+                count: r.get::<_, i64>(2)? as u64,
+            })
+        })
+        .map_err(|e| sql_err(db, e))?;
+    rows.collect::<Result<Vec<_>, _>>()
+        .map_err(|e| sql_err(db, e))
+}
+
+/// Picks the LaserScan topic: `wanted` if given, else the only one, else `/scan`.
+pub(crate) fn choose_topic<'a>(
+    laser_topics: impl Iterator<Item = &'a str> + Clone,
+    wanted: Option<&str>,
+) -> Result<String, ReadErrorKind> {
+    let all: Vec<&str> = laser_topics.clone().collect();
+    let missing = |w: &str| ReadErrorKind::MissingTopic {
+        wanted: w.to_string(),
+        available: all.join(", "),
+    };
+    match wanted {
+        Some(w) => all
+            .iter()
+            .find(|t| **t == w)
+            .map(|t| t.to_string())
+            .ok_or_else(|| missing(w)),
+        None => match all.as_slice() {
+            [one] => Ok(one.to_string()),
+            _ => all
+                .iter()
+                .find(|t| **t == "/scan")
+                .map(|t| t.to_string())
+                .ok_or_else(|| missing("(any; give one with --topic)")),
+        },
+    }
+}
+
+impl Ros2BagReader {
+    /// Opens a bag (its directory, its `metadata.yaml`, or a single `.db3`) and selects
+    /// the LaserScan topic (`topic`, or automatic when `None`). Fails when the topic is
+    /// absent or the storage is not sqlite3.
+    pub fn open(path: &Path, topic: Option<&str>) -> Result<Ros2BagReader, ReadError> {
+        let (meta, files) = bag_files(path)?;
+        if meta.storage != "sqlite3" {
+            return Err(ReadError::new(
+                path,
+                Location::File,
+                ReadErrorKind::UnknownFormat(format!(
+                    "bag storage {:?} (this reader handles sqlite3; read an mcap bag's .mcap file directly)",
+                    meta.storage
+                )),
+            ));
+        }
+        let first = files.first().cloned().unwrap_or_else(|| path.to_path_buf());
+        let conn = open_db(&first)?;
+        let topics = topics_of(&first, &conn)?;
+        let lasers = topics
+            .iter()
+            .filter(|t| t.type_name == LASER_SCAN_TYPE)
+            .map(|t| t.name.as_str());
+        let topic =
+            choose_topic(lasers, topic).map_err(|k| ReadError::new(&first, Location::File, k))?;
+        Ok(Ros2BagReader {
+            files: files.into(),
+            wanted: Some(topic.clone()),
+            topic,
+            current: None,
+            cursor: (i64::MIN, i64::MIN),
+            page: VecDeque::new(),
+            index: 0,
+            failed: false,
+        })
+    }
+
+    /// The topic being read.
+    pub fn topic(&self) -> &str {
+        &self.topic
+    }
+
+    fn next_file(&mut self) -> Result<bool, ReadError> {
+        let Some(db) = self.files.pop_front() else {
+            return Ok(false);
+        };
+        let conn = open_db(&db)?;
+        let id: Option<i64> = conn
+            .query_row(
+                "SELECT id FROM topics WHERE name = ?1 AND type = ?2",
+                (self.wanted.as_deref().unwrap_or_default(), LASER_SCAN_TYPE),
+                |r| r.get(0),
+            )
+            .map(Some)
+            .or_else(|e| match e {
+                rusqlite::Error::QueryReturnedNoRows => Ok(None),
+                e => Err(sql_err(&db, e)),
+            })?;
+        // A split bag may lack the topic in some files: then that file holds no scans.
+        self.current = Some((db, conn, id.unwrap_or(i64::MIN)));
+        self.cursor = (i64::MIN, i64::MIN);
+        Ok(true)
+    }
+
+    fn fill_page(&mut self) -> Result<(), ReadError> {
+        loop {
+            if self.current.is_none() && !self.next_file()? {
+                return Ok(());
+            }
+            {
+                let Some((db, conn, topic_id)) = &self.current else {
+                    return Ok(());
+                };
+                let mut stmt = conn
+                    .prepare_cached(
+                        "SELECT id, timestamp, data FROM messages WHERE topic_id = ?1 \
+                         AND (timestamp > ?2 OR (timestamp = ?2 AND id > ?3)) \
+                         ORDER BY timestamp, id LIMIT ?4",
+                    )
+                    .map_err(|e| sql_err(db, e))?;
+                let rows = stmt
+                    .query_map((topic_id, self.cursor.0, self.cursor.1, PAGE), |r| {
+                        Ok((
+                            r.get::<_, i64>(0)?,
+                            r.get::<_, i64>(1)?,
+                            r.get::<_, Vec<u8>>(2)?,
+                        ))
+                    })
+                    .map_err(|e| sql_err(db, e))?;
+                for row in rows {
+                    let (id, ts, data) = row.map_err(|e| sql_err(db, e))?;
+                    self.cursor = (ts, id);
+                    self.page.push_back((ts, data));
+                }
+            }
+            if !self.page.is_empty() {
+                return Ok(());
+            }
+            self.current = None;
+        }
+    }
+
+    fn current_path(&self) -> PathBuf {
+        self.current
+            .as_ref()
+            .map(|c| c.0.clone())
+            .unwrap_or_default()
+    }
+}
+
+impl Iterator for Ros2BagReader {
+    type Item = Result<LogScan, ReadError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        if self.page.is_empty()
+            && let Err(e) = self.fill_page()
+        {
+            self.failed = true;
+            return Some(Err(e));
+        }
+        let (bag_time, data) = self.page.pop_front()?;
+        let index = self.index;
+        self.index += 1;
+        let result = LaserScanMsg::from_cdr(&data)
+            .map_err(ReadErrorKind::Cdr)
+            .and_then(|msg| LogScan::from_laser_scan(index, msg, Some(bag_time)))
+            .map_err(|k| ReadError::new(self.current_path(), Location::Message(index as u64), k));
+        if result.is_err() {
+            self.failed = true;
+        }
+        Some(result)
+    }
+}
