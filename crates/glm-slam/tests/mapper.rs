@@ -1,0 +1,70 @@
+//! The mapper on 50 simulated scans with noisy odometry.
+mod common;
+use common::*;
+use glm_fit::{Pose2, rng_from_seed};
+use glm_slam::{Mapper, MapperOptions, MotionModel, ate, matcher, rpe};
+use rand::RngExt;
+
+/// A loop through the room: true poses and noisy odometry (σ 2 cm and 1° per step,
+/// biased, so that dead reckoning drifts).
+fn trajectory(n: usize, seed: u64) -> (Vec<Pose2>, Vec<Pose2>) {
+    let mut rng = rng_from_seed(seed);
+    let (mut truth, mut odom) = (vec![Pose2::new(-2.5, -1.5, 0.2)], vec![Pose2::new(-2.5, -1.5, 0.2)]);
+    for i in 1..n {
+        let step = Pose2::new(0.12, 0.0, if i % 10 < 5 { 0.09 } else { 0.02 });
+        let noisy = Pose2::new(
+            step.x() * 1.05 + rng.random_range(-0.02..0.02),
+            rng.random_range(-0.02..0.02),
+            step.theta() + rng.random_range(-1.0..1.0f64).to_radians(),
+        );
+        truth.push(truth[i - 1] * step);
+        odom.push(odom[i - 1] * noisy);
+    }
+    (truth, odom)
+}
+
+#[test]
+fn mapper_on_50_scans_stays_within_5_cm_ate() {
+    let walls = room();
+    let (truth, odom) = trajectory(50, 3);
+    let dead_reckoning = ate(&odom, &truth).unwrap();
+    let mut rng = rng_from_seed(9);
+    for name in ["glm", "lines+glm"] {
+        let mut m = Mapper::new(matcher(name).unwrap(), MapperOptions::default());
+        for (t, o) in truth.iter().zip(&odom) {
+            let scan = cast(&walls, *t, 0.01, &mut rng);
+            m.add(&scan, &lines_of(&scan), Some(*o));
+        }
+        let e = ate(m.trajectory(), &truth).unwrap();
+        assert!(e < 0.05, "{name}: ATE {e} m (dead reckoning {dead_reckoning})");
+        assert!(e < dead_reckoning / 2.0, "{name}: {e} vs {dead_reckoning}");
+        assert_eq!(m.failures(), 0);
+        let worst = rpe(m.trajectory(), &truth)
+            .iter()
+            .map(|e| e.translation)
+            .fold(0.0, f64::max);
+        assert!(worst < 0.02, "{name}: worst RPE {worst}");
+        // The global line map merged the walls seen repeatedly.
+        assert!(m.lines().len() < 60, "{} global lines", m.lines().len());
+        assert!(m.lines().iter().any(|l| l.scans >= 20));
+        assert!(!m.points().is_empty());
+    }
+}
+
+#[test]
+fn mapper_without_odometry_uses_constant_velocity() {
+    let walls = room();
+    let (truth, _) = trajectory(30, 4);
+    let mut rng = rng_from_seed(10);
+    let opts = MapperOptions {
+        motion_model: MotionModel::ConstantVelocity,
+        ..MapperOptions::default()
+    };
+    let mut m = Mapper::new(matcher("glm").unwrap(), opts);
+    for t in &truth {
+        let scan = cast(&walls, *t, 0.01, &mut rng);
+        m.add(&scan, &lines_of(&scan), None);
+    }
+    let e = ate(m.trajectory(), &truth).unwrap();
+    assert!(e < 0.05, "ATE {e}");
+}
