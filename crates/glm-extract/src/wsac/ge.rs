@@ -18,8 +18,8 @@
 //! same with `s_i − W_ij`. Column sums are recomputed from their (few) terms on every
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::refine_tukey;
-use super::{Hyp, RefineOptions, WsacOptionsError, check};
-use crate::{Extractor, LineMap, Scan, SldOptions, split_segments};
+use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, precise};
+use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K, tukey_weight};
 use rand::RngExt;
 use rand_distr::StandardNormal;
@@ -105,6 +105,17 @@ pub struct WsacGeOptions {
     /// SLD parameters of the segment penalty and of `split_segments`.
     /// Default [`SldOptions::default`].
     pub sld: SldOptions,
+    /// λ (rad): consecutive members of a row segment are also cut when farther
+    /// apart than a surface at incidence ≤ 90° − λ allows (as
+    /// [`WsacOptions::min_grazing_angle`](crate::WsacOptions::min_grazing_angle)). 0
+    /// disables. Default 5°.
+    pub min_grazing_angle: f64,
+    /// Beyond the thesis: final lines with a larger α standard deviation (rad) are
+    /// not reported. Default ∞.
+    pub max_alpha_std: f64,
+    /// Beyond the thesis: final lines with a larger r standard deviation (m) are not
+    /// reported. Default 0.03 m.
+    pub max_r_std: f64,
     /// n_min: a row segment with fewer points gets c = 0. Default 3. (The thesis's
     /// "n_min = 1 for isolated points" counts with ≤; here n_min = 2 removes isolated
     /// points.)
@@ -112,6 +123,11 @@ pub struct WsacGeOptions {
     /// N_min (m): a row segment whose first and last points are closer has its
     /// weights multiplied by `penalty_factor`. Default 0.05 m.
     pub penalty_min_length: f64,
+    /// Beyond the thesis: a row segment whose points fill less than this fraction of
+    /// the beams it spans gets c = 0 (see
+    /// [`WsacOptions::min_segment_density`](crate::WsacOptions::min_segment_density)).
+    /// 0 disables. Default 0.3.
+    pub penalty_min_density: f64,
     /// k_p < 1: the penalty factor. Default 0.5.
     pub penalty_factor: f64,
     /// Reject a hypothesis similar (app. B) to a line of the map without evaluating
@@ -122,11 +138,18 @@ pub struct WsacGeOptions {
     pub similarity: LineSimilarity,
     /// IRLS refinement of the final lines.
     pub refine: RefineOptions,
+    /// With `split_segments`: smallest reported segment, in points. Default 5.
+    pub min_segment_points: usize,
+    /// With `split_segments`: shortest reported segment (m, first to last point).
+    /// Default 0.10 m.
+    pub min_segment_length: f64,
     /// Lines left with fewer points after the final association are dropped.
     /// Default 2 (SPEC §2.6).
     pub min_points: usize,
-    /// Beyond the thesis: report each SLD segment (with at least `min_points` points)
-    /// of a final line as its own map line. Default true.
+    /// Beyond the thesis: report each SLD segment of a final line as its own map
+    /// line, with the parameters of the whole line; segments with fewer than
+    /// `min_segment_points` points or shorter than `min_segment_length` are left
+    /// unassociated. Default true.
     pub split_segments: bool,
 }
 
@@ -141,13 +164,19 @@ impl Default for WsacGeOptions {
             hypotheses: Hypotheses::default(),
             penalty: true,
             sld: SldOptions::default(),
+            min_grazing_angle: 5f64.to_radians(),
+            max_alpha_std: f64::INFINITY,
+            max_r_std: 0.03,
             penalty_min_points: 3,
             penalty_min_length: 0.05,
             penalty_factor: 0.5,
+            penalty_min_density: 0.3,
             reject_similar: true,
             similarity: LineSimilarity::default(),
             refine: RefineOptions::default(),
             min_points: 2,
+            min_segment_points: 5,
+            min_segment_length: 0.10,
             split_segments: true,
         }
     }
@@ -188,6 +217,27 @@ impl WsacGeOptions {
             "finite and non-negative",
         )?;
         check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")?;
+        check(
+            self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
+            "min_segment_length",
+            "finite and non-negative",
+        )?;
+        check(
+            self.min_grazing_angle.is_finite()
+                && self.min_grazing_angle < std::f64::consts::FRAC_PI_2,
+            "min_grazing_angle",
+            "finite and below 90°",
+        )?;
+        check(
+            self.max_alpha_std >= 0.0 && self.max_r_std >= 0.0,
+            "max_alpha_std/max_r_std",
+            "non-negative",
+        )?;
+        check(
+            self.penalty_min_density.is_finite() && (0.0..=1.0).contains(&self.penalty_min_density),
+            "penalty_min_density",
+            "in [0, 1]",
+        )?;
         match self.hypotheses {
             Hypotheses::Points { sigma_k } => {
                 check(pos(sigma_k), "hypotheses.sigma_k", "finite and positive")
@@ -302,6 +352,7 @@ struct GeScratch {
     q_w: Vec<f64>,
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
+    tmp: Vec<Range<usize>>,
     // Final association.
     assign: Vec<u8>,
     bucket: Vec<usize>,
@@ -706,13 +757,23 @@ impl WsacGe {
         sc.members.clear();
         sc.members
             .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
-        sc.segs.clear();
-        split_segments(scan, &sc.members, &o.sld, &mut sc.segs);
+        cut_segments(
+            scan,
+            &sc.members,
+            &o.sld,
+            o.min_grazing_angle,
+            o.sigma,
+            &mut sc.segs,
+            &mut sc.tmp,
+        );
         for seg in &sc.segs {
-            let factor = if seg.len() < o.penalty_min_points {
+            let (a, b) = (sc.q_idx[seg.start] as usize, sc.q_idx[seg.end - 1] as usize);
+            let beams = (sc.sidx[b] - sc.sidx[a] + 1) as f64;
+            let factor = if seg.len() < o.penalty_min_points
+                || (seg.len() as f64) < o.penalty_min_density * beams
+            {
                 0.0
             } else {
-                let (a, b) = (sc.q_idx[seg.start] as usize, sc.q_idx[seg.end - 1] as usize);
                 let len = (sc.px[b] - sc.px[a]).hypot(sc.py[b] - sc.py[a]);
                 if len < o.penalty_min_length {
                     o.penalty_factor
@@ -878,26 +939,29 @@ impl WsacGe {
             ) else {
                 continue;
             };
+            if !precise(&r.covariance, o.max_alpha_std, o.max_r_std) {
+                continue;
+            }
             if o.split_segments {
-                sc.segs.clear();
-                split_segments(scan, &sc.bucket, &o.sld, &mut sc.segs);
+                cut_segments(
+                    scan,
+                    &sc.bucket,
+                    &o.sld,
+                    o.min_grazing_angle,
+                    o.sigma,
+                    &mut sc.segs,
+                    &mut sc.tmp,
+                );
                 if sc.segs.len() > 1 {
+                    // Every segment carries the parameters of the whole line; stray
+                    // pieces smaller than a penalty segment are left unassociated.
+                    let min = o.min_points.max(o.min_segment_points).max(2);
                     for seg in &sc.segs {
-                        let pts = &sc.bucket[seg.clone()];
-                        if pts.len() < o.min_points.max(2) {
-                            continue;
-                        }
-                        if let Some(rs) = refine_tukey(
-                            x,
-                            y,
-                            pts,
-                            r.line,
-                            o.sigma,
-                            o.tukey_k,
-                            &o.refine,
-                            &mut sc.resid,
-                        ) {
-                            let _ = out.push(scan, rs.line, rs.covariance, pts.iter().copied());
+                        let (a, b) = (sc.bucket[seg.start], sc.bucket[seg.end - 1]);
+                        let len = (x[b] - x[a]).hypot(y[b] - y[a]);
+                        if seg.len() >= min && len >= o.min_segment_length {
+                            let pts = sc.bucket[seg.clone()].iter().copied();
+                            let _ = out.push(scan, r.line, r.covariance, pts);
                         }
                     }
                     continue;

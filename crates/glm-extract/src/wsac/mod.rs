@@ -44,6 +44,53 @@ pub(crate) fn check(
     }
 }
 
+/// SLD (SPEC §2.3) on `members`, then a further cut between consecutive members
+/// farther apart than a surface seen at incidence ≤ 90° − λ can put them (Borges &
+/// Aldon's bound, SPEC §2.2: `d > r_min · sin Δφ / sin(λ − Δφ) + 3σ`). SLD alone never
+/// cuts members at most k_d beams apart, so a line crossing a near object and a far
+/// wall in adjacent beams would otherwise make one segment. `lambda ≤ 0` disables the
+/// bound.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn cut_segments(
+    scan: &Scan,
+    members: &[usize],
+    sld: &SldOptions,
+    lambda: f64,
+    sigma: f64,
+    segs: &mut Vec<Range<usize>>,
+    tmp: &mut Vec<Range<usize>>,
+) {
+    segs.clear();
+    if lambda <= 0.0 {
+        split_segments(scan, members, sld, segs);
+        return;
+    }
+    tmp.clear();
+    split_segments(scan, members, sld, tmp);
+    let (x, y) = (scan.x(), scan.y());
+    for seg in tmp.drain(..) {
+        let mut start = seg.start;
+        for k in seg.start + 1..seg.end {
+            let (i, j) = (members[k - 1], members[k]);
+            let dphi = (scan.angle(j) - scan.angle(i)).abs();
+            if dphi < lambda {
+                let r_min = scan.range(i).min(scan.range(j));
+                let bound = r_min * dphi.sin() / (lambda - dphi).sin() + 3.0 * sigma;
+                if (x[j] - x[i]).hypot(y[j] - y[i]) > bound {
+                    segs.push(start..k);
+                    start = k;
+                }
+            }
+        }
+        segs.push(start..seg.end);
+    }
+}
+
+/// Whether a line's standard deviations are within the reporting limits.
+pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64) -> bool {
+    cov[(0, 0)].sqrt() <= max_alpha_std && cov[(1, 1)].sqrt() <= max_r_std
+}
+
 /// Options of [`Wsac`]. Defaults follow SPEC §2.5 and the thesis's examples, scaled to
 /// the realistic window size; all lengths in metres.
 ///
@@ -78,11 +125,28 @@ pub struct WsacOptions {
     /// SLD parameters for cutting the gathered points into segments (SPEC §2.3).
     /// Default [`SldOptions::default`] (k_d = 2 beams, t_b = 0.25 m).
     pub sld: SldOptions,
+    /// λ (rad): beyond the thesis, consecutive members of a segment are also cut
+    /// when farther apart than a surface at incidence ≤ 90° − λ allows (see the
+    /// module docs). 0 disables. Default 5°.
+    pub min_grazing_angle: f64,
+    /// Beyond the thesis: lines whose first-order standard deviation of α (rad)
+    /// exceeds this are not reported (their points stay associated). Default ∞.
+    pub max_alpha_std: f64,
+    /// Beyond the thesis: lines whose standard deviation of r (m, sensor frame)
+    /// exceeds this are not reported; far, short, grazing segments have a long lever
+    /// arm. Default 0.03 m.
+    pub max_r_std: f64,
     /// Segments with fewer points are dropped from the gathered set. Default 5.
     pub min_segment_points: usize,
     /// Segments whose first and last points are closer (m) are dropped. Default
-    /// 0.10 m (half the benchmark world's smallest wall).
+    /// 0.15 m (chosen on a tuning seed; a 20 cm wall still passes).
     pub min_segment_length: f64,
+    /// Beyond the thesis: segments whose members fill less than this fraction of the
+    /// beams they span (first to last member) are dropped. A wall seen with the
+    /// benchmark noise fills about 0.65; a chance alignment of short readings (case
+    /// B) near the sensor, which SLD's fixed distance test cannot split, fills far
+    /// less. 0 disables. Default 0.3.
+    pub min_segment_density: f64,
     /// Gather–prune–refine passes (≥ 1). The thesis does one pass: gather with the
     /// local two-point line, prune, refine. Further passes gather again with the
     /// refined line (stopping early when the set no longer changes), which recovers
@@ -91,8 +155,9 @@ pub struct WsacOptions {
     /// IRLS refinement options.
     pub refine: RefineOptions,
     /// Beyond the thesis: report each surviving SLD segment of a line as its own map
-    /// line (refined on its points), instead of one line spanning all of them (e.g.
-    /// both sides of a door). Default true: segments are what SPEC §4 scores.
+    /// line — with the parameters and covariance of the whole line, fitted on all its
+    /// points — instead of one map line whose segment spans all of them (e.g. both
+    /// sides of a doorway). Default true: segments are what SPEC §4 scores.
     pub split_segments: bool,
 }
 
@@ -107,8 +172,12 @@ impl Default for WsacOptions {
             tukey_k: TUKEY_K,
             band: 0.06,
             sld: SldOptions::default(),
+            min_grazing_angle: 5f64.to_radians(),
+            max_alpha_std: f64::INFINITY,
+            max_r_std: 0.03,
             min_segment_points: 5,
-            min_segment_length: 0.10,
+            min_segment_length: 0.15,
+            min_segment_density: 0.3,
             passes: 3,
             refine: RefineOptions::default(),
             split_segments: true,
@@ -152,6 +221,22 @@ impl WsacOptions {
             self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
             "min_segment_length",
             "finite and non-negative",
+        )?;
+        check(
+            self.min_segment_density.is_finite() && (0.0..=1.0).contains(&self.min_segment_density),
+            "min_segment_density",
+            "in [0, 1]",
+        )?;
+        check(
+            self.min_grazing_angle.is_finite()
+                && self.min_grazing_angle < std::f64::consts::FRAC_PI_2,
+            "min_grazing_angle",
+            "finite and below 90°",
+        )?;
+        check(
+            self.max_alpha_std >= 0.0 && self.max_r_std >= 0.0,
+            "max_alpha_std/max_r_std",
+            "non-negative",
         )?;
         check(self.passes >= 1, "passes", "at least 1")?;
         check(
@@ -206,6 +291,7 @@ struct WsacScratch {
     prev: Vec<usize>,
     segs: Vec<Range<usize>>,
     kept_segs: Vec<Range<usize>>,
+    tmp: Vec<Range<usize>>,
     resid: Vec<f64>,
 }
 
@@ -336,6 +422,7 @@ impl Wsac {
             prev,
             segs,
             kept_segs,
+            tmp,
             resid,
         } = sc;
         let mut line = hyp.line();
@@ -349,14 +436,25 @@ impl Wsac {
                     .copied()
                     .filter(|&i| h.e(x[i], y[i]).abs() < o.band),
             );
-            segs.clear();
-            split_segments(scan, members, &o.sld, segs);
+            cut_segments(
+                scan,
+                members,
+                &o.sld,
+                o.min_grazing_angle,
+                o.sigma,
+                segs,
+                tmp,
+            );
             kept.clear();
             kept_segs.clear();
             for seg in segs.iter() {
                 let (first, last) = (members[seg.start], members[seg.end - 1]);
                 let len = (x[last] - x[first]).hypot(y[last] - y[first]);
-                if seg.len() >= o.min_segment_points.max(2) && len >= o.min_segment_length {
+                let density = seg.len() as f64 / (last - first + 1) as f64;
+                if seg.len() >= o.min_segment_points.max(2)
+                    && len >= o.min_segment_length
+                    && density >= o.min_segment_density
+                {
                     let st = kept.len();
                     kept.extend_from_slice(&members[seg.clone()]);
                     kept_segs.push(st..kept.len());
@@ -385,15 +483,18 @@ impl Wsac {
         for &i in kept.iter() {
             assoc[i] = true;
         }
+        if !precise(&r.covariance, o.max_alpha_std, o.max_r_std) {
+            return true;
+        }
         if o.split_segments && kept_segs.len() > 1 {
+            // Every segment carries the parameters of the whole line.
             for seg in kept_segs.iter() {
-                let pts = &kept[seg.clone()];
-                if let Some(rs) =
-                    refine_tukey(x, y, pts, line, o.sigma, o.tukey_k, &o.refine, resid)
-                {
-                    // Cannot fail: at least two valid points.
-                    let _ = out.push(scan, rs.line, rs.covariance, pts.iter().copied());
-                }
+                let _ = out.push(
+                    scan,
+                    r.line,
+                    r.covariance,
+                    kept[seg.clone()].iter().copied(),
+                );
             }
         } else {
             let _ = out.push(scan, r.line, r.covariance, kept.iter().copied());
