@@ -2,6 +2,12 @@
 use thiserror::Error;
 
 /// Why a geometric construction failed.
+///
+/// ```
+/// use glm_fit::{GeometryError, Line, Point2};
+/// let p = Point2::new(1.0, 1.0);
+/// assert_eq!(Line::through_points(p, p), Err(GeometryError::CoincidentPoints));
+/// ```
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum GeometryError {
     /// A coordinate or parameter was NaN or infinite.
@@ -19,6 +25,12 @@ pub enum GeometryError {
 }
 
 /// Why a line could not be fitted.
+///
+/// ```
+/// use glm_fit::{FitError, LineEstimator, Point2, Tls};
+/// let err = Tls.fit(&[Point2::new(0.0, 0.0)], None, &mut glm_fit::rng_from_seed(0));
+/// assert_eq!(err, Err(FitError::TooFewPoints { needed: 2, got: 1 }));
+/// ```
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FitError {
     /// Fewer usable points than the estimator needs.

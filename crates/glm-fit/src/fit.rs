@@ -5,6 +5,14 @@ use serde::{Deserialize, Serialize};
 
 /// Residual statistics of a fit over the points it gave positive weight
 /// (or, for consensus estimators, over its inliers).
+///
+/// ```
+/// use glm_fit::{LineEstimator, Point2, Tls};
+/// let pts = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.1), Point2::new(2.0, 0.0)];
+/// let fit = Tls.fit(&pts, None, &mut glm_fit::rng_from_seed(0)).unwrap();
+/// assert_eq!(fit.residuals.count, 3);
+/// assert!(fit.residuals.max_abs >= fit.residuals.rms && fit.residuals.rms >= fit.residuals.mean_abs);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ResidualStats {
     /// Number of points the statistics cover.
@@ -46,6 +54,15 @@ impl ResidualStats {
 }
 
 /// The result of fitting one line.
+///
+/// ```
+/// use glm_fit::{LineEstimator, Point2, Ransac};
+/// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64 * 0.1, 1.0)).chain([Point2::new(0.5, 3.0)]).collect();
+/// let fit = Ransac::default().fit(&pts, None, &mut glm_fit::rng_from_seed(0)).unwrap();
+/// assert_eq!(fit.inliers.as_deref(), Some(&(0..10).collect::<Vec<_>>()[..]));
+/// assert_eq!(fit.iterations, 100); // trials
+/// assert!(fit.converged && fit.covariance(0.02)[(1, 1)] > 0.0);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LineFit {
     /// The fitted line, normalised.
@@ -85,6 +102,16 @@ impl LineFit {
 ///
 /// `weights`, when given, has one non-negative weight per point; estimators that do
 /// not use weights say so in their docs. Deterministic estimators ignore `rng`.
+///
+/// ```
+/// use glm_fit::{Hough, LineEstimator, Msac, Point2, Tls};
+/// let pts: Vec<_> = (0..20).map(|i| Point2::new(i as f64 * 0.05, 2.0)).collect();
+/// let estimators: Vec<Box<dyn LineEstimator>> = vec![Box::new(Tls), Box::new(Msac::default()), Box::new(Hough::default())];
+/// for e in &estimators {
+///     let fit = e.fit(&pts, None, &mut glm_fit::rng_from_seed(1)).unwrap();
+///     assert!((fit.line.r() - 2.0).abs() < 1e-9);
+/// }
+/// ```
 pub trait LineEstimator {
     /// Fits one line to `points`.
     fn fit(
@@ -122,12 +149,23 @@ pub struct Moments {
 
 impl Moments {
     /// An empty accumulator.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Moments::new().count(), 0);
+    /// ```
     pub fn new() -> Moments {
         Moments::default()
     }
 
     /// An empty accumulator whose coordinates are taken relative to `(x, y)`; use a
     /// point near the data (e.g. its mean) for the best accuracy.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::with_shift(1000.0, 1000.0);
+    /// m.add(1000.0, 1001.0, 1.0);
+    /// m.add(1000.0, 1002.0, 1.0);
+    /// assert!((m.line().unwrap().r() - 1000.0).abs() < 1e-9);
+    /// ```
     pub fn with_shift(x: f64, y: f64) -> Moments {
         Moments {
             shift: Some((x, y)),
@@ -136,16 +174,36 @@ impl Moments {
     }
 
     /// Forgets every point (and the shift).
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// m.add(1.0, 2.0, 1.0);
+    /// m.clear();
+    /// assert_eq!(m.count(), 0);
+    /// ```
     pub fn clear(&mut self) {
         *self = Moments::default();
     }
 
     /// Number of points added minus removed.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// m.add(1.0, 2.0, 0.5);
+    /// assert_eq!(m.count(), 1);
+    /// ```
     pub fn count(&self) -> usize {
         self.count
     }
 
     /// Sum of weights.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// m.add(1.0, 2.0, 0.5);
+    /// m.add(3.0, 2.0, 0.25);
+    /// assert_eq!(m.weight(), 0.75);
+    /// ```
     pub fn weight(&self) -> f64 {
         self.w[0]
     }
@@ -162,6 +220,13 @@ impl Moments {
     }
 
     /// Adds a point with weight `a ≥ 0`.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// m.add(0.0, 0.0, 1.0);
+    /// m.add(1.0, 1.0, 1.0);
+    /// assert!((m.line().unwrap().alpha() - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+    /// ```
     #[inline]
     pub fn add(&mut self, x: f64, y: f64, a: f64) {
         self.count += 1;
@@ -169,6 +234,13 @@ impl Moments {
     }
 
     /// Removes a point previously added with the same weight.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// for (x, y) in [(0.0, 1.0), (1.0, 1.0), (5.0, 7.0)] { m.add(x, y, 1.0); }
+    /// m.remove(5.0, 7.0, 1.0); // drop the outlier again
+    /// assert!((m.line().unwrap().r() - 1.0).abs() < 1e-12);
+    /// ```
     #[inline]
     pub fn remove(&mut self, x: f64, y: f64, a: f64) {
         self.count = self.count.saturating_sub(1);
@@ -176,6 +248,14 @@ impl Moments {
     }
 
     /// Weighted centroid, if any weight was added.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// assert!(m.centroid().is_none());
+    /// m.add(0.0, 0.0, 1.0);
+    /// m.add(2.0, 4.0, 3.0);
+    /// assert_eq!(m.centroid().unwrap(), glm_fit::Point2::new(1.5, 3.0));
+    /// ```
     pub fn centroid(&self) -> Option<Point2> {
         let (sx, sy) = self.shift?;
         if self.w[0] <= 0.0 {
@@ -199,6 +279,14 @@ impl Moments {
 
     /// The WTLS line `α = ½ atan2(−2 S_xy, S_yy − S_xx)`, `r = x̄ cos α + ȳ sin α`
     /// (SPEC §1.1), normalised.
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// m.add(1.0, 1.0, 1.0);
+    /// assert!(m.line().is_err()); // one point: no line
+    /// m.add(1.0, 3.0, 1.0);
+    /// assert!(m.line().unwrap().alpha().abs() < 1e-12);
+    /// ```
     pub fn line(&self) -> Result<Line, FitError> {
         if self.count < 2 {
             return Err(FitError::TooFewPoints {
@@ -227,6 +315,14 @@ impl Moments {
     /// First-order covariance of (α, r) for unit isotropic noise, of the line that
     /// these moments fit (`line` must be [`Moments::line`]'s result; the weights are
     /// treated as fixed).
+    ///
+    /// ```
+    /// let mut m = glm_fit::Moments::new();
+    /// for i in 0..5 { m.add(i as f64, 0.0, 1.0); } // t = −2..2 about the centroid
+    /// let line = m.line().unwrap();
+    /// let c = m.covariance_unit(&line);
+    /// assert!((c[(0, 0)] - 1.0 / 10.0).abs() < 1e-12); // var α = 1 / Σ t²
+    /// ```
     pub fn covariance_unit(&self, line: &Line) -> Matrix2 {
         let (sx, sy) = self.shift.unwrap_or((0.0, 0.0));
         let c = self.centroid().unwrap_or(Point2::new(sx, sy));

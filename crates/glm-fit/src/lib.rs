@@ -52,16 +52,38 @@ pub use geometry::segment::Segment;
 pub use geometry::similarity::{LineDifference, LineSimilarity};
 
 /// A point of the plane, in metres.
+///
+/// ```
+/// let p = glm_fit::Point2::new(1.0, 2.0);
+/// assert_eq!(p.x + p.y, 3.0);
+/// ```
 pub type Point2 = nalgebra::Point2<f64>;
 /// A vector of the plane, in metres.
+///
+/// ```
+/// let v = glm_fit::Vector2::new(3.0, 4.0);
+/// assert_eq!(v.norm(), 5.0);
+/// ```
 pub type Vector2 = nalgebra::Vector2<f64>;
 /// A 2×2 matrix; covariances of (α, r) are stored in this order.
+///
+/// ```
+/// let c = glm_fit::Matrix2::new(1.0, 0.5, 0.5, 2.0); // [var α, cov; cov, var r]
+/// assert_eq!(c[(0, 1)], c[(1, 0)]);
+/// ```
 pub type Matrix2 = nalgebra::Matrix2<f64>;
 
 /// The random number generator every random algorithm of GLM takes.
 ///
 /// Xoshiro256++ is fast, has a documented, portable output stream, and is seeded from
 /// a `u64` by [`rng_from_seed`].
+///
+/// ```
+/// use rand::RngExt;
+/// let mut rng: glm_fit::GlmRng = glm_fit::rng_from_seed(1);
+/// let x: f64 = rng.random();
+/// assert!((0.0..1.0).contains(&x));
+/// ```
 pub type GlmRng = rand::rngs::Xoshiro256PlusPlus;
 
 /// Makes the project's RNG from a seed; the same seed gives the same stream.

@@ -9,6 +9,10 @@ use crate::{FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Moments, Point
 use rand::RngExt;
 
 /// Size of a minimal sample for a line.
+///
+/// ```
+/// assert_eq!(glm_fit::LINE_SAMPLE_SIZE, 2);
+/// ```
 pub const LINE_SAMPLE_SIZE: u32 = 2;
 
 /// The number of trials of eq. 2.29, `m = log(1 − p) / log(1 − (1 − ε)^s)`: enough

@@ -11,6 +11,11 @@ use crate::{
 };
 
 /// Consistency factor of the MAD for Gaussian noise: σ ≈ 1.4826 · median(abs(e)).
+///
+/// ```
+/// // 1 / Φ⁻¹(3/4)
+/// assert!((glm_fit::MAD_TO_SIGMA * 0.674_489_750_196_08 - 1.0).abs() < 1e-12);
+/// ```
 pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 
 /// How IRLS scales the residuals before the loss: e/σ.

@@ -3,10 +3,22 @@
 use serde::{Deserialize, Serialize};
 
 /// Huber's tuning constant for 95 % efficiency under Gaussian noise.
+///
+/// ```
+/// assert_eq!(glm_fit::RobustLoss::huber(), glm_fit::RobustLoss::Huber { k: glm_fit::HUBER_K });
+/// ```
 pub const HUBER_K: f64 = 1.345;
 /// Beaton–Tukey (biweight) tuning constant for 95 % efficiency.
+///
+/// ```
+/// assert_eq!(glm_fit::tukey_weight(glm_fit::TUKEY_K, glm_fit::TUKEY_K), 0.0);
+/// ```
 pub const TUKEY_K: f64 = 4.685;
 /// Cauchy (Lorentzian) tuning constant for 95 % efficiency.
+///
+/// ```
+/// assert_eq!(glm_fit::RobustLoss::cauchy().weight(glm_fit::CAUCHY_K), 0.5);
+/// ```
 pub const CAUCHY_K: f64 = 2.385;
 
 /// A robust loss with its tuning constant `k`; residuals `e` are already divided by
@@ -42,16 +54,28 @@ pub enum RobustLoss {
 
 impl RobustLoss {
     /// Huber with k = 1.345.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::RobustLoss::huber().weight(1.0), 1.0);
+    /// ```
     pub fn huber() -> Self {
         RobustLoss::Huber { k: HUBER_K }
     }
 
     /// Beaton–Tukey with k = 4.685.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::RobustLoss::tukey().weight(4.7), 0.0);
+    /// ```
     pub fn tukey() -> Self {
         RobustLoss::Tukey { k: TUKEY_K }
     }
 
     /// Cauchy with k = 2.385.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::RobustLoss::cauchy().weight(0.0), 1.0);
+    /// ```
     pub fn cauchy() -> Self {
         RobustLoss::Cauchy { k: CAUCHY_K }
     }
@@ -88,6 +112,12 @@ impl RobustLoss {
     }
 
     /// The IRLS weight w(e) = ψ(e)/e of SPEC §1.2's table, in [0, 1].
+    ///
+    /// ```
+    /// use glm_fit::RobustLoss;
+    /// assert_eq!(RobustLoss::LeastSquares.weight(100.0), 1.0);
+    /// assert!((RobustLoss::huber().weight(-2.69) - 0.5).abs() < 1e-12);
+    /// ```
     #[inline]
     pub fn weight(&self, e: f64) -> f64 {
         let a = e.abs();

@@ -117,6 +117,15 @@ pub struct LqsState {
 
 impl LqsState {
     /// The squared residuals of the last hypothesis (partially ordered).
+    ///
+    /// ```
+    /// use glm_fit::{ConsensusCost, Line, LqsCost, LqsState, Point2};
+    /// let pts = [Point2::new(0.0, 1.0), Point2::new(1.0, 2.0)];
+    /// let mut st = LqsState::default();
+    /// LqsCost::default().prepare(&pts, None, &mut st).unwrap();
+    /// LqsCost::default().evaluate(&Line::new(1.5707963267948966, 0.0), &pts, None, &mut st);
+    /// assert_eq!(st.squared_residuals().len(), 2);
+    /// ```
     pub fn squared_residuals(&self) -> &[f64] {
         &self.e2
     }

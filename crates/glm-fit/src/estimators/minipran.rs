@@ -73,6 +73,14 @@ pub struct MinipranState {
 impl MinipranState {
     /// Number of points of positive weight of the current fit, minus the two of the
     /// sample (the trials of the binomial).
+    ///
+    /// ```
+    /// use glm_fit::{ConsensusCost, MinipranCost, MinipranState, Point2};
+    /// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64, 0.0)).collect();
+    /// let mut st = MinipranState::default();
+    /// MinipranCost::default().prepare(&pts, None, &mut st).unwrap();
+    /// assert_eq!(st.points(), 8);
+    /// ```
     pub fn points(&self) -> usize {
         self.n
     }

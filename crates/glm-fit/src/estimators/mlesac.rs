@@ -60,11 +60,29 @@ pub struct MlesacState {
 
 impl MlesacState {
     /// The outlier window ν of the current fit, metres (0 before the first fit).
+    ///
+    /// ```
+    /// use glm_fit::{ConsensusCost, MlesacCost, MlesacState, Point2};
+    /// let pts = [Point2::new(0.0, 0.0), Point2::new(3.0, 4.0)];
+    /// let mut st = MlesacState::default();
+    /// MlesacCost::default().prepare(&pts, None, &mut st).unwrap();
+    /// assert_eq!(st.window(), 5.0); // the bounding-box diagonal
+    /// ```
     pub fn window(&self) -> f64 {
         self.window
     }
 
     /// The mixing proportion γ of the last evaluated hypothesis.
+    ///
+    /// ```
+    /// use glm_fit::{ConsensusCost, Line, MlesacCost, MlesacState, Point2};
+    /// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64, 0.0)).collect();
+    /// let mut st = MlesacState::default();
+    /// let cost = MlesacCost::default();
+    /// cost.prepare(&pts, None, &mut st).unwrap();
+    /// cost.evaluate(&Line::new(1.5707963267948966, 0.0), &pts, None, &mut st);
+    /// assert!(st.gamma() > 0.99); // every point is an inlier
+    /// ```
     pub fn gamma(&self) -> f64 {
         self.gamma
     }

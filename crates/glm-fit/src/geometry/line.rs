@@ -5,6 +5,12 @@ use std::f64::consts::PI;
 
 /// Below this distance to the origin (metres) the sign of `r` is ambiguous and the
 /// normal angle is chosen in [0, π) (SPEC vocabulary).
+///
+/// ```
+/// // r ≈ 0: α is chosen in [0, π).
+/// let l = glm_fit::Line::new(-1.0, glm_fit::geometry::line::R_ZERO_EPS / 2.0);
+/// assert!(l.alpha() >= 0.0);
+/// ```
 pub const R_ZERO_EPS: f64 = 1e-12;
 
 /// A line `x cos α + y sin α = r` in polar normal form.
@@ -136,26 +142,48 @@ impl Line {
     }
 
     /// Normal angle α in radians, in (−π, π].
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Line::new(0.25, 1.0).alpha(), 0.25);
+    /// ```
     pub fn alpha(&self) -> f64 {
         self.alpha
     }
 
     /// Distance r ≥ 0 from the origin, in metres.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Line::new(0.25, -1.0).r(), 1.0);
+    /// ```
     pub fn r(&self) -> f64 {
         self.r
     }
 
     /// True when both parameters are finite.
+    ///
+    /// ```
+    /// assert!(!glm_fit::Line::new(f64::NAN, 1.0).is_finite());
+    /// ```
     pub fn is_finite(&self) -> bool {
         self.alpha.is_finite() && self.r.is_finite()
     }
 
     /// Unit normal `(cos α, sin α)`, pointing from the origin towards the line.
+    ///
+    /// ```
+    /// let n = glm_fit::Line::new(std::f64::consts::FRAC_PI_2, 1.0).normal();
+    /// assert!(n.x.abs() < 1e-12 && (n.y - 1.0).abs() < 1e-12);
+    /// ```
     pub fn normal(&self) -> Vector2 {
         Vector2::new(self.alpha.cos(), self.alpha.sin())
     }
 
     /// Unit direction `(−sin α, cos α)`: the normal turned by +90°.
+    ///
+    /// ```
+    /// let d = glm_fit::Line::new(0.0, 1.0).direction();
+    /// assert_eq!((d.x, d.y), (-0.0, 1.0));
+    /// ```
     pub fn direction(&self) -> Vector2 {
         Vector2::new(-self.alpha.sin(), self.alpha.cos())
     }
@@ -174,6 +202,10 @@ impl Line {
     }
 
     /// [`Line::signed_distance`] on raw coordinates (for struct-of-arrays data).
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Line::new(0.0, 1.0).signed_distance_xy(0.5, 7.0), -0.5);
+    /// ```
     #[inline]
     pub fn signed_distance_xy(&self, x: f64, y: f64) -> f64 {
         let (s, c) = self.alpha.sin_cos();
@@ -181,11 +213,20 @@ impl Line {
     }
 
     /// Absolute orthogonal distance from `p` to the line.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Line::new(0.0, 1.0).distance(&glm_fit::Point2::new(0.5, 7.0)), 0.5);
+    /// ```
     pub fn distance(&self, p: &Point2) -> f64 {
         self.signed_distance(p).abs()
     }
 
     /// The point of the line closest to the origin, `r · n`.
+    ///
+    /// ```
+    /// let f = glm_fit::Line::new(0.0, 2.0).foot();
+    /// assert_eq!(f, glm_fit::Point2::new(2.0, 0.0));
+    /// ```
     pub fn foot(&self) -> Point2 {
         Point2::from(self.normal() * self.r)
     }
@@ -203,11 +244,21 @@ impl Line {
 
     /// Coordinate of the projection of `p` along [`Line::direction`], measured from
     /// [`Line::foot`].
+    ///
+    /// ```
+    /// let l = glm_fit::Line::new(0.0, 2.0);
+    /// assert_eq!(l.coordinate(&glm_fit::Point2::new(2.0, 3.0)), 3.0);
+    /// ```
     pub fn coordinate(&self, p: &Point2) -> f64 {
         self.direction().dot(&p.coords)
     }
 
     /// The point at coordinate `t` along the line (inverse of [`Line::coordinate`]).
+    ///
+    /// ```
+    /// let l = glm_fit::Line::new(0.0, 2.0);
+    /// assert_eq!(l.point_at(3.0), glm_fit::Point2::new(2.0, 3.0));
+    /// ```
     pub fn point_at(&self, t: f64) -> Point2 {
         self.foot() + self.direction() * t
     }
@@ -235,6 +286,11 @@ impl Line {
 
     /// The same line with the opposite normal, as raw (α + π, −r) parameters; used to
     /// compare lines whose normalised forms lie on either side of a wrap.
+    ///
+    /// ```
+    /// let (a, r) = glm_fit::Line::new(0.5, 2.0).flipped_parameters();
+    /// assert!((a - (0.5 - std::f64::consts::PI)).abs() < 1e-12 && r == -2.0);
+    /// ```
     pub fn flipped_parameters(&self) -> (f64, f64) {
         (wrap_angle(self.alpha + PI), -self.r)
     }

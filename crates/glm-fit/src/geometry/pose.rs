@@ -34,6 +34,11 @@ impl Default for Pose2 {
 
 impl Pose2 {
     /// A pose from a translation (metres) and a rotation (radians, wrapped).
+    ///
+    /// ```
+    /// let p = glm_fit::Pose2::new(1.0, 2.0, 3.0 * std::f64::consts::PI);
+    /// assert!((p.theta() - std::f64::consts::PI).abs() < 1e-12);
+    /// ```
     pub fn new(x: f64, y: f64, theta: f64) -> Pose2 {
         Pose2 {
             x,
@@ -57,26 +62,46 @@ impl Pose2 {
     }
 
     /// Translation x in metres.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Pose2::new(1.0, 2.0, 0.5).x(), 1.0);
+    /// ```
     pub fn x(&self) -> f64 {
         self.x
     }
 
     /// Translation y in metres.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Pose2::new(1.0, 2.0, 0.5).y(), 2.0);
+    /// ```
     pub fn y(&self) -> f64 {
         self.y
     }
 
     /// Rotation θ in radians, in (−π, π].
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Pose2::new(1.0, 2.0, 0.5).theta(), 0.5);
+    /// ```
     pub fn theta(&self) -> f64 {
         self.theta
     }
 
     /// The translation as a vector.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Pose2::new(1.0, 2.0, 0.5).translation(), glm_fit::Vector2::new(1.0, 2.0));
+    /// ```
     pub fn translation(&self) -> Vector2 {
         Vector2::new(self.x, self.y)
     }
 
     /// True when every component is finite.
+    ///
+    /// ```
+    /// assert!(!glm_fit::Pose2::new(f64::INFINITY, 0.0, 0.0).is_finite());
+    /// ```
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
     }
@@ -99,12 +124,22 @@ impl Pose2 {
     }
 
     /// Rotates a vector by θ (no translation).
+    ///
+    /// ```
+    /// let v = glm_fit::Pose2::new(5.0, 5.0, std::f64::consts::FRAC_PI_2).rotate(&glm_fit::Vector2::new(1.0, 0.0));
+    /// assert!(v.x.abs() < 1e-12 && (v.y - 1.0).abs() < 1e-12);
+    /// ```
     pub fn rotate(&self, v: &Vector2) -> Vector2 {
         let (s, c) = self.theta.sin_cos();
         Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
     }
 
     /// Applies the transform to a point given by raw coordinates.
+    ///
+    /// ```
+    /// let (x, y) = glm_fit::Pose2::new(1.0, 0.0, 0.0).transform_xy(2.0, 3.0);
+    /// assert_eq!((x, y), (3.0, 3.0));
+    /// ```
     #[inline]
     pub fn transform_xy(&self, x: f64, y: f64) -> (f64, f64) {
         let (s, c) = self.theta.sin_cos();
@@ -129,11 +164,22 @@ impl Pose2 {
     }
 
     /// The transform as a nalgebra isometry.
+    ///
+    /// ```
+    /// let iso = glm_fit::Pose2::new(1.0, 2.0, 0.5).to_isometry();
+    /// assert!((iso.rotation.angle() - 0.5).abs() < 1e-12);
+    /// ```
     pub fn to_isometry(&self) -> nalgebra::Isometry2<f64> {
         nalgebra::Isometry2::new(self.translation(), self.theta)
     }
 
     /// A pose from a nalgebra isometry.
+    ///
+    /// ```
+    /// let iso = nalgebra::Isometry2::new(nalgebra::Vector2::new(1.0, 2.0), 0.5);
+    /// let p = glm_fit::Pose2::from_isometry(&iso);
+    /// assert!((p.theta() - 0.5).abs() < 1e-12 && p.x() == 1.0);
+    /// ```
     pub fn from_isometry(iso: &nalgebra::Isometry2<f64>) -> Pose2 {
         Pose2::new(iso.translation.x, iso.translation.y, iso.rotation.angle())
     }

@@ -21,6 +21,12 @@ pub struct Segment {
 
 impl Segment {
     /// A segment of `line` between the projections of `first` and `last`.
+    ///
+    /// ```
+    /// use glm_fit::{Line, Point2, Segment};
+    /// let s = Segment::new(Line::new(0.0, 1.0), Point2::new(0.0, 0.0), Point2::new(2.0, 3.0));
+    /// assert_eq!((s.start(), s.end()), (Point2::new(1.0, 0.0), Point2::new(1.0, 3.0)));
+    /// ```
     pub fn new(line: Line, first: Point2, last: Point2) -> Segment {
         Segment {
             line,
@@ -42,32 +48,69 @@ impl Segment {
     }
 
     /// The supporting line.
+    ///
+    /// ```
+    /// use glm_fit::{Line, Point2, Segment};
+    /// let s = Segment::new(Line::new(0.0, 1.0), Point2::new(1.0, 0.0), Point2::new(1.0, 3.0));
+    /// assert_eq!(s.line().r(), 1.0);
+    /// ```
     pub fn line(&self) -> &Line {
         &self.line
     }
 
     /// First endpoint (on the line).
+    ///
+    /// ```
+    /// use glm_fit::{Point2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)).unwrap();
+    /// assert!((s.start() - Point2::new(0.0, 0.0)).norm() < 1e-12);
+    /// ```
     pub fn start(&self) -> Point2 {
         self.start
     }
 
     /// Last endpoint (on the line).
+    ///
+    /// ```
+    /// use glm_fit::{Point2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)).unwrap();
+    /// assert!((s.end() - Point2::new(1.0, 0.0)).norm() < 1e-12);
+    /// ```
     pub fn end(&self) -> Point2 {
         self.end
     }
 
     /// Length in metres.
+    ///
+    /// ```
+    /// use glm_fit::{Point2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(0.0, 0.0), Point2::new(0.0, 2.0)).unwrap();
+    /// assert!((s.length() - 2.0).abs() < 1e-12);
+    /// ```
     pub fn length(&self) -> f64 {
         (self.end - self.start).norm()
     }
 
     /// Midpoint.
+    ///
+    /// ```
+    /// use glm_fit::{Point2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(0.0, 0.0), Point2::new(0.0, 2.0)).unwrap();
+    /// assert!((s.midpoint() - Point2::new(0.0, 1.0)).norm() < 1e-12);
+    /// ```
     pub fn midpoint(&self) -> Point2 {
         nalgebra::center(&self.start, &self.end)
     }
 
     /// The interval `[t_min, t_max]` of the segment's endpoints along `line`'s
     /// direction after projection onto `line` (see [`Line::coordinate`]).
+    ///
+    /// ```
+    /// use glm_fit::{Line, Point2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(1.0, 3.0), Point2::new(1.0, 1.0)).unwrap();
+    /// let (a, b) = s.interval_on(&Line::new(0.0, 1.0));
+    /// assert!((a - 1.0).abs() < 1e-12 && (b - 3.0).abs() < 1e-12);
+    /// ```
     pub fn interval_on(&self, line: &Line) -> (f64, f64) {
         let a = line.coordinate(&self.start);
         let b = line.coordinate(&self.end);
@@ -90,6 +133,13 @@ impl Segment {
     }
 
     /// The segment in another frame.
+    ///
+    /// ```
+    /// use glm_fit::{Point2, Pose2, Segment};
+    /// let s = Segment::from_endpoints(Point2::new(0.0, 1.0), Point2::new(1.0, 1.0)).unwrap();
+    /// let t = s.transformed(&Pose2::new(0.0, 1.0, 0.0));
+    /// assert!((t.line().r() - 2.0).abs() < 1e-12 && (t.start() - Point2::new(0.0, 2.0)).norm() < 1e-12);
+    /// ```
     pub fn transformed(&self, b_from_a: &crate::Pose2) -> Segment {
         Segment {
             line: b_from_a.transform_line(&self.line),

@@ -22,6 +22,13 @@ pub struct LineDifference {
 impl LineDifference {
     /// Differences `l1 − l2`, choosing the representation of `l2` with the smaller
     /// `(Δα, Δr)` under the default weights of [`LineSimilarity`].
+    ///
+    /// ```
+    /// use glm_fit::{Line, LineDifference};
+    /// // Equal lines in opposite representations differ by nothing.
+    /// let d = LineDifference::between(&Line::new(0.1, 1e-13), &Line::new(0.1 + std::f64::consts::PI, 1e-13));
+    /// assert!(d.d_alpha.abs() < 1e-12 && d.d_r.abs() < 1e-12);
+    /// ```
     pub fn between(l1: &Line, l2: &Line) -> LineDifference {
         LineSimilarity::default().difference(l1, l2)
     }
@@ -69,6 +76,12 @@ impl LineSimilarity {
 
     /// Parameter differences `l1 − l2` in the representation of `l2` that makes them
     /// smallest (so equal lines never look different across the α wrap or r ≈ 0).
+    ///
+    /// ```
+    /// use glm_fit::{Line, LineSimilarity};
+    /// let d = LineSimilarity::default().difference(&Line::new(0.2, 1.0), &Line::new(0.1, 1.5));
+    /// assert!((d.d_alpha - 0.1).abs() < 1e-12 && (d.d_r + 0.5).abs() < 1e-12);
+    /// ```
     pub fn difference(&self, l1: &Line, l2: &Line) -> LineDifference {
         let direct = LineDifference {
             d_alpha: wrap_angle(l1.alpha() - l2.alpha()),
@@ -87,12 +100,26 @@ impl LineSimilarity {
     }
 
     /// The similarity in (0, 1]; 1 for identical lines. Symmetric.
+    ///
+    /// ```
+    /// use glm_fit::{Line, LineSimilarity};
+    /// let sim = LineSimilarity::default();
+    /// let (a, b) = (Line::new(0.0, 1.0), Line::new(0.0, 1.05)); // 5 cm apart
+    /// assert!((sim.similarity(&a, &b) - 0.5).abs() < 1e-12);
+    /// assert_eq!(sim.similarity(&a, &b), sim.similarity(&b, &a));
+    /// ```
     pub fn similarity(&self, l1: &Line, l2: &Line) -> f64 {
         let d = self.difference(l1, l2);
         1.0 / (1.0 + self.cost(d.d_alpha, d.d_r))
     }
 
     /// True when `similarity(l1, l2) ≥ min_similarity`.
+    ///
+    /// ```
+    /// use glm_fit::{Line, LineSimilarity};
+    /// let sim = LineSimilarity::default();
+    /// assert!(sim.are_similar(&Line::new(0.0, 1.0), &Line::new(0.01, 1.01)));
+    /// ```
     pub fn are_similar(&self, l1: &Line, l2: &Line) -> bool {
         self.similarity(l1, l2) >= self.min_similarity
     }
