@@ -15,10 +15,38 @@
 //!
 //! # Estimators
 //! Every estimator implements [`LineEstimator`] and returns a [`LineFit`]: the line,
-//! its (α, r) covariance per unit noise, residual statistics and, where it applies,
-//! the inlier set.
-//! - Least squares family (SPEC §1.1): [`Tls`], [`Wtls`] (and the free function
-//!   [`fit_wtls`]).
+//! its (α, r) covariance per unit noise, residual statistics, the inlier set where it
+//! applies, the iterations and whether it converged. Options are the estimators' pub
+//! fields, with `Default` values from SPEC. One file per estimator under
+//! [`estimators`]; `docs/algorithms.md` compares them.
+//!
+//! ## Least squares family (SPEC §1.1)
+//! - [`Ls`]: `y = m x + b`, vertical errors; [`FitError::VerticalLine`] on
+//!   (near-)vertical data.
+//! - [`Tls`], [`Wtls`], [`fit_wtls`]: (weighted) total least squares, closed form.
+//! - [`Moments`]: incremental weighted moments (add/remove in O(1)) → WTLS line and
+//!   covariance.
+//!
+//! ## M-estimators (SPEC §1.2)
+//! - [`Irls`]: Huber / Beaton–Tukey / Cauchy ([`RobustLoss`]) by iteratively
+//!   reweighted least squares; [`Scale`] (known σ or 1.4826·MAD), [`IrlsStart`] (TLS
+//!   or LQS). [`Irls::refine`] is the allocation-free entry point from a given line,
+//!   optionally on a subset of the points ([`IrlsOutcome`]).
+//! - [`tukey_weight`], [`TUKEY_K`], [`HUBER_K`], [`CAUCHY_K`], [`MAD_TO_SIGMA`].
+//!
+//! ## Other robust estimators (SPEC §1.2)
+//! - [`Lqs`] / [`Lms`]: least quantile / median of squares by random 2-point samples.
+//! - [`Hough`]: single-line Hough transform with TLS refinement.
+//!
+//! ## Random sample consensus (SPEC §1.3)
+//! - [`SampleConsensus`]: the generic engine of thesis alg. 6 with pluggable
+//!   [`SampleSelector`] ([`UniformPairs`], [`NearbyPairs`]), [`ConsensusCost`],
+//!   [`Trials`] (fixed or adaptive, [`adaptive_trial_count`] = eq. 2.29) and
+//!   [`Refinement`]; [`SampleConsensus::search`] returns the raw winner
+//!   ([`ConsensusOutcome`]) without allocating.
+//! - Its configurations: [`Ransac`] ([`RansacCost`]), [`Msac`] ([`MsacCost`]),
+//!   [`Mlesac`] ([`MlesacCost`]), [`Minipran`] ([`MinipranCost`]) and [`Lqs`]
+//!   ([`LqsCost`]).
 //!
 //! # Randomness
 //! Random algorithms take an explicit [`GlmRng`]; [`rng_from_seed`] makes one. The
