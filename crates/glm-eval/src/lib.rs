@@ -12,6 +12,7 @@
 //!   `results.json` file (docs/formats.md).
 //!
 //! # Running
+//! - [`dataset_from_simulation`], [`walls_of`]: datasets from glm-sim simulations.
 //! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
 //!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
 //!
@@ -26,10 +27,12 @@ pub mod report;
 mod results;
 mod run;
 mod score;
+mod sim;
 mod visibility;
 
 pub use error::EvalError;
 pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method, scan_rng, scan_seed};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
+pub use sim::{dataset_from_simulation, walls_of};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

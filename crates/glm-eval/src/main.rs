@@ -1,6 +1,410 @@
-//! The `glm-eval` command-line tool.
+//! The `glm-eval` command-line tool: the extraction benchmark of thesis §5.1.1
+//! (SPEC §4). With no subcommand it simulates the embedded benchmark world, runs every
+//! registered extractor over its scans, scores them against ground truth, prints
+//! tables 5.3, 5.4 and 3.1 beside the thesis's and writes results.json, report.md,
+//! report.html and SVG figures.
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand};
+use glm_eval::report::{self, Figure, RunInfo};
+use glm_eval::{Dataset, MethodRun, Results, dataset_from_simulation, extract_case, run_method};
+use glm_extract::Extractor;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "glm-eval",
+    version,
+    about = "Score line extractors against simulator ground truth (thesis tables 5.3, 5.4, 3.1)",
+    long_about = "With no subcommand: simulate the benchmark world (or --world/--trajectory), \
+                  run every registered extractor, score them against ground truth and print \
+                  the thesis's tables beside ours; results go to --out (target/glm-eval).",
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    bench: BenchArgs,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The extraction benchmark (the same as giving no subcommand).
+    Bench(BenchArgs),
+    // ---- SLAM (issue 8) -------------------------------------------------------------
+    // Reserved for the glm-slam engineer: add `pub mod slam;` to src/lib.rs with
+    // `pub struct SlamArgs` (clap `Args`) and `pub fn run(&SlamArgs) -> anyhow::Result<()>`,
+    // then add here:
+    //     /// Scan matching and global map building (SPEC §5).
+    //     Slam(glm_eval::slam::SlamArgs),
+    // and in `main`: `Some(Command::Slam(a)) => glm_eval::slam::run(&a),`.
+    // ---- END SLAM -------------------------------------------------------------------
+}
+
+#[derive(Args, Debug, Clone)]
+struct BenchArgs {
+    /// Output directory for results.json, report.md, report.html and figures.
+    #[arg(long, value_name = "DIR", default_value = "target/glm-eval")]
+    out: PathBuf,
+    /// Seed of the simulation and of the per-scan extractor RNGs.
+    #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
+    seed: u64,
+    /// Score only the first N scans.
+    #[arg(long, value_name = "N")]
+    scans: Option<usize>,
+    /// Comma-separated registry names (default: every registered extractor).
+    #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
+    methods: Option<Vec<String>>,
+    /// World file (glm-sim JSON) instead of the embedded benchmark world.
+    #[arg(long, value_name = "W.json", requires = "trajectory")]
+    world: Option<PathBuf>,
+    /// Trajectory file (glm-sim JSON); needs --world.
+    #[arg(long, value_name = "T.json", requires = "world")]
+    trajectory: Option<PathBuf>,
+    /// Laser file (glm-sim JSON, the `laser` object of truth.json); default: the
+    /// thesis laser.
+    #[arg(long, value_name = "L.json")]
+    laser: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Print results.json to stdout and nothing else.
+    #[arg(long)]
+    json: bool,
+    /// Also write the Markdown report to this file, with the figures next to it in
+    /// `figures/` (e.g. docs/results.md).
+    #[arg(long, value_name = "FILE")]
+    results_md: Option<PathBuf>,
+}
 
 fn main() {
-    eprintln!("glm-eval: not built yet");
-    std::process::exit(2);
+    let cli = Cli::parse();
+    let bench = match cli.command {
+        None => cli.bench,
+        Some(Command::Bench(a)) => a,
+    };
+    let filter = if bench.json { "warn" } else { "info" };
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(filter)),
+        )
+        .with_target(false)
+        .init();
+    if let Err(e) = run_bench(&bench) {
+        eprintln!("glm-eval: error: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+/// Writes `text` to `path` atomically (temp file in the same directory + rename).
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(d) = dir {
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+}
+
+/// The world, trajectory, laser and the world's name for results.json.
+fn load_world(
+    a: &BenchArgs,
+) -> Result<(glm_sim::World, glm_sim::Trajectory, glm_sim::Laser, String)> {
+    let laser = match &a.laser {
+        Some(p) => glm_sim::Laser::from_json(&read(p)?)
+            .with_context(|| format!("laser file {}", p.display()))?,
+        None => glm_sim::Laser::default(),
+    };
+    match (&a.world, &a.trajectory) {
+        (Some(w), Some(t)) => {
+            let world = glm_sim::World::from_json(&read(w)?)
+                .with_context(|| format!("world file {}", w.display()))?;
+            let traj = glm_sim::Trajectory::from_json(&read(t)?)
+                .with_context(|| format!("trajectory file {}", t.display()))?;
+            Ok((world, traj, laser, w.display().to_string()))
+        }
+        (None, None) => {
+            let b = glm_sim::benchmark();
+            let laser = if a.laser.is_some() { laser } else { b.laser };
+            Ok((b.world, b.trajectory, laser, "benchmark".into()))
+        }
+        _ => bail!("--world and --trajectory go together"),
+    }
+}
+
+fn run_bench(a: &BenchArgs) -> Result<()> {
+    let t_start = Instant::now();
+    let say = |s: &str| {
+        if a.json {
+            eprintln!("{s}");
+        } else {
+            println!("{s}");
+        }
+    };
+    let (world, trajectory, laser, world_name) = load_world(a)?;
+    let sim = glm_sim::simulate(&world, &trajectory, &laser, a.seed).context("simulation")?;
+    let mut data = dataset_from_simulation(
+        &world_name,
+        &world,
+        &sim,
+        Default::default(),
+        Default::default(),
+    )
+    .context("building the dataset")?;
+    if let Some(n) = a.scans {
+        data.truncate(n);
+    }
+    let names: Vec<String> = match &a.methods {
+        Some(m) => m
+            .iter()
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect(),
+        None => default_methods(),
+    };
+    if names.is_empty() {
+        bail!("no method to run");
+    }
+    let extractors: Vec<Box<dyn Extractor>> = names
+        .iter()
+        .map(|n| glm_extract::extractor(n).map_err(anyhow::Error::from))
+        .collect::<Result<_>>()?;
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    say(&format!(
+        "glm-eval: world {world_name}, {} scans, seed {}, {} method(s), {threads} thread(s)",
+        data.cases().len(),
+        a.seed,
+        extractors.len()
+    ));
+    let total = (data.cases().len() * extractors.len()) as u64;
+    let bar = if a.json {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    };
+    let mut runs: Vec<MethodRun> = Vec::with_capacity(extractors.len());
+    for e in &extractors {
+        bar.set_message(e.name().to_string());
+        let t0 = Instant::now();
+        let run = pool.install(|| run_method(e.as_ref(), &data, a.seed, &|| bar.inc(1)));
+        tracing::info!(
+            "{}: {:.2} s, {} lines, assertiveness {:.3}",
+            e.name(),
+            t0.elapsed().as_secs_f64(),
+            run.result.lines_total,
+            run.result.assertiveness
+        );
+        runs.push(run);
+    }
+    bar.finish_and_clear();
+    let results = Results {
+        seed: a.seed,
+        scans: data.cases().len(),
+        world: world_name.clone(),
+        methods: runs.iter().map(|r| r.result.clone()).collect(),
+    };
+    let figures = make_figures(&data, &results, &runs, &extractors, a.seed);
+    let mut info = RunInfo {
+        command: command_line(),
+        threads,
+        run_seconds: t_start.elapsed().as_secs_f64(),
+        sections: Vec::new(),
+    };
+    info.sections.push((
+        "Parameters of every method".into(),
+        parameters_section(&names),
+    ));
+    // Outputs.
+    write_atomic(&a.out.join("results.json"), &results.to_json())?;
+    write_atomic(
+        &a.out.join("report.md"),
+        &report::report_markdown(&results, &info, &figures, ""),
+    )?;
+    write_atomic(
+        &a.out.join("report.html"),
+        &report::report_html(&results, &info, &figures),
+    )?;
+    for f in &figures {
+        write_atomic(&a.out.join(&f.file), &f.svg)?;
+    }
+    if let Some(md) = &a.results_md {
+        let fig_dir = md.parent().unwrap_or(Path::new("")).join("figures");
+        for f in &figures {
+            write_atomic(&fig_dir.join(&f.file), &f.svg)?;
+        }
+        write_atomic(
+            md,
+            &report::report_markdown(&results, &info, &figures, "figures"),
+        )?;
+    }
+    if a.json {
+        print!("{}", results.to_json());
+    } else {
+        println!("\n{}", report::terminal_tables(&results));
+        println!(
+            "glm-eval: wrote {} (results.json, report.md, report.html, {} figure(s)) in {:.1} s",
+            a.out.display(),
+            figures.len(),
+            t_start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+/// The methods of thesis tables 3.1 and 5.4, in the order of issue 6.
+const CANONICAL: [&str; 13] = [
+    "lt",
+    "lt+clus",
+    "iepf",
+    "rlf",
+    "smsm",
+    "ht",
+    "ht+clus",
+    "em",
+    "em+clus",
+    "ransac",
+    "ransac+clus",
+    "wsac",
+    "wsac-ge",
+];
+
+/// Every registered extractor: the canonical methods the registry builds (in the
+/// canonical order), then any other name of `glm_extract::names()` (e.g. the WSAC-GE
+/// ablations) in the registry's order.
+fn default_methods() -> Vec<String> {
+    let mut v: Vec<String> = CANONICAL
+        .iter()
+        .filter(|n| glm_extract::names().contains(n) || glm_extract::extractor(n).is_ok())
+        .map(|n| n.to_string())
+        .collect();
+    for n in glm_extract::names() {
+        if !v.iter().any(|x| x == n) {
+            v.push(n.to_string());
+        }
+    }
+    v
+}
+
+/// The fig. 5.3 figures: SMSM, WSAC and WSAC-GE where they ran (else the first three
+/// methods), on the scan where they disagree most.
+fn make_figures(
+    data: &Dataset,
+    results: &Results,
+    runs: &[MethodRun],
+    extractors: &[Box<dyn Extractor>],
+    seed: u64,
+) -> Vec<Figure> {
+    let mut chosen: Vec<usize> = report::THESIS_METHODS
+        .iter()
+        .filter_map(|n| extractors.iter().position(|e| e.name() == *n))
+        .collect();
+    if chosen.is_empty() {
+        chosen = (0..extractors.len().min(3)).collect();
+    }
+    let sel: Vec<&MethodRun> = chosen.iter().map(|&k| &runs[k]).collect();
+    let Some(index) = glm_eval::figures::pick_scan(&sel) else {
+        return Vec::new();
+    };
+    let maps: Vec<(String, glm_extract::LineMap)> = chosen
+        .iter()
+        .filter_map(|&k| {
+            let e = extractors[k].as_ref();
+            extract_case(e, data, seed, index).map(|m| (report::display_name(e.name()), m))
+        })
+        .collect();
+    let refs: Vec<(String, &glm_extract::LineMap)> =
+        maps.iter().map(|(n, m)| (n.clone(), m)).collect();
+    glm_eval::figures::fig_5_3(data, results, index, &refs)
+}
+
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.is_empty() {
+        "cargo run --release -p glm-eval".into()
+    } else {
+        format!("cargo run --release -p glm-eval -- {}", args.join(" "))
+    }
+}
+
+/// The parameter values of every method that ran (their registry configurations).
+fn parameters_section(names: &[String]) -> String {
+    let mut s = String::from(
+        "Every method runs with its registry configuration (glm_extract::extractor(name)), \
+         the SPEC defaults; no parameter was tuned on the benchmark seed. Values \
+         (SI units: metres, radians, beams):\n\n",
+    );
+    for n in names {
+        let p = glm_eval_params::describe(n);
+        s += &format!("- `{n}`:\n\n```text\n{p}\n```\n\n");
+    }
+    s
+}
+
+mod glm_eval_params {
+    use glm_extract::*;
+
+    /// The Debug form of the configuration the registry builds for `name`.
+    pub fn describe(name: &str) -> String {
+        match name {
+            "lt" => format!("{:#?}", LineTracking::default()),
+            "iepf" => format!("{:#?}", Iepf::default()),
+            "rlf" => format!("{:#?}", Rlf::default()),
+            "lt+clus" => format!(
+                "{:#?}",
+                Clus::new(LineTracking::default(), Default::default())
+            ),
+            "smsm" => format!("{:#?}", Smsm::default()),
+            "ht" => format!("{:#?}", HoughExtractor::default()),
+            "ht+clus" => format!(
+                "{:#?}",
+                Clus::new(HoughExtractor::default(), Default::default())
+            ),
+            "em" => format!("{:#?}", EmExtractor::default()),
+            "em+clus" => format!(
+                "{:#?}",
+                Clus::new(EmExtractor::default(), Default::default())
+            ),
+            "ransac" => format!("{:#?}", SequentialRansac::default()),
+            "ransac+clus" => {
+                format!(
+                    "{:#?}",
+                    Clus::new(SequentialRansac::default(), Default::default())
+                )
+            }
+            "wsac" => format!("{:#?}", Wsac::default()),
+            "wsac-ge" => format!("{:#?}", WsacGe::default()),
+            "wsac-ge/window" => format!("{:#?}", WsacGe::window_ablation()),
+            "wsac-ge/no-penalty" => format!("{:#?}", WsacGe::no_penalty_ablation()),
+            "wsac-ge/no-similar" => format!("{:#?}", WsacGe::no_similar_ablation()),
+            _ => "(registry configuration; no description available)".into(),
+        }
+    }
 }

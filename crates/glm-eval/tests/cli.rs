@@ -1,0 +1,146 @@
+//! The `glm-eval` binary: --json output, --world on a small fixture world, errors.
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_glm-eval"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glm-eval-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn fixture(f: &str) -> String {
+    format!("{}/tests/fixtures/{f}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn json_prints_valid_json_only() {
+    let out = tmp("json");
+    let o = bin()
+        .args([
+            "--json",
+            "--scans",
+            "4",
+            "--methods",
+            "lt,iepf",
+            "--threads",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).expect("stdout is one JSON document");
+    assert_eq!(v["scans"], 4);
+    assert_eq!(v["seed"], glm_sim::BENCHMARK_SEED);
+    assert_eq!(v["world"], "benchmark");
+    let methods = v["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 2);
+    assert_eq!(methods[0]["name"], "lt");
+    assert_eq!(methods[1]["name"], "iepf");
+    assert_eq!(methods[0]["per_wall"].as_array().unwrap().len(), 29);
+    // The same document is written to --out, with the reports and figures.
+    let file = std::fs::read_to_string(out.join("results.json")).unwrap();
+    assert_eq!(file, text);
+    let back = glm_eval::Results::from_json(&file).unwrap();
+    assert_eq!(back.methods.len(), 2);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("<svg") && html.contains("Table 5.4"));
+    assert!(
+        std::fs::read_to_string(out.join("report.md"))
+            .unwrap()
+            .contains("Table 3.1")
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn same_seed_same_results() {
+    let run = |threads: &str| {
+        let out = tmp(&format!("det{threads}"));
+        let o = bin()
+            .args([
+                "--json",
+                "--scans",
+                "6",
+                "--methods",
+                "lt",
+                "--seed",
+                "11",
+                "--threads",
+                threads,
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let _ = std::fs::remove_dir_all(&out);
+        let mut r = glm_eval::Results::from_json(&String::from_utf8(o.stdout).unwrap()).unwrap();
+        for m in &mut r.methods {
+            (m.mean_ms, m.median_ms, m.max_ms) = (0.0, 0.0, 0.0);
+        }
+        r
+    };
+    let a = run("1");
+    assert_eq!(a.seed, 11);
+    assert_eq!(a, run("2"));
+}
+
+#[test]
+fn world_option_runs_a_small_fixture_world() {
+    let out = tmp("world");
+    let o = bin()
+        .args(["--json", "--methods", "lt", "--world"])
+        .arg(fixture("small-world.json"))
+        .arg("--trajectory")
+        .arg(fixture("small-trajectory.json"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = glm_eval::Results::from_json(&String::from_utf8(o.stdout).unwrap()).unwrap();
+    assert!(r.world.ends_with("small-world.json"));
+    assert_eq!(r.scans, 38);
+    let m = &r.methods[0];
+    assert_eq!(
+        m.per_wall.iter().map(|w| w.label).collect::<Vec<_>>(),
+        [0, 1, 2, 3, 4, 5]
+    );
+    assert!(m.lines_total > 0 && m.lines_associated > 0);
+    assert!(m.recall > 0.0 && m.recall <= 1.0);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn unknown_method_and_missing_file_fail_cleanly() {
+    let o = bin()
+        .args(["--json", "--methods", "nope", "--out"])
+        .arg(tmp("bad"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("nope") && err.contains("lt"), "{err}");
+    let o = bin()
+        .args([
+            "--world",
+            "/nonexistent/w.json",
+            "--trajectory",
+            "/nonexistent/t.json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/w.json"));
+    // --world needs --trajectory.
+    let o = bin().args(["--world", "x.json"]).output().unwrap();
+    assert!(!o.status.success());
+}
