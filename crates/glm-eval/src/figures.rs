@@ -299,31 +299,38 @@ fn line(
 }
 
 /// Picks the scan where the maps of `runs` disagree most: the largest spread of line
-/// counts plus the number of lines without a correspondent, over the methods; ties go
-/// to the smaller index. `None` when there is no run or no scan.
+/// counts plus the number of lines without a correspondent, over the methods, among
+/// the scans where every method found at least 3 lines (all scans when there is none);
+/// ties go to the smaller index. `None` when there is no run or no scan.
 ///
 /// ```
 /// assert_eq!(glm_eval::figures::pick_scan(&[]), None);
 /// ```
 pub fn pick_scan(runs: &[&MethodRun]) -> Option<usize> {
     let n = runs.iter().map(|r| r.scans.len()).min()?;
-    (0..n)
-        .map(|i| {
-            let lines: Vec<usize> = runs.iter().map(|r| r.scans[i].lines).collect();
-            let spread = lines.iter().max().unwrap_or(&0) - lines.iter().min().unwrap_or(&0);
-            let wrong: usize = runs
-                .iter()
-                .map(|r| r.scans[i].lines - r.scans[i].matches.len())
-                .sum();
-            (spread + wrong, i)
-        })
-        .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
-        .map(|x| x.1)
+    let score = |i: usize| {
+        let lines: Vec<usize> = runs.iter().map(|r| r.scans[i].lines).collect();
+        let spread = lines.iter().max().unwrap_or(&0) - lines.iter().min().unwrap_or(&0);
+        let wrong: usize = runs
+            .iter()
+            .map(|r| r.scans[i].lines - r.scans[i].matches.len())
+            .sum();
+        (spread + wrong, i)
+    };
+    let best = |ok: &dyn Fn(usize) -> bool| {
+        (0..n)
+            .filter(|&i| ok(i))
+            .map(score)
+            .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
+            .map(|x| x.1)
+    };
+    best(&|i| runs.iter().all(|r| r.scans[i].lines >= 3)).or_else(|| best(&|_| true))
 }
 
 /// The zoom box of scan `index`: around the seen part of the wall whose number of
 /// corresponding segments differs most between `maps` (ties: longer seen part, then
-/// smaller label), with a 0.4 m margin; `None` when no wall differs.
+/// smaller label): a square centred on its seen part, of side 0.6 × its seen length
+/// clamped to [1, 3] m; `None` when no wall differs.
 ///
 /// ```
 /// use glm_eval::Dataset;
@@ -357,8 +364,9 @@ pub fn zoom_box(data: &Dataset, index: usize, maps: &[&LineMap]) -> Option<Rect>
             best = Some((spread, len, p));
         }
     }
-    let (_, _, p) = best?;
-    Some(Rect::around(&[p.segment().start(), p.segment().end()], 0.4))
+    let (_, len, p) = best?;
+    let half = 0.5 * (0.6 * len).clamp(1.0, 3.0);
+    Some(Rect::around(&[p.segment().midpoint()], half))
 }
 
 /// The full view of a scan: the case-C hit area (the ideal map) with a 0.3 m margin.

@@ -148,6 +148,7 @@ fn load_world(
 
 fn run_bench(a: &BenchArgs) -> Result<()> {
     let t_start = Instant::now();
+    let load_at_start = load_average();
     let say = |s: &str| {
         if a.json {
             eprintln!("{s}");
@@ -236,6 +237,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         command: command_line(),
         threads,
         run_seconds: t_start.elapsed().as_secs_f64(),
+        machine: machine_note(&load_at_start),
         sections: Vec::new(),
     };
     info.sections.push((
@@ -343,6 +345,24 @@ fn make_figures(
     let refs: Vec<(String, &glm_extract::LineMap)> =
         maps.iter().map(|(n, m)| (n.clone(), m)).collect();
     glm_eval::figures::fig_5_3(data, results, index, &refs)
+}
+
+/// The 1-minute load average (Linux), if readable.
+fn load_average() -> Option<String> {
+    let s = std::fs::read_to_string("/proc/loadavg").ok()?;
+    s.split_whitespace().next().map(str::to_string)
+}
+
+fn machine_note(load_at_start: &Option<String>) -> String {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut s = format!("{cores} core(s)");
+    if let Some(l) = load_at_start {
+        s += &format!(", 1-minute load average {l} at the start");
+    }
+    if let Some(l) = load_average() {
+        s += &format!(" and {l} at the end (a load above the core count inflates the max times)");
+    }
+    s
 }
 
 fn command_line() -> String {

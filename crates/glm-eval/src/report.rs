@@ -586,6 +586,8 @@ pub struct RunInfo {
     pub threads: usize,
     /// Wall-clock time of the whole run [s].
     pub run_seconds: f64,
+    /// A note on the machine (cores, load) printed with the timing remark.
+    pub machine: String,
     /// Extra Markdown sections (e.g. the parameters of every method), appended in order.
     pub sections: Vec<(String, String)>,
 }
@@ -619,6 +621,9 @@ pub fn report_markdown(
          between methods of this run, not with the thesis's Celeron 1.1 GHz.\n\n",
         info.threads
     );
+    if !info.machine.is_empty() {
+        s += &format!("Machine: {}.\n\n", info.machine);
+    }
     s += "Correspondence rule (SPEC §4): each wall is moved into the sensor frame with the \
           true pose; an extracted line corresponds to the most similar wall among those \
           with abs Δα ≤ 5°, abs Δr ≤ 10 cm whose segment overlaps the extracted segment \
@@ -680,12 +685,13 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
     }
     s += &format!(
         "<p>World: {}; {} scans; seed {}; {} worker thread(s); whole run {:.1} s. \
-         Timings: wall-clock time of the extract call alone per scan.</p>\n",
+         Timings: wall-clock time of the extract call alone per scan. {}</p>\n",
         escape(&results.world),
         results.scans,
         results.seed,
         info.threads,
-        info.run_seconds
+        info.run_seconds,
+        escape(&info.machine)
     );
     s += "<h2>Table 5.4 — summary</h2>\n";
     s += &table_5_4(results).to_html();
