@@ -12,6 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+mod tune;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "glm-eval",
@@ -33,6 +35,9 @@ struct Cli {
 enum Command {
     /// The extraction benchmark (the same as giving no subcommand).
     Bench(BenchArgs),
+    /// Grid sweep of each method's distance threshold on a tuning seed (SPEC §4 "Fair
+    /// comparison"); writes tune.md and tune.json.
+    Tune(tune::TuneArgs),
     // ---- SLAM (issue 8) -------------------------------------------------------------
     // Reserved for the glm-slam engineer: add `pub mod slam;` to src/lib.rs with
     // `pub struct SlamArgs` (clap `Args`) and `pub fn run(&SlamArgs) -> anyhow::Result<()>`,
@@ -73,6 +78,10 @@ struct BenchArgs {
     /// Print results.json to stdout and nothing else.
     #[arg(long)]
     json: bool,
+    /// A tune.md from `glm-eval tune` to include in the report (the tuning procedure
+    /// and the values it chose).
+    #[arg(long, value_name = "FILE")]
+    tuning: Option<PathBuf>,
     /// Also write the Markdown report to this file, with the figures next to it in
     /// `figures/` (e.g. docs/results.md).
     #[arg(long, value_name = "FILE")]
@@ -84,8 +93,29 @@ fn main() {
     let bench = match cli.command {
         None => cli.bench,
         Some(Command::Bench(a)) => a,
+        Some(Command::Tune(a)) => {
+            init_logs(false);
+            match tune::run(&a) {
+                Ok(md) => {
+                    println!("{md}");
+                    return;
+                }
+                Err(e) => {
+                    eprintln!("glm-eval: error: {e:#}");
+                    std::process::exit(2);
+                }
+            }
+        }
     };
-    let filter = if bench.json { "warn" } else { "info" };
+    init_logs(bench.json);
+    if let Err(e) = run_bench(&bench) {
+        eprintln!("glm-eval: error: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+fn init_logs(quiet: bool) {
+    let filter = if quiet { "warn" } else { "info" };
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
         .with_env_filter(
@@ -94,14 +124,10 @@ fn main() {
         )
         .with_target(false)
         .init();
-    if let Err(e) = run_bench(&bench) {
-        eprintln!("glm-eval: error: {e:#}");
-        std::process::exit(2);
-    }
 }
 
 /// Writes `text` to `path` atomically (temp file in the same directory + rename).
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
+pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<()> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     if let Some(d) = dir {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
