@@ -82,6 +82,10 @@ struct BenchArgs {
     /// and the values it chose).
     #[arg(long, value_name = "FILE")]
     tuning: Option<PathBuf>,
+    /// Run the methods listed in this tune.json (from `glm-eval tune`) with the values
+    /// it chose instead of their registry defaults.
+    #[arg(long, value_name = "FILE")]
+    tuned: Option<PathBuf>,
     /// Also write the Markdown report to this file, with the figures next to it in
     /// `figures/` (e.g. docs/results.md).
     #[arg(long, value_name = "FILE")]
@@ -206,10 +210,19 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     if names.is_empty() {
         bail!("no method to run");
     }
-    let extractors: Vec<Box<dyn Extractor>> = names
+    let mut extractors: Vec<Box<dyn Extractor>> = names
         .iter()
         .map(|n| glm_extract::extractor(n).map_err(anyhow::Error::from))
         .collect::<Result<_>>()?;
+    let mut tuned_note = String::new();
+    if let Some(t) = &a.tuned {
+        for (m, p, v, e) in tune::tuned_extractors(&read(t)?)? {
+            if let Some(k) = names.iter().position(|n| *n == m) {
+                extractors[k] = e;
+                tuned_note += &format!("- `{m}`: {p} = {v} (from {})\n", t.display());
+            }
+        }
+    }
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -266,6 +279,16 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         machine: machine_note(&load_at_start),
         sections: Vec::new(),
     };
+    if let Some(t) = &a.tuning {
+        info.sections
+            .push(("Tuning (fair comparison, SPEC §4)".into(), read(t)?));
+    }
+    if !tuned_note.is_empty() {
+        info.sections.push((
+            "Tuned values used in this run (override the defaults below)".into(),
+            tuned_note,
+        ));
+    }
     info.sections.push((
         "Parameters of every method".into(),
         parameters_section(&names),
@@ -403,8 +426,9 @@ fn command_line() -> String {
 /// The parameter values of every method that ran (their registry configurations).
 fn parameters_section(names: &[String]) -> String {
     let mut s = String::from(
-        "Every method runs with its registry configuration (glm_extract::extractor(name)), \
-         the SPEC defaults; no parameter was tuned on the benchmark seed. Values \
+        "Unless a --tuned override is listed above, every method runs with its registry \
+         configuration (glm_extract::extractor(name)): the defaults its glm-extract \
+         owners set from SPEC; no parameter was chosen on the benchmark seed. Values \
          (SI units: metres, radians, beams):\n\n",
     );
     for n in names {

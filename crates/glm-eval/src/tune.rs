@@ -222,6 +222,28 @@ fn knobs() -> Vec<Knob> {
     ]
 }
 
+/// A tuned method: (method, parameter, chosen value, extractor).
+pub type Tuned = (String, String, f64, Box<dyn Extractor>);
+
+/// The extractors a `tune.json` chose: (method, parameter, value, extractor) for every
+/// entry whose method has a knob.
+pub fn tuned_extractors(tune_json: &str) -> Result<Vec<Tuned>> {
+    let v: serde_json::Value = serde_json::from_str(tune_json).context("tune.json")?;
+    let all = knobs();
+    let mut out = Vec::new();
+    for e in v.as_array().context("tune.json: expected an array")? {
+        let (Some(m), Some(c)) = (e["method"].as_str(), e["chosen"].as_f64()) else {
+            bail!("tune.json: entries need \"method\" and \"chosen\"");
+        };
+        let k = all
+            .iter()
+            .find(|k| k.method == m)
+            .with_context(|| format!("tune.json: no knob for {m:?}"))?;
+        out.push((m.to_string(), k.parameter.to_string(), c, (k.build)(c)?));
+    }
+    Ok(out)
+}
+
 /// The criterion: F1 rounded to 3 decimals (higher first), then mean |Δr| (lower).
 fn better(a: &MethodResult, b: &MethodResult) -> bool {
     let fa = (a.f1 * 1000.0).round();

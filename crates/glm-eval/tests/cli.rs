@@ -144,3 +144,57 @@ fn unknown_method_and_missing_file_fail_cleanly() {
     let o = bin().args(["--world", "x.json"]).output().unwrap();
     assert!(!o.status.success());
 }
+
+#[test]
+fn tune_sweeps_on_a_tuning_seed_and_its_choice_can_be_used() {
+    let out = tmp("tune");
+    let o = bin()
+        .args([
+            "tune",
+            "--scans",
+            "5",
+            "--methods",
+            "lt,smsm",
+            "--seed",
+            "1001",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("tune.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let entries = v.as_array().unwrap();
+    assert_eq!(entries.len(), 2);
+    assert_eq!(entries[0]["method"], "lt");
+    let sweep = entries[0]["sweep"].as_array().unwrap();
+    assert_eq!(sweep.len(), 5);
+    let chosen = entries[0]["chosen"].as_f64().unwrap();
+    assert!(sweep.iter().any(|s| s["value"].as_f64() == Some(chosen)));
+    assert!(
+        std::fs::read_to_string(out.join("tune.md"))
+            .unwrap()
+            .contains("seed 1001")
+    );
+    // The benchmark seed is refused for tuning.
+    let o = bin()
+        .args(["tune", "--seed", &glm_sim::BENCHMARK_SEED.to_string()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // A run with the tuned values records them in the report.
+    let o = bin()
+        .args(["--json", "--scans", "3", "--methods", "lt", "--tuned"])
+        .arg(out.join("tune.json"))
+        .arg("--tuning")
+        .arg(out.join("tune.md"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("Tuned values used in this run") && md.contains("Tuning (fair comparison"));
+    let _ = std::fs::remove_dir_all(&out);
+}
