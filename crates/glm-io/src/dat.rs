@@ -154,7 +154,8 @@ impl Iterator for DatReader {
 }
 
 /// Writes one record as a `.dat` shot (pose or the origin; invalid readings as the
-/// scan's `range_max` when finite, else 0, both "no return" to a reader).
+/// scan's `range_max` when finite, else 0, both "no return" to a reader; angles with
+/// 6 decimals of a degree, lengths with 0.1 mm).
 pub(crate) fn write_dat_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> std::io::Result<()> {
     let g = s.scan.geometry();
     let no_return = if g.range_max.is_finite() {
@@ -177,7 +178,12 @@ pub(crate) fn write_dat_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> s
         &pose,
         s.scan.angles(),
         &ranges,
-        &glm_sim::DatFormat::default(),
+        &glm_sim::DatFormat {
+            length_decimals: 1,
+            // Enough for any beam step to survive (CSM's 0.3516°, thesis 0.5°).
+            angle_decimals: 6,
+            pairs_per_line: 5,
+        },
     )
     .map_err(|e| match e {
         DatError::Io(e) => e,

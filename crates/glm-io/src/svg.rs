@@ -202,13 +202,10 @@ impl SvgFigure {
         let (x0, y0, x1, y1) = self.bounds();
         let inner = (st.width_px - 2.0 * st.margin_px).max(10.0);
         let scale = inner / (x1 - x0);
-        let height = (y1 - y0) * scale + 2.0 * st.margin_px;
-        let px = |p: &Point2| {
-            (
-                st.margin_px + (p.x - x0) * scale,
-                st.margin_px + (y1 - p.y) * scale,
-            )
-        };
+        // Room for the caption above the drawing.
+        let top = st.margin_px + if self.title.is_some() { 18.0 } else { 0.0 };
+        let height = (y1 - y0) * scale + top + st.margin_px;
+        let px = |p: &Point2| (st.margin_px + (p.x - x0) * scale, top + (y1 - p.y) * scale);
         let mut s = String::with_capacity(1 << 16);
         let _ = writeln!(
             s,
@@ -300,8 +297,7 @@ impl SvgFigure {
             let _ = writeln!(
                 s,
                 r#"<text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="13">{esc}</text>"#,
-                st.margin_px,
-                0.75 * st.margin_px
+                st.margin_px, st.margin_px
             );
         }
         s.push_str("</svg>\n");

@@ -1,6 +1,77 @@
-//! The `glm` command-line tool over real laser logs.
+//! The `glm` command-line tool over real laser logs: `glm info`, `glm extract`,
+//! `glm convert`. Bad input exits with code 2 and one line saying what and where.
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
 
-fn main() {
-    eprintln!("glm: not built yet");
-    std::process::exit(2);
+mod cmd;
+
+/// Geometric line maps from 2D laser logs (CARMEN, ROS 2 bags, MCAP, CSV, JSON, CSM, .dat).
+#[derive(Parser, Debug)]
+#[command(name = "glm", version, about, long_about = None)]
+struct Cli {
+    /// No progress bars or summaries (errors are still printed).
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    /// Tracing logs on stderr: -v info, -vv debug, -vvv trace (RUST_LOG overrides).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Format, scans, beams, field of view and time span of a log.
+    Info(cmd::info::InfoArgs),
+    /// Extract line maps from one scan or all scans.
+    Extract(cmd::extract::ExtractArgs),
+    /// Convert a log to .dat, LaserScan JSON Lines or CSV.
+    Convert(cmd::convert::ConvertArgs),
+}
+
+fn init_tracing(verbose: u8) {
+    let level = match verbose {
+        0 => "warn",
+        1 => "info",
+        2 => "debug",
+        _ => "trace",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
+
+fn main() -> ExitCode {
+    // A bug must still end in one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("glm: internal error: {info}");
+    }));
+    let cli = Cli::parse();
+    init_tracing(cli.verbose);
+    let ctx = cmd::Ctx { quiet: cli.quiet };
+    let result = match &cli.command {
+        Command::Info(a) => cmd::info::run(&ctx, a),
+        Command::Extract(a) => cmd::extract::run(&ctx, a),
+        Command::Convert(a) => cmd::convert::run(&ctx, a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // The top message, then any cause it does not already spell out.
+            let mut msg = e.to_string();
+            for cause in e.chain().skip(1) {
+                let c = cause.to_string();
+                if !msg.contains(&c) {
+                    msg.push_str(": ");
+                    msg.push_str(&c);
+                }
+            }
+            let msg = msg.replace('\n', " ");
+            eprintln!("glm: {msg}");
+            ExitCode::from(2)
+        }
+    }
 }

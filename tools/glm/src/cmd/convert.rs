@@ -1,0 +1,43 @@
+//! `glm convert FILE --to dat|json|csv --out FILE`.
+use super::{Ctx, ReadArgs, progress};
+use clap::Args;
+use glm_io::{ScanFormat, ScanWriter};
+use std::path::PathBuf;
+
+/// Arguments of `glm convert`.
+#[derive(Args, Debug)]
+pub struct ConvertArgs {
+    /// The log (file, or ROS 2 bag directory).
+    pub file: PathBuf,
+    /// Output format: dat (thesis), json (LaserScan JSON Lines) or csv.
+    #[arg(long)]
+    pub to: ScanFormat,
+    /// Output file (written atomically).
+    #[arg(long, short)]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// Runs `glm convert`.
+pub fn run(ctx: &Ctx, args: &ConvertArgs) -> anyhow::Result<()> {
+    let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
+    let from = reader.format();
+    let mut writer = ScanWriter::create(&args.out, args.to)?;
+    let bar = progress(ctx, "converting");
+    for s in reader {
+        writer.write(&s?)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let n = writer.count();
+    writer.finish()?;
+    if !ctx.quiet {
+        println!(
+            "{n} scans from {from} to {} in {}",
+            args.to,
+            args.out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,300 @@
+//! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv]
+//! [--svg fig.svg] [--seed N]`.
+//!
+//! Scan `k` is extracted with the generator `rng_from_seed(scan_seed(N, k))`, so a
+//! scan gives the same map alone (`--scan k`) or within `--all`, serial or parallel.
+use super::{Ctx, ReadArgs, progress};
+use anyhow::{Context, bail};
+use clap::Args;
+use glm_extract::{Extractor, LineMap};
+use glm_fit::{Point2, Pose2, rng_from_seed};
+use glm_io::{
+    LineMapFormat, LineMapWriter, LogScan, ScanLines, SvgFigure, SvgStyle, map_svg, scan_svg,
+};
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+/// Arguments of `glm extract`.
+#[derive(Args, Debug)]
+pub struct ExtractArgs {
+    /// The log (file, or ROS 2 bag directory).
+    #[arg(required_unless_present = "list")]
+    pub file: Option<PathBuf>,
+    /// Extractor name (see --list); default wsac-ge.
+    #[arg(long, short)]
+    pub method: Option<String>,
+    /// Extract scan K (0-based); the default is scan 0.
+    #[arg(long, value_name = "K", conflicts_with = "all")]
+    pub scan: Option<usize>,
+    /// Extract every scan.
+    #[arg(long)]
+    pub all: bool,
+    /// Write the line maps here (.json or .csv, or as --out-format says).
+    #[arg(long, short, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Line map format when --out has another extension: json or csv.
+    #[arg(long, value_name = "FMT")]
+    pub out_format: Option<LineMapFormat>,
+    /// Draw an SVG: the scan in the sensor frame, or with --all the map in the world
+    /// frame (needs poses in the log).
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Seed of the random extractors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// List the extractor names and exit.
+    #[arg(long)]
+    pub list: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// The per-scan seed: a SplitMix64 mix of the user seed and the scan index.
+pub fn scan_seed(seed: u64, index: usize) -> u64 {
+    let mut z = seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn default_method() -> &'static str {
+    let names = glm_extract::names();
+    names
+        .iter()
+        .copied()
+        .find(|n| *n == "wsac-ge")
+        .unwrap_or(names.first().copied().unwrap_or("iepf"))
+}
+
+fn extract_one(e: &dyn Extractor, s: &LogScan, seed: u64) -> LineMap {
+    let mut rng = rng_from_seed(scan_seed(seed, s.index));
+    e.extract(&s.scan, &mut rng)
+}
+
+const BATCH: usize = 64;
+/// Points drawn in a map SVG at most (scans are thinned evenly beyond this).
+const MAP_SVG_POINTS: usize = 60_000;
+
+/// Runs `glm extract`.
+pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
+    if args.list {
+        for n in glm_extract::names() {
+            println!("{n}");
+        }
+        return Ok(());
+    }
+    let Some(file) = args.file.as_ref() else {
+        bail!("no input file");
+    };
+    let method = args.method.as_deref().unwrap_or_else(|| default_method());
+    let extractor = glm_extract::extractor(method)?;
+    let out_format = match (&args.out, args.out_format) {
+        (_, Some(f)) => Some(f),
+        (Some(p), None) => Some(LineMapFormat::from_path(p).with_context(|| {
+            format!("{}: cannot tell the line map format from the extension; use .json, .csv or --out-format", p.display())
+        })?),
+        (None, None) => None,
+    };
+    let source = file.display().to_string();
+    let mut writer = match (&args.out, out_format) {
+        (Some(p), Some(f)) => Some(LineMapWriter::create(p, f, extractor.name(), &source)?),
+        _ => None,
+    };
+    let reader = glm_io::open_log(file, &args.read.options()?)?;
+    tracing::info!(format = %reader.format(), method, seed = args.seed, "extracting");
+
+    if !args.all {
+        let k = args.scan.unwrap_or(0);
+        let mut seen = 0;
+        let mut found = None;
+        for s in reader {
+            let s = s?;
+            seen += 1;
+            if s.index == k {
+                found = Some(s);
+                break;
+            }
+        }
+        let Some(s) = found else {
+            bail!(
+                "{}: scan {k} out of range: the log has {seen} scans",
+                file.display()
+            );
+        };
+        let map = extract_one(extractor.as_ref(), &s, args.seed);
+        if let Some(w) = writer.as_mut() {
+            w.write(&scan_lines(&s, &map))?;
+        }
+        if let Some(svg) = &args.svg {
+            let mut fig = scan_svg(&s.scan, &map, &SvgStyle::default());
+            fig.title(&format!(
+                "{} · scan {k} · {}: {} lines, {} unassociated points",
+                file_name(file),
+                extractor.name(),
+                map.len(),
+                map.unassociated().len()
+            ));
+            fig.write(svg)?;
+        }
+        if let Some(w) = writer {
+            w.finish()?;
+        }
+        if !ctx.quiet {
+            print_scan(&s, &map, extractor.name());
+        }
+        return Ok(());
+    }
+
+    // --all: batches read in order, extracted in parallel, written in order.
+    let bar = progress(ctx, "extracting");
+    let mut batch: Vec<LogScan> = Vec::with_capacity(BATCH);
+    let mut reader = reader.peekable();
+    let (mut scans, mut lines) = (0usize, 0usize);
+    let mut figure = args.svg.as_ref().map(|_| MapFigure::default());
+    loop {
+        batch.clear();
+        while batch.len() < BATCH {
+            match reader.next() {
+                Some(s) => batch.push(s?),
+                None => break,
+            }
+        }
+        if batch.is_empty() {
+            break;
+        }
+        let maps: Vec<LineMap> = batch
+            .par_iter()
+            .map(|s| extract_one(extractor.as_ref(), s, args.seed))
+            .collect();
+        for (s, map) in batch.iter().zip(&maps) {
+            if let Some(w) = writer.as_mut() {
+                w.write(&scan_lines(s, map))?;
+            }
+            if let Some(f) = figure.as_mut() {
+                f.add(s, map);
+            }
+            lines += map.len();
+        }
+        scans += batch.len();
+        bar.inc(batch.len() as u64);
+    }
+    bar.finish_and_clear();
+    if let (Some(path), Some(f)) = (&args.svg, figure) {
+        if f.trajectory.is_empty() {
+            bail!(
+                "{}: --svg with --all draws the map in the world frame and needs poses, which this log lacks",
+                file.display()
+            );
+        }
+        let mut fig = f.into_svg(scans);
+        fig.title(&format!(
+            "{} · {} scans · {}: {lines} lines",
+            file_name(file),
+            scans,
+            extractor.name()
+        ));
+        fig.write(path)?;
+    }
+    if let Some(w) = writer {
+        w.finish()?;
+    }
+    if !ctx.quiet {
+        println!(
+            "{scans} scans, {lines} lines ({}, seed {})",
+            extractor.name(),
+            args.seed
+        );
+    }
+    Ok(())
+}
+
+fn file_name(p: &std::path::Path) -> String {
+    p.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| p.display().to_string())
+}
+
+fn scan_lines<'a>(s: &LogScan, map: &'a LineMap) -> ScanLines<'a> {
+    ScanLines {
+        index: s.index,
+        timestamp: s.timestamp,
+        pose: s.pose,
+        n_valid: s.scan.num_valid(),
+        map,
+    }
+}
+
+fn print_scan(s: &LogScan, map: &LineMap, method: &str) {
+    println!(
+        "scan {}: {} valid readings, {} lines, {} unassociated points ({method})",
+        s.index,
+        s.scan.num_valid(),
+        map.len(),
+        map.unassociated().len()
+    );
+    println!(
+        "{:>4} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>6}",
+        "line", "radius_m", "angle_deg", "start_x", "start_y", "end_x", "end_y", "points"
+    );
+    for (k, l) in map.lines().iter().enumerate() {
+        let (a, b) = (l.segment.start(), l.segment.end());
+        println!(
+            "{k:>4} {:>10.4} {:>10.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>6}",
+            l.line.r(),
+            l.line.alpha().to_degrees(),
+            a.x,
+            a.y,
+            b.x,
+            b.y,
+            l.n_points()
+        );
+    }
+}
+
+/// World-frame material of a map figure, gathered scan by scan.
+#[derive(Default)]
+struct MapFigure {
+    segments: Vec<(Point2, Point2)>,
+    scan_points: Vec<Vec<Point2>>,
+    trajectory: Vec<Pose2>,
+}
+
+impl MapFigure {
+    fn add(&mut self, s: &LogScan, map: &LineMap) {
+        let Some(world_from_sensor) = s.pose else {
+            return;
+        };
+        self.trajectory.push(world_from_sensor);
+        self.segments.extend(
+            map.segments()
+                .map(|(a, b)| (world_from_sensor * a, world_from_sensor * b)),
+        );
+        // Keep every 4th valid point per scan; thinned again at the end if needed.
+        self.scan_points.push(
+            s.scan
+                .valid_points()
+                .step_by(4)
+                .map(|(_, p)| world_from_sensor * p)
+                .collect(),
+        );
+    }
+
+    fn into_svg(self, _scans: usize) -> SvgFigure {
+        let total: usize = self.scan_points.iter().map(Vec::len).sum();
+        let stride = total.div_ceil(MAP_SVG_POINTS).max(1);
+        let points: Vec<Point2> = self
+            .scan_points
+            .iter()
+            .step_by(stride)
+            .flatten()
+            .copied()
+            .collect();
+        map_svg(
+            &points,
+            &self.segments,
+            &self.trajectory,
+            &SvgStyle::default(),
+        )
+    }
+}

@@ -1,0 +1,146 @@
+//! `glm map FILE [--matcher glm] [--svg map.svg] [--out trajectory.json]`: chain
+//! registration of every scan of a log (glm-slam's `Mapper`, SPEC §5) into a
+//! trajectory, a global point map and a global line map.
+use super::{Ctx, ReadArgs, progress};
+use anyhow::{Context, bail};
+use clap::Args;
+use glm_fit::{Point2, rng_from_seed};
+use glm_io::{AtomicFile, SvgFigure, SvgStyle};
+use glm_slam::{Mapper, MapperOptions, MotionModel};
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `glm map`.
+#[derive(Args, Debug)]
+pub struct MapArgs {
+    /// The log (file, or ROS 2 bag directory).
+    pub file: PathBuf,
+    /// Scan matcher: icp, tangent, pca-lorentz, glm, or lines+<any> for large motions
+    /// without odometry.
+    #[arg(long, default_value = "glm")]
+    pub matcher: String,
+    /// Line extractor for the GLMs (default wsac-ge).
+    #[arg(long, short)]
+    pub method: Option<String>,
+    /// Ignore the log's odometry (use a constant-velocity guess).
+    #[arg(long)]
+    pub no_odometry: bool,
+    /// Draw the map: points grey, lines black, trajectory orange.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Write the trajectory as JSON.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Seed of the random extractors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+#[derive(Serialize)]
+struct PoseOut {
+    index: usize,
+    timestamp: Option<f64>,
+    x: f64,
+    y: f64,
+    theta: f64,
+    accepted: bool,
+}
+
+#[derive(Serialize)]
+struct TrajectoryOut<'a> {
+    source: String,
+    matcher: &'a str,
+    extractor: &'a str,
+    scans: usize,
+    failures: usize,
+    global_lines: usize,
+    poses: Vec<PoseOut>,
+}
+
+/// Runs `glm map`.
+pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
+    let matcher = glm_slam::matcher(&args.matcher)?;
+    let method = args.method.as_deref().unwrap_or("wsac-ge");
+    let extractor = glm_extract::extractor(method)
+        .or_else(|_| glm_extract::extractor("iepf"))
+        .with_context(|| format!("unknown extractor {method:?}"))?;
+    let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
+    let opts = MapperOptions {
+        motion_model: MotionModel::ConstantVelocity,
+        ..MapperOptions::default()
+    };
+    let mut mapper = Mapper::new(matcher, opts);
+    let bar = progress(ctx, "mapping");
+    let mut poses = Vec::new();
+    let mut align_ms = 0.0;
+    for s in reader {
+        let s = s?;
+        let mut rng = rng_from_seed(super::extract::scan_seed(args.seed, s.index));
+        let lines = extractor.extract(&s.scan, &mut rng);
+        let odom = if args.no_odometry { None } else { s.odometry };
+        let step = mapper.add(&s.scan, &lines, odom);
+        align_ms += step.align_seconds * 1e3;
+        poses.push(PoseOut {
+            index: s.index,
+            timestamp: s.timestamp,
+            x: step.world_from_scan.x(),
+            y: step.world_from_scan.y(),
+            theta: step.world_from_scan.theta(),
+            accepted: step.accepted,
+        });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if poses.is_empty() {
+        bail!("{}: no scans", args.file.display());
+    }
+    if let Some(path) = &args.svg {
+        let mut fig = SvgFigure::new(SvgStyle::default());
+        fig.title(&format!(
+            "{} · {} scans · {}",
+            args.file.display(),
+            poses.len(),
+            mapper.matcher_name()
+        ));
+        fig.points(mapper.points().iter().copied(), "#9a9a9a");
+        let segs: Vec<(Point2, Point2)> = mapper
+            .lines()
+            .iter()
+            .filter(|l| l.scans >= 2)
+            .map(|l| (l.segment.start(), l.segment.end()))
+            .collect();
+        fig.segments(segs, Some("#000000"));
+        fig.trajectory(mapper.trajectory(), "#ff7f0e");
+        fig.write(path)?;
+    }
+    if let Some(path) = &args.out {
+        let doc = TrajectoryOut {
+            source: args.file.display().to_string(),
+            matcher: mapper.matcher_name(),
+            extractor: extractor.name(),
+            scans: poses.len(),
+            failures: mapper.failures(),
+            global_lines: mapper.lines().len(),
+            poses,
+        };
+        let mut f = AtomicFile::create(path)?;
+        let text = serde_json::to_string_pretty(&doc)?;
+        f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
+        f.commit()?;
+    }
+    if !ctx.quiet {
+        let n = mapper.trajectory().len();
+        println!(
+            "{n} scans, {} failures, {} global lines, {} map points, {:.2} ms per alignment ({})",
+            mapper.failures(),
+            mapper.lines().len(),
+            mapper.points().len(),
+            align_ms / (n.saturating_sub(1)).max(1) as f64,
+            mapper.matcher_name()
+        );
+    }
+    Ok(())
+}
