@@ -149,7 +149,10 @@ impl Extractor for HoughExtractor {
                 }));
                 s.table_step = step;
             }
-            let r_max = v.iter().map(|&i| x[i].hypot(y[i])).fold(0.0, f64::max);
+            let r_max = v
+                .iter()
+                .map(|&i| (x[i] * x[i] + y[i] * y[i]).sqrt())
+                .fold(0.0, f64::max);
             let inv_dr = 1.0 / o.r_resolution;
             let n_r = ((r_max * inv_dr) as usize + 2).min(1 << 20);
             s.acc.clear();

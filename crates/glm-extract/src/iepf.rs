@@ -91,14 +91,14 @@ fn farthest_from_chord(scan: &Scan, run: &[usize], a: usize, b: usize) -> (usize
     let (x, y) = (scan.x(), scan.y());
     let (ax, ay) = (x[run[a]], y[run[a]]);
     let (dx, dy) = (x[run[b]] - ax, y[run[b]] - ay);
-    let len = dx.hypot(dy);
+    let len = (dx * dx + dy * dy).sqrt();
     let mut best = (a + 1, -1.0);
     for (k, &i) in run.iter().enumerate().take(b).skip(a + 1) {
         let (ux, uy) = (x[i] - ax, y[i] - ay);
         let d = if len > 0.0 {
             (dx * uy - dy * ux).abs() / len
         } else {
-            ux.hypot(uy)
+            (ux * ux + uy * uy).sqrt()
         };
         if d > best.1 {
             best = (k, d);
@@ -230,7 +230,7 @@ pub(crate) fn split_all(
     for k in 1..=valid.len() {
         let cut = k == valid.len() || {
             let (p, q) = (valid[k - 1], valid[k]);
-            let d = (x[q] - x[p]).hypot(y[q] - y[p]);
+            let d = crate::post::dist(x[q] - x[p], y[q] - y[p]);
             d.is_nan() || d > max_gap
         };
         if cut {

@@ -186,18 +186,25 @@ impl LineMap {
     /// Recomputes [`LineMap::unassociated`]: the valid readings of `scan` that support
     /// no line. Call once after the last line is added.
     pub fn finish(&mut self, scan: &Scan) {
+        // All supporting indices, sorted, at the front of the buffer; the answer is
+        // appended after them and the front is then dropped (no allocation once the
+        // buffer has grown).
         self.unassociated.clear();
-        // Supports are sorted per line, so a binary search per (reading, line) is
-        // cheap for scan-sized maps and needs no scratch allocation.
+        self.unassociated.extend_from_slice(&self.support);
+        self.unassociated.sort_unstable();
+        self.unassociated.dedup();
+        let used = self.unassociated.len();
+        let mut k = 0;
         for &i in scan.valid_indices() {
-            let used = self
-                .lines
-                .iter()
-                .any(|l| self.support[l.range()].binary_search(&i).is_ok());
-            if !used {
-                self.unassociated.push(i);
+            while k < used && self.unassociated[k] < i {
+                k += 1;
             }
+            if k < used && self.unassociated[k] == i {
+                continue;
+            }
+            self.unassociated.push(i);
         }
+        self.unassociated.drain(..used);
     }
 
     /// The endpoints of every line's segment, for drawing.

@@ -115,6 +115,13 @@ impl Cands {
     }
 }
 
+/// Euclidean norm of (dx, dy) (no overflow care needed at scan scales; much faster
+/// than `hypot`).
+#[inline]
+pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
+}
+
 /// Moments of the valid readings `set` of `scan`.
 pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
     let (x, y) = (scan.x(), scan.y());
@@ -232,7 +239,9 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
             s.sort_unstable();
         }
     }
-    sets.sort_unstable_by_key(|s| s[0]);
+    if !sets.is_sorted_by_key(|s| s[0]) {
+        sets.sort_unstable_by_key(|s| s[0]);
+    }
     for k in 1..sets.len() {
         let (left, right) = sets.split_at_mut(k);
         refine_pair(scan, &mut left[k - 1], &mut right[0], opts);
@@ -254,7 +263,7 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
         if first != last {
             let (i, j) = (sets[last][sets[last].len() - 1], sets[first][0]);
             let skipped = (scan.len() - 1 - i) + j;
-            let d = (scan.x()[i] - scan.x()[j]).hypot(scan.y()[i] - scan.y()[j]);
+            let d = dist(scan.x()[i] - scan.x()[j], scan.y()[i] - scan.y()[j]);
             let close = skipped <= opts.sld.max_skipped || d <= opts.sld.max_gap;
             let (mf, ml) = (
                 moments_of(scan, &sets[first]),

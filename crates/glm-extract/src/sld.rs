@@ -63,7 +63,7 @@ pub fn split_segments(
         let (i, j) = (members[k - 1], members[k]);
         let skipped = j.saturating_sub(i + 1);
         if skipped > options.max_skipped {
-            let d = (x[j] - x[i]).hypot(y[j] - y[i]);
+            let d = crate::post::dist(x[j] - x[i], y[j] - y[i]);
             // A NaN distance (an invalid member) is a breakpoint too.
             if d.is_nan() || d > options.max_gap {
                 out.push(start..k);

@@ -104,7 +104,7 @@ impl Extractor for Smsm {
         with_scratch(&SCRATCH, |s| {
             let v = scan.valid_indices();
             let (x, y) = (scan.x(), scan.y());
-            let dist = |i: usize, j: usize| (x[j] - x[i]).hypot(y[j] - y[i]);
+            let dist = |i: usize, j: usize| crate::post::dist(x[j] - x[i], y[j] - y[i]);
             // 1. Breakpoints → groups, as ranges of positions in `v`.
             o.breakpoints.breakpoints(scan, &mut s.breaks);
             s.groups.clear();

@@ -55,7 +55,7 @@ impl BreakpointDetector for AbdBorges {
     fn breakpoints(&self, scan: &Scan, out: &mut Vec<usize>) {
         let (x, y, r, phi) = (scan.x(), scan.y(), scan.ranges(), scan.angles());
         scan_pairs(scan, out, |i, j| {
-            (x[j] - x[i]).hypot(y[j] - y[i]) > self.d_max(r[i], phi[j] - phi[i])
+            crate::post::dist(x[j] - x[i], y[j] - y[i]) > self.d_max(r[i], phi[j] - phi[i])
         });
     }
 }

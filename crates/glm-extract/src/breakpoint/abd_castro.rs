@@ -34,7 +34,7 @@ impl BreakpointDetector for AbdCastro {
         scan_pairs(scan, out, |i, j| {
             let k1 = (2.0 * (1.0 - (phi[j] - phi[i]).cos())).max(0.0).sqrt();
             let t_b = self.k0 + k1 * r[i].min(r[j]);
-            (x[j] - x[i]).hypot(y[j] - y[i]) > t_b
+            crate::post::dist(x[j] - x[i], y[j] - y[i]) > t_b
         });
     }
 }

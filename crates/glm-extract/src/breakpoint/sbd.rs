@@ -51,7 +51,7 @@ impl BreakpointDetector for Sbd {
         let (x, y, r, phi) = (scan.x(), scan.y(), scan.ranges(), scan.angles());
         scan_pairs(scan, out, |i, j| {
             let d = match self.distance {
-                SbdDistance::Cartesian => (x[j] - x[i]).hypot(y[j] - y[i]),
+                SbdDistance::Cartesian => crate::post::dist(x[j] - x[i], y[j] - y[i]),
                 SbdDistance::Polar => {
                     let d2 =
                         r[j] * r[j] + r[i] * r[i] - 2.0 * r[i] * r[j] * (phi[j] - phi[i]).cos();
