@@ -273,7 +273,13 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     };
     let figures = make_figures(&data, &results, &runs, &extractors, a.seed);
     let mut info = RunInfo {
-        command: command_line(),
+        command: match &a.tuning {
+            Some(_) => format!(
+                "cargo run --release -p glm-eval -- tune` then `{}",
+                command_line()
+            ),
+            None => command_line(),
+        },
         threads,
         run_seconds: t_start.elapsed().as_secs_f64(),
         machine: machine_note(&load_at_start),

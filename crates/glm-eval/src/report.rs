@@ -535,6 +535,81 @@ pub fn thesis_table_3_1() -> Table {
     }
 }
 
+/// The goals of issue 6 for WSAC and WSAC-GE (thesis table 5.4 figures), each with our
+/// value and whether it is met; rows whose methods did not run are left out.
+///
+/// ```
+/// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
+/// assert!(glm_eval::report::targets_table(&r).rows.is_empty());
+/// ```
+pub fn targets_table(results: &Results) -> Table {
+    let (smsm, wsac, ge) = (
+        results.method("smsm"),
+        results.method("wsac"),
+        results.method("wsac-ge"),
+    );
+    let mut rows = Vec::new();
+    let mut row = |goal: &str, ours: String, met: Option<bool>| {
+        if let Some(m) = met {
+            rows.push(vec![
+                goal.to_string(),
+                ours,
+                if m { "yes" } else { "no" }.to_string(),
+            ]);
+        }
+    };
+    let dr = |m: &MethodResult| m.mean_abs_dr_mm.unwrap_or(f64::INFINITY);
+    let da = |m: &MethodResult| m.mean_abs_da_deg.unwrap_or(f64::INFINITY);
+    if let Some(g) = ge {
+        row(
+            "WSAC-GE mean abs Δr ≤ 4.12 mm",
+            opt(g.mean_abs_dr_mm, 2) + " mm",
+            Some(dr(g) <= 4.12),
+        );
+        row(
+            "WSAC-GE mean abs Δα ≤ 0.13°",
+            opt(g.mean_abs_da_deg, 4) + "°",
+            Some(da(g) <= 0.13),
+        );
+        row(
+            "WSAC-GE assertiveness ≥ 94.8 %",
+            pct(g.assertiveness),
+            Some(g.assertiveness >= 0.948),
+        );
+    }
+    if let Some(w) = wsac {
+        row(
+            "WSAC assertiveness ≥ 99.2 %",
+            pct(w.assertiveness),
+            Some(w.assertiveness >= 0.992),
+        );
+    }
+    if let Some(s) = smsm {
+        for m in [wsac, ge].into_iter().flatten() {
+            let d = display_name(&m.name);
+            row(
+                &format!("{d} mean abs Δr < SMSM's"),
+                format!(
+                    "{} vs {} mm",
+                    opt(m.mean_abs_dr_mm, 2),
+                    opt(s.mean_abs_dr_mm, 2)
+                ),
+                Some(dr(m) < dr(s)),
+            );
+            row(
+                &format!("{d} assertiveness > SMSM's"),
+                format!("{} vs {}", pct(m.assertiveness), pct(s.assertiveness)),
+                Some(m.assertiveness > s.assertiveness),
+            );
+        }
+    }
+    Table {
+        caption: "Goals of issue 6 (thesis table 5.4 figures) on this run".into(),
+        headers: ["goal", "ours", "met"].map(String::from).to_vec(),
+        rows,
+    }
+}
+
 /// The text shown on the terminal after a run: tables 5.3, 5.4 and 3.1.
 ///
 /// ```
@@ -552,6 +627,11 @@ pub fn terminal_tables(results: &Results) -> String {
     s += &table_3_1(results).to_markdown();
     s += "\n";
     s += &thesis_table_3_1().to_markdown();
+    let t = targets_table(results);
+    if !t.rows.is_empty() {
+        s += "\n";
+        s += &t.to_markdown();
+    }
     s
 }
 
@@ -632,6 +712,11 @@ pub fn report_markdown(
           hit it over ≥ 20 cm; recall = detected visible walls / visible walls.\n\n";
     s += "## Table 5.4 — summary\n\n";
     s += &table_5_4(results).to_markdown();
+    let t = targets_table(results);
+    if !t.rows.is_empty() {
+        s += "\n";
+        s += &t.to_markdown();
+    }
     s += "\n## Table 3.1 — every method\n\n";
     s += &table_3_1(results).to_markdown();
     s += "\n";
@@ -695,6 +780,7 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
     );
     s += "<h2>Table 5.4 — summary</h2>\n";
     s += &table_5_4(results).to_html();
+    s += &targets_table(results).to_html();
     s += "<h2>Table 3.1 — every method</h2>\n";
     s += &table_3_1(results).to_html();
     s += &thesis_table_3_1().to_html();

@@ -490,3 +490,31 @@ fn run_is_deterministic_and_independent_of_threads() {
     }
     assert_eq!(a, b);
 }
+
+#[test]
+fn targets_table_reports_each_goal() {
+    let m = |name: &str, dr: f64, da: f64, a: f64| {
+        let mut r = MethodAccumulator::new(name, &[]).finish();
+        r.mean_abs_dr_mm = Some(dr);
+        r.mean_abs_da_deg = Some(da);
+        r.assertiveness = a;
+        r
+    };
+    let results = Results {
+        seed: 7,
+        scans: 1,
+        world: "w".into(),
+        methods: vec![
+            m("smsm", 6.0, 0.3, 0.9),
+            m("wsac", 5.0, 0.1, 0.995),
+            m("wsac-ge", 4.5, 0.12, 0.95),
+        ],
+    };
+    let t = glm_eval::report::targets_table(&results);
+    assert_eq!(t.rows.len(), 8);
+    let met = |goal: &str| t.rows.iter().find(|r| r[0].starts_with(goal)).unwrap()[2].clone();
+    assert_eq!(met("WSAC-GE mean abs Δr ≤"), "no");
+    assert_eq!(met("WSAC-GE mean abs Δα"), "yes");
+    assert_eq!(met("WSAC assertiveness ≥"), "yes");
+    assert_eq!(met("WSAC-GE assertiveness >"), "yes");
+}
