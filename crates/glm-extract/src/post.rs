@@ -232,6 +232,14 @@ fn observable(seg: &Segment, opts: &PostOptions) -> bool {
 /// seam of 360° scans, drop small segments, fit and push (with covariance), finish.
 pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: &mut LineMap) {
     out.clear();
+    // Candidates too small to become lines are dropped first (they would only cost
+    // fits below); their points stay unassociated.
+    let min_points = opts.min_points.max(2);
+    for s in cands.sets_mut() {
+        if s.len() < min_points {
+            s.clear();
+        }
+    }
     cands.compact();
     let sets = cands.sets_mut();
     for s in sets.iter_mut() {
@@ -250,7 +258,6 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
         trim_ends(scan, s, opts.max_end_residual);
     }
     cands.compact();
-    let min_points = opts.min_points.max(2);
     let sets = cands.sets_mut();
     // Seam of a full turn: the candidate holding the first readings continues the one
     // holding the last readings.

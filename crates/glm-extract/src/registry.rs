@@ -23,8 +23,16 @@ pub struct UnknownExtractor {
 const NAMES: &[&str] = &[
     // Baselines (issue 4).
     "lt",
+    "lt+clus",
     "iepf",
     "rlf",
+    "smsm",
+    "ht",
+    "ht+clus",
+    "em",
+    "em+clus",
+    "ransac",
+    "ransac+clus",
     // WSAC (issue 5): add "wsac", "wsac-ge", "wsac-ge/window", "wsac-ge/no-penalty",
     // "wsac-ge/no-similar" here.
     "wsac",

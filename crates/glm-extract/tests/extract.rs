@@ -12,3 +12,5 @@ mod moving;
 mod noise;
 #[path = "extract/polygons.rs"]
 mod polygons;
+#[path = "extract/registry.rs"]
+mod registry;
