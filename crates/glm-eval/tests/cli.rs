@@ -107,7 +107,10 @@ fn world_option_runs_a_small_fixture_world() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r = glm_eval::Results::from_json(&String::from_utf8(o.stdout).unwrap()).unwrap();
     assert!(r.world.ends_with("small-world.json"));
-    assert_eq!(r.scans, 38);
+    let traj = std::fs::read_to_string(fixture("small-trajectory.json")).unwrap();
+    let expected = glm_sim::Trajectory::from_json(&traj).unwrap().scan_count();
+    assert!(expected > 10);
+    assert_eq!(r.scans, expected);
     let m = &r.methods[0];
     assert_eq!(
         m.per_wall.iter().map(|w| w.label).collect::<Vec<_>>(),
