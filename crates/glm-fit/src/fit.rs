@@ -38,8 +38,11 @@ impl ResidualStats {
     pub fn of(line: &Line, points: &[Point2], which: impl IntoIterator<Item = usize>) -> Self {
         let mut s = ResidualStats::default();
         let mut sq = 0.0;
+        let (sn, cs) = line.alpha().sin_cos();
+        let r = line.r();
         for i in which {
-            let e = line.signed_distance(&points[i]).abs();
+            let p = &points[i];
+            let e = (p.x * cs + p.y * sn - r).abs();
             s.count += 1;
             sq += e * e;
             s.mean_abs += e;
@@ -170,6 +173,17 @@ impl Moments {
         Moments {
             shift: Some((x, y)),
             ..Moments::default()
+        }
+    }
+
+    /// Moments from raw sums (for the unrolled fast paths of the estimators):
+    /// `w` = Σa·[1, u, v, u², v², uv] and `w2` the same with a², (u, v) = p − shift.
+    pub(crate) fn from_sums(shift: (f64, f64), count: usize, w: [f64; 6], w2: [f64; 6]) -> Self {
+        Moments {
+            shift: Some(shift),
+            count,
+            w,
+            w2,
         }
     }
 

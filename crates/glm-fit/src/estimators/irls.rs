@@ -5,6 +5,7 @@
 //! solve WTLS, repeat until Θ changes less than a tolerance or the iteration limit is
 //! reached.
 use crate::estimators::lqs::Lqs;
+use crate::estimators::tls::{MOMENT_LANES, unrolled};
 use crate::{
     FitError, GlmRng, Line, LineDifference, LineEstimator, LineFit, Matrix2, Moments, Point2,
     ResidualStats, RobustLoss, fit_wtls,
@@ -315,29 +316,15 @@ impl Irls {
         };
         let mut iterations = 0;
         let mut converged = false;
-        let mut moments = Moments::with_shift(sx, sy);
+        let shift = (sx, sy);
+        let mut last_weights_from = line;
         while iterations < self.max_iterations {
             if iterations > 0 && self.scale == Scale::MadEachIteration {
                 sigma = self.mad(points, weights, subset, n, &line, scratch);
             }
-            let inv = 1.0 / sigma;
-            let (s, c) = line.alpha().sin_cos();
-            let r = line.r();
-            moments = Moments::with_shift(sx, sy);
-            for j in 0..n {
-                let i = index(j);
-                let a = weights.map_or(1.0, |w| w[i]);
-                if a > 0.0 {
-                    let p = &points[i];
-                    let e = (p.x * c + p.y * s - r) * inv;
-                    let w = a * self.loss.weight(e);
-                    if w > 0.0 {
-                        moments.add(p.x, p.y, w);
-                    }
-                }
-            }
+            let m = self.solve::<false>(points, weights, subset, n, &line, 1.0 / sigma, shift);
             iterations += 1;
-            let new = match moments.line() {
+            let new = match m.line() {
                 Ok(l) => l,
                 Err(_) if k.is_finite() => {
                     return Err(FitError::NoConsensus(
@@ -347,12 +334,23 @@ impl Irls {
                 Err(e) => return Err(e),
             };
             let d = LineDifference::between(&new, &line);
+            last_weights_from = line;
             line = new;
             if d.d_alpha.abs() < self.tolerance && d.d_r.abs() < self.tolerance {
                 converged = true;
                 break;
             }
         }
+        // The moments of the last solve, now with the squared weights (covariance).
+        let moments = self.solve::<true>(
+            points,
+            weights,
+            subset,
+            n,
+            &last_weights_from,
+            1.0 / sigma,
+            shift,
+        );
         Ok(IrlsOutcome {
             line,
             moments,
@@ -360,6 +358,65 @@ impl Irls {
             iterations,
             converged,
         })
+    }
+
+    /// One reweighting: the moments of the points with weights a_i·w(e_i/σ) about
+    /// `line` (with the squared weights too when `SQ`), monomorphised for the
+    /// weights / subset / loss combination.
+    #[allow(clippy::too_many_arguments)]
+    fn solve<const SQ: bool>(
+        &self,
+        points: &[Point2],
+        weights: Option<&[f64]>,
+        subset: Option<&[usize]>,
+        n: usize,
+        line: &Line,
+        inv_sigma: f64,
+        shift: (f64, f64),
+    ) -> Moments {
+        let geo = (points, n, line, inv_sigma, shift);
+        match (weights, subset) {
+            (None, None) => self.with_loss::<SQ, _, _>(geo, |_| 1.0, |j| j),
+            (Some(w), None) => self.with_loss::<SQ, _, _>(geo, |i| w[i], |j| j),
+            (None, Some(s)) => self.with_loss::<SQ, _, _>(geo, |_| 1.0, |j| s[j]),
+            (Some(w), Some(s)) => self.with_loss::<SQ, _, _>(geo, |i| w[i], |j| s[j]),
+        }
+    }
+
+    #[inline(always)]
+    fn with_loss<const SQ: bool, A: Fn(usize) -> f64, I: Fn(usize) -> usize>(
+        &self,
+        geo: SumArgs<'_>,
+        a: A,
+        index: I,
+    ) -> Moments {
+        match self.loss {
+            RobustLoss::LeastSquares => sums::<SQ, _, _, _>(geo, a, index, |_| 1.0),
+            RobustLoss::Huber { k } => sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
+                let x = e.abs();
+                if x <= k { 1.0 } else { k / x }
+            }),
+            RobustLoss::Tukey { k } => {
+                let ik = 1.0 / k;
+                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
+                    let q = e * ik;
+                    let q2 = q * q;
+                    if q2 <= 1.0 {
+                        let u = 1.0 - q2;
+                        u * u
+                    } else {
+                        0.0
+                    }
+                })
+            }
+            RobustLoss::Cauchy { k } => {
+                let ik = 1.0 / k;
+                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
+                    let q = e * ik;
+                    1.0 / (1.0 + q * q)
+                })
+            }
+        }
     }
 
     /// 1.4826 · median(abs(e_i)) over the points of positive weight, at least
@@ -374,10 +431,13 @@ impl Irls {
         scratch: &mut Vec<f64>,
     ) -> f64 {
         scratch.clear();
+        let (s, c) = line.alpha().sin_cos();
+        let r = line.r();
         for j in 0..n {
-            let i = subset.map_or(j, |s| s[j]);
+            let i = subset.map_or(j, |sub| sub[j]);
             if weights.is_none_or(|w| w[i] > 0.0) {
-                scratch.push(line.signed_distance(&points[i]).abs());
+                let p = &points[i];
+                scratch.push((p.x * c + p.y * s - r).abs());
             }
         }
         let med = median(scratch);
@@ -403,9 +463,12 @@ impl Irls {
         let mut scratch = Vec::new();
         let out = self.refine(points, weights, None, initial, &mut scratch)?;
         let band = self.loss_k() * out.scale;
+        let (sn, cs) = out.line.alpha().sin_cos();
+        let r = out.line.r();
         let inliers: Vec<usize> = (0..points.len())
             .filter(|&i| {
-                weights.is_none_or(|w| w[i] > 0.0) && out.line.distance(&points[i]) <= band
+                let p = &points[i];
+                weights.is_none_or(|w| w[i] > 0.0) && (p.x * cs + p.y * sn - r).abs() <= band
             })
             .collect();
         Ok(LineFit {
@@ -417,6 +480,49 @@ impl Irls {
             converged: out.converged,
         })
     }
+}
+
+type SumArgs<'a> = (&'a [Point2], usize, &'a Line, f64, (f64, f64));
+
+/// The weighted moment sums of one IRLS step, unrolled (see
+/// [`crate::estimators::tls`]); points of weight 0 add exact zeros.
+#[inline(always)]
+fn sums<const SQ: bool, A, I, W>(geo: SumArgs<'_>, a: A, index: I, wf: W) -> Moments
+where
+    A: Fn(usize) -> f64,
+    I: Fn(usize) -> usize,
+    W: Fn(f64) -> f64,
+{
+    let (points, n, line, inv, shift) = geo;
+    let (s, c) = line.alpha().sin_cos();
+    let r = line.r();
+    let (sx, sy) = shift;
+    const L: usize = MOMENT_LANES;
+    let mut acc = [[0.0f64; L]; 6];
+    let mut acc2 = [[0.0f64; L]; 6];
+    let mut count = 0usize;
+    unrolled::<L>(n, |j, k| {
+        let i = index(j);
+        let p = &points[i];
+        let e = (p.x * c + p.y * s - r) * inv;
+        let w = a(i) * wf(e);
+        let (u, v) = (p.x - sx, p.y - sy);
+        let t = [1.0, u, v, u * u, v * v, u * v];
+        for q in 0..6 {
+            acc[q][k] += w * t[q];
+            if SQ {
+                acc2[q][k] += w * w * t[q];
+            }
+        }
+        count += (w > 0.0) as usize;
+    });
+    let mut w = [0.0; 6];
+    let mut w2 = [0.0; 6];
+    for q in 0..6 {
+        w[q] = acc[q].iter().sum();
+        w2[q] = acc2[q].iter().sum();
+    }
+    Moments::from_sums(shift, count, w, w2)
 }
 
 /// Median of `v` (reorders it); 0 for an empty slice.

@@ -1,6 +1,7 @@
 //! MSAC (SPEC §1.3, thesis §2.8.3, Torr 1998): C = Σ a_i ρ(e_i²) with the truncated
 //! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
 use crate::estimators::ransac::check_threshold;
+use crate::estimators::tls::unrolled;
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
     UniformPairs,
@@ -45,27 +46,28 @@ impl ConsensusCost for MsacCost {
         let (s, c) = line.alpha().sin_cos();
         let r = line.r();
         let t2 = self.threshold * self.threshold;
-        let (mut cost, mut inliers) = (0.0, 0usize);
+        // Four accumulators: the sum is not bound by add latency.
+        let mut acc = [0.0f64; 4];
+        let mut inliers = 0usize;
         match weights {
-            None => {
-                for p in points {
-                    let e = p.x * c + p.y * s - r;
-                    let e2 = e * e;
-                    let inl = e2 < t2;
-                    inliers += inl as usize;
-                    cost += if inl { e2 } else { t2 };
-                }
-            }
-            Some(w) => {
-                for (p, &a) in points.iter().zip(w) {
-                    let e = p.x * c + p.y * s - r;
-                    let e2 = e * e;
-                    let inl = e2 < t2;
-                    inliers += (inl && a > 0.0) as usize;
-                    cost += a * if inl { e2 } else { t2 };
-                }
-            }
+            None => unrolled::<4>(points.len(), |i, k| {
+                let p = &points[i];
+                let e = p.x * c + p.y * s - r;
+                let e2 = e * e;
+                let inl = e2 < t2;
+                inliers += inl as usize;
+                acc[k] += if inl { e2 } else { t2 };
+            }),
+            Some(w) => unrolled::<4>(points.len(), |i, k| {
+                let (p, a) = (&points[i], w[i]);
+                let e = p.x * c + p.y * s - r;
+                let e2 = e * e;
+                let inl = e2 < t2;
+                inliers += (inl && a > 0.0) as usize;
+                acc[k] += a * if inl { e2 } else { t2 };
+            }),
         }
+        let cost = (acc[0] + acc[1]) + (acc[2] + acc[3]);
         Evaluation {
             cost,
             inliers,

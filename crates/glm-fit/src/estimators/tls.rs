@@ -35,11 +35,76 @@ pub(crate) fn validate(points: &[Point2], weights: Option<&[f64]>) -> Result<(),
 /// assert!((fit.line.r() - 1.0).abs() < 1e-12);
 /// ```
 pub fn fit_wtls(points: &[Point2], weights: Option<&[f64]>) -> Result<LineFit, FitError> {
-    validate(points, weights)?;
-    let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
-    let used = (0..points.len()).filter(|&i| weight(i) > 0.0).count();
+    match weights {
+        None => wtls_core::<false, _>(points, |_| 1.0, None),
+        Some(w) => {
+            if w.len() != points.len() {
+                return Err(FitError::WeightCountMismatch {
+                    points: points.len(),
+                    weights: w.len(),
+                });
+            }
+            wtls_core::<true, _>(points, |i| w[i], Some(w))
+        }
+    }
+}
+
+/// Calls `f(i, i mod L)` for i in 0..n (the tail with lane 0), unrolled by `L` so
+/// that the lane is a constant in each call and `L` accumulators per sum can live in
+/// registers (the loops are then not bound by floating-point add latency).
+#[inline(always)]
+pub(crate) fn unrolled<const L: usize>(n: usize, mut f: impl FnMut(usize, usize)) {
+    let full = n - n % L;
+    let mut i = 0;
+    while i < full {
+        for k in 0..L {
+            f(i + k, k);
+        }
+        i += L;
+    }
+    while i < n {
+        f(i, 0);
+        i += 1;
+    }
+}
+
+/// Accumulator lanes of the moment passes (5–6 sums each).
+pub(crate) const MOMENT_LANES: usize = 2;
+
+/// The unrolled WTLS passes (4 independent accumulators per sum, so that the loops
+/// are not bound by floating-point add latency).
+#[inline(always)]
+fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
+    points: &[Point2],
+    a: F,
+    weights: Option<&[f64]>,
+) -> Result<LineFit, FitError> {
+    let n = points.len();
+    // Pass 1: Σa, Σa x, Σa y, Σa², positive-weight count. Any NaN/∞ coordinate or
+    // weight makes a sum non-finite; then `validate` names the culprit.
+    let (mut sw, mut sx, mut sy, mut sw2) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
+    let mut used = 0usize;
+    let mut negative = false;
+    unrolled::<4>(n, |i, k| {
+        let ai = a(i);
+        let p = &points[i];
+        sw[k] += ai;
+        sx[k] += ai * p.x;
+        sy[k] += ai * p.y;
+        sw2[k] += ai * ai;
+        used += (ai > 0.0) as usize;
+        negative |= ai < 0.0;
+    });
+    let sum4 = |v: [f64; 4]| (v[0] + v[1]) + (v[2] + v[3]);
+    let (sw, sx, sy, sw2) = (sum4(sw), sum4(sx), sum4(sy), sum4(sw2));
+    // A NaN or ∞ coordinate makes Σa x or Σa y non-finite (0 · ∞ is NaN too, so
+    // points of weight 0 are caught as well); then `validate` names the culprit.
+    if negative || !(sw.is_finite() && sx.is_finite() && sy.is_finite() && sw2.is_finite()) {
+        validate(points, weights)?;
+        return Err(FitError::Degenerate("non-finite moments"));
+    }
     if used < 2 {
-        return Err(if points.len() >= 2 && used == 0 {
+        return Err(if n >= 2 && used == 0 {
             FitError::Degenerate("all weights are zero")
         } else {
             FitError::TooFewPoints {
@@ -48,29 +113,55 @@ pub fn fit_wtls(points: &[Point2], weights: Option<&[f64]>) -> Result<LineFit, F
             }
         });
     }
-    let (mut sw, mut sx, mut sy) = (0.0, 0.0, 0.0);
-    for (i, p) in points.iter().enumerate() {
-        let a = weight(i);
-        sw += a;
-        sx += a * p.x;
-        sy += a * p.y;
-    }
-    let mut m = Moments::with_shift(sx / sw, sy / sw);
-    for (i, p) in points.iter().enumerate() {
-        let a = weight(i);
-        if a > 0.0 {
-            m.add(p.x, p.y, a);
+    let (mx, my) = (sx / sw, sy / sw);
+    // Pass 2: moments about the weighted mean (with a and a²).
+    let mut m1 = [[0.0f64; 4]; 5]; // Σa·[u, v, u², v², uv]
+    let mut m2 = [[0.0f64; 4]; 5]; // the same with a²
+    unrolled::<MOMENT_LANES>(n, |i, k| {
+        let ai = a(i);
+        let p = &points[i];
+        let (u, v) = (p.x - mx, p.y - my);
+        let terms = [u, v, u * u, v * v, u * v];
+        let a2 = ai * ai;
+        for t in 0..5 {
+            m1[t][k] += ai * terms[t];
+            if W {
+                m2[t][k] += a2 * terms[t];
+            }
         }
+    });
+    let mut w = [sw, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut w2 = [sw2, 0.0, 0.0, 0.0, 0.0, 0.0];
+    for t in 0..5 {
+        w[t + 1] = sum4(m1[t]);
+        // Unit weights: a² = a.
+        w2[t + 1] = if W { sum4(m2[t]) } else { w[t + 1] };
     }
+    let m = Moments::from_sums((mx, my), used, w, w2);
     let line = m.line()?;
+    // Pass 3: residual statistics over the points of positive weight.
+    let (sn, cs) = line.alpha().sin_cos();
+    let r = line.r();
+    let (mut sq, mut sa, mut mx_abs) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
+    unrolled::<4>(n, |i, k| {
+        let p = &points[i];
+        let e = (p.x * cs + p.y * sn - r).abs();
+        let on = if !W || a(i) > 0.0 { 1.0 } else { 0.0 };
+        sq[k] += on * e * e;
+        sa[k] += on * e;
+        mx_abs[k] = mx_abs[k].max(on * e);
+    });
+    let count = used as f64;
+    let residuals = ResidualStats {
+        count: used,
+        rms: (sum4(sq) / count).sqrt(),
+        mean_abs: sum4(sa) / count,
+        max_abs: mx_abs[0].max(mx_abs[1]).max(mx_abs[2].max(mx_abs[3])),
+    };
     Ok(LineFit {
         line,
         covariance_unit: m.covariance_unit(&line),
-        residuals: ResidualStats::of(
-            &line,
-            points,
-            (0..points.len()).filter(|&i| weight(i) > 0.0),
-        ),
+        residuals,
         inliers: None,
         iterations: 1,
         converged: true,
