@@ -113,7 +113,11 @@ pub fn scan_figure(
     }];
     for (k, (t, m)) in maps.iter().enumerate() {
         panels.push(Panel {
-            title: format!("({}) {}", (b'b' + k as u8) as char, t),
+            title: format!(
+                "({}) {}",
+                char::from(b'b'.saturating_add(k.min(24) as u8)),
+                t
+            ),
             map: Some(m),
         });
     }

@@ -518,3 +518,55 @@ fn targets_table_reports_each_goal() {
     assert_eq!(met("WSAC assertiveness ≥"), "yes");
     assert_eq!(met("WSAC-GE assertiveness >"), "yes");
 }
+
+#[test]
+fn figures_pick_the_differing_scan_and_zoom_on_a_wall() {
+    use glm_eval::figures::{fig_5_3, pick_scan, scan_figure, zoom_box};
+    let poses = [Pose2::new(0.3, -0.2, 0.4), Pose2::new(-0.5, 0.7, -2.0)];
+    let d = dataset(&poses);
+    let oracle = Oracle {
+        walls: room(),
+        poses: poses.to_vec(),
+        shift: 0.0,
+    };
+    struct Nothing;
+    impl Extractor for Nothing {
+        fn name(&self) -> &str {
+            "nothing"
+        }
+        fn extract_into(&self, _: &Scan, _: &mut GlmRng, out: &mut LineMap) {
+            out.clear();
+        }
+    }
+    let a = run_method(&oracle, &d, 1, &|| {});
+    let b = run_method(&Nothing, &d, 1, &|| {});
+    let i = pick_scan(&[&a, &b]).unwrap();
+    assert!(i < 2);
+    let full = glm_eval::extract_case(&oracle, &d, 1, i).unwrap();
+    let empty = LineMap::new();
+    let z = zoom_box(&d, i, &[&full, &empty]).expect("the maps differ");
+    assert!(z.x1 - z.x0 >= 1.0 && z.x1 - z.x0 <= 3.0 + 1e-9);
+    // Identical maps: nothing to zoom on.
+    assert!(zoom_box(&d, i, &[&full, &full]).is_none());
+    // Many panels never panic and every panel is titled.
+    let maps: Vec<(String, &LineMap)> = (0..30).map(|k| (format!("m{k}"), &full)).collect();
+    let svg = scan_figure(&d, i, &maps, z, "many");
+    assert!(svg.contains("m29") && svg.ends_with("</svg>\n"));
+    let results = Results {
+        seed: 1,
+        scans: 2,
+        world: "room".into(),
+        methods: vec![a.result.clone()],
+    };
+    let figs = fig_5_3(
+        &d,
+        &results,
+        i,
+        &[("A".into(), &full), ("B".into(), &empty)],
+    );
+    assert_eq!(figs.len(), 3);
+    assert!(
+        figs.iter()
+            .all(|f| f.file.starts_with("eval-") && f.svg.starts_with("<svg"))
+    );
+}
