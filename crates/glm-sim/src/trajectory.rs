@@ -210,12 +210,6 @@ impl Trajectory {
             },
             _ => return Err(TrajectoryError::PlanChoice),
         };
-        if !f.start.theta.is_finite() {
-            return Err(TrajectoryError::Invalid {
-                field: "start",
-                reason: "not finite",
-            });
-        }
         Trajectory::new(start, plan, f.odometry.unwrap_or_default())
     }
 

@@ -160,8 +160,8 @@ impl Truth {
         }
     }
 
-    /// Compact JSON text (one line per scan would be nicer to read but larger; this
-    /// is deterministic: the same truth gives the same bytes).
+    /// The file text: compact JSON on one line plus a newline. Deterministic: the same
+    /// truth gives the same bytes, and floats read back bit-exact.
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string(self).unwrap_or_default();
         s.push('\n');

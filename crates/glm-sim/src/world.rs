@@ -155,6 +155,34 @@ impl Wall {
     }
 }
 
+/// atan2 to within 1e-5 rad (a degree-11 odd minimax polynomial for atan on
+/// [−1, 1], with octant reduction), in (−π, π]. Used only to bound the beams a wall
+/// can meet; the hits themselves are exact.
+#[inline]
+fn fast_atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let ax = x.abs();
+    let ay = y.abs();
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    let swap = ay > ax;
+    let z = if swap { ax / ay } else { ay / ax };
+    let z2 = z * z;
+    let mut a = z
+        * (0.999_977_26
+            + z2 * (-0.332_623_47
+                + z2 * (0.193_543_46
+                    + z2 * (-0.116_432_87 + z2 * (0.052_653_32 + z2 * -0.011_721_20)))));
+    if swap {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
+}
+
 /// Precomputed data of one wall for ray casting.
 #[derive(Debug, Clone, Copy)]
 struct SegData {
@@ -185,8 +213,9 @@ impl SegData {
         let wy = self.py - oy;
         let denom = dx * self.ey - dy * self.ex;
         if denom.abs() > 1e-12 * self.len {
-            let t = (wx * self.ey - wy * self.ex) / denom;
-            let s = (wx * dy - wy * dx) / denom;
+            let inv = 1.0 / denom;
+            let t = (wx * self.ey - wy * self.ex) * inv;
+            let s = (wx * dy - wy * dx) * inv;
             if t >= 0.0 && (-ENDPOINT_EPS..=1.0 + ENDPOINT_EPS).contains(&s) {
                 Some(t)
             } else {
@@ -536,7 +565,11 @@ impl CastRays for World {
         let amin = fan.angle_min;
         let res = fan.resolution;
         let amax = fan.angle(n - 1);
-        const MARGIN: f64 = 1e-9;
+        let inv_res = 1.0 / res;
+        const INV_TAU: f64 = 1.0 / TAU;
+        // Covers the error of `fast_atan2` (< 1e-5 rad) with room to spare; beams
+        // inside the margin are still decided by the exact intersection test.
+        const MARGIN: f64 = 1e-4;
         for (i, seg) in self.segs.iter().enumerate() {
             // Endpoints relative to the origin, in the robot frame.
             let (wx0, wy0) = (seg.px - ox, seg.py - oy);
@@ -546,25 +579,31 @@ impl CastRays for World {
             let bx = c * wx1 + s * wy1;
             let by = -s * wx1 + c * wy1;
             let cross = ax * by - ay * bx;
-            let na = ax.hypot(ay);
-            let nb = bx.hypot(by);
-            let (lo, hi) = if cross.abs() <= 1e-12 * na * nb && ax * bx + ay * by <= 0.0 {
+            let na2 = ax * ax + ay * ay;
+            let nb2 = bx * bx + by * by;
+            let (lo, hi) = if cross * cross <= 1e-24 * na2 * nb2 && ax * bx + ay * by <= 0.0 {
                 // The origin lies on the wall (or between its endpoints on its line):
                 // every beam may hit it.
                 (amin - 1.0, amax + 1.0)
             } else {
-                let pa = ay.atan2(ax);
-                let pb = by.atan2(bx);
+                let pa = fast_atan2(ay, ax);
+                let pb = fast_atan2(by, bx);
                 let d = glm_fit::wrap_angle(pb - pa);
                 if d >= 0.0 { (pa, pa + d) } else { (pb, pb - d) }
             };
-            // Copies of [lo, hi] shifted by whole turns that can meet [amin, amax].
-            let m0 = ((amin - hi) / TAU).floor() as i64;
-            let m1 = ((amax - lo) / TAU).ceil() as i64;
-            for m in m0..=m1 {
-                let shift = m as f64 * TAU;
-                let k0 = ((lo + shift - MARGIN - amin) / res).ceil();
-                let k1 = ((hi + shift + MARGIN - amin) / res).floor();
+            // Copies of [lo, hi] shifted by whole turns that can meet [amin, amax]
+            // (at most 3, as the field of view spans at most 2π).
+            let (wx, wy) = (wx0, wy0);
+            let tnum = wx * seg.ey - wy * seg.ex;
+            let tol = 1e-12 * seg.len;
+            let mut shift = ((amin - hi - MARGIN) * INV_TAU).ceil() * TAU;
+            for _ in 0..4 {
+                if lo + shift - MARGIN > amax {
+                    break;
+                }
+                let k0 = ((lo + shift - MARGIN - amin) * inv_res).ceil();
+                let k1 = ((hi + shift + MARGIN - amin) * inv_res).floor();
+                shift += TAU;
                 if k1 < 0.0 || k0 > (n - 1) as f64 {
                     continue;
                 }
@@ -573,15 +612,31 @@ impl CastRays for World {
                 for (slot, &(ux, uy)) in out[k0..=k1].iter_mut().zip(&fan.unit[k0..=k1]) {
                     let dx = c * ux - s * uy;
                     let dy = s * ux + c * uy;
-                    if let Some(t) = seg.intersect(ox, oy, dx, dy)
-                        && slot.is_none_or(|b| t < b.distance)
-                    {
-                        *slot = Some(Hit {
-                            distance: t,
-                            label: self.walls[i].label,
-                            wall: i,
-                        });
-                    }
+                    let denom = dx * seg.ey - dy * seg.ex;
+                    // Same arithmetic as `SegData::intersect`, with the per-wall
+                    // terms hoisted, so both paths give bit-identical distances.
+                    let t = if denom.abs() > tol {
+                        let inv = 1.0 / denom;
+                        let t = tnum * inv;
+                        if t < 0.0 || slot.is_some_and(|b| t >= b.distance) {
+                            continue;
+                        }
+                        let u = (wx * dy - wy * dx) * inv;
+                        if !(-ENDPOINT_EPS..=1.0 + ENDPOINT_EPS).contains(&u) {
+                            continue;
+                        }
+                        t
+                    } else {
+                        match seg.intersect(ox, oy, dx, dy) {
+                            Some(t) if slot.is_none_or(|b| t < b.distance) => t,
+                            _ => continue,
+                        }
+                    };
+                    *slot = Some(Hit {
+                        distance: t,
+                        label: self.walls[i].label,
+                        wall: i,
+                    });
                 }
             }
         }
@@ -807,6 +862,22 @@ mod tests {
             w.cast_fan_exhaustive_into(&pose, &fan, &mut slow);
             prop_assert_eq!(fast, slow);
         }
+    }
+
+    #[test]
+    fn fast_atan2_is_within_its_bound() {
+        let mut worst: f64 = 0.0;
+        for i in 0..20000 {
+            let a = -PI + TAU * i as f64 / 20000.0;
+            for r in [1e-6, 0.3, 7.0, 1e5] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                let e = glm_fit::wrap_angle(fast_atan2(y, x) - y.atan2(x)).abs();
+                worst = worst.max(e);
+            }
+        }
+        assert!(worst < 1e-5, "worst error {worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+        assert!((fast_atan2(0.0, -1.0) - PI).abs() < 1e-5);
     }
 
     #[test]
