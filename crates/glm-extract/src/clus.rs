@@ -114,6 +114,12 @@ impl<E: Extractor> Extractor for Clus<E> {
             while s.sets.len() < n {
                 s.sets.push(Vec::new());
             }
+            // Grow every buffer to the largest capacity (they are swapped around).
+            let cap = s.sets.iter().map(Vec::capacity).max().unwrap_or(0);
+            for set in &mut s.sets {
+                set.clear();
+                set.reserve_exact(cap);
+            }
             s.lines.clear();
             s.orig.clear();
             for k in 0..n {

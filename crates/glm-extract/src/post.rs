@@ -72,11 +72,16 @@ impl Default for PostOptions {
 pub(crate) struct Cands {
     sets: Vec<Vec<usize>>,
     n: usize,
+    // Largest capacity of any buffer: every buffer handed out is grown to it, so
+    // that buffers moving around the pool (sorting, compaction) never need to grow
+    // once the pool has seen the largest candidate.
+    max_cap: usize,
 }
 
 impl Cands {
     pub(crate) fn clear(&mut self) {
         self.n = 0;
+        self.max_cap = self.sets.iter().map(Vec::capacity).max().unwrap_or(0);
     }
 
     /// A new, empty candidate at the end of the pool.
@@ -86,6 +91,7 @@ impl Cands {
         }
         let s = &mut self.sets[self.n];
         s.clear();
+        s.reserve_exact(self.max_cap);
         self.n += 1;
         s
     }
