@@ -123,18 +123,50 @@ impl<'w> Simulator<'w> {
     /// Fires one shot from the true pose `world_from_robot`, recording `odometry`
     /// beside it. Beams are drawn in order k = 0, 1, … (see [`Laser::read`]).
     pub fn fire(&mut self, world_from_robot: Pose2, odometry: Pose2, rng: &mut GlmRng) -> SimScan {
-        self.world
-            .cast_fan_into(&world_from_robot, &self.fan, &mut self.hits);
         let n = self.fan.len();
         let mut scan = SimScan {
             pose: world_from_robot,
             odometry,
-            angles: self.fan.angles().to_vec(),
+            angles: Vec::with_capacity(n),
             ranges: Vec::with_capacity(n),
             cases: Vec::with_capacity(n),
             hits: Vec::with_capacity(n),
             true_ranges: Vec::with_capacity(n),
         };
+        self.fire_into(world_from_robot, odometry, rng, &mut scan);
+        scan
+    }
+
+    /// Like [`Simulator::fire`], reusing the vectors of `scan` (no allocation once
+    /// they have the capacity). Gives exactly the same shot as `fire`.
+    ///
+    /// ```
+    /// use glm_fit::Pose2;
+    /// let b = glm_sim::benchmark();
+    /// let mut sim = glm_sim::Simulator::new(&b.world, b.laser).unwrap();
+    /// let pose = Pose2::new(8.0, 5.0, 0.0);
+    /// let a = sim.fire(pose, pose, &mut glm_fit::rng_from_seed(1));
+    /// let mut c = a.clone();
+    /// sim.fire_into(pose, pose, &mut glm_fit::rng_from_seed(1), &mut c);
+    /// assert_eq!(a, c);
+    /// ```
+    pub fn fire_into(
+        &mut self,
+        world_from_robot: Pose2,
+        odometry: Pose2,
+        rng: &mut GlmRng,
+        scan: &mut SimScan,
+    ) {
+        self.world
+            .cast_fan_into(&world_from_robot, &self.fan, &mut self.hits);
+        scan.pose = world_from_robot;
+        scan.odometry = odometry;
+        scan.angles.clear();
+        scan.angles.extend_from_slice(self.fan.angles());
+        scan.ranges.clear();
+        scan.cases.clear();
+        scan.hits.clear();
+        scan.true_ranges.clear();
         for hit in &self.hits {
             let visible = hit.filter(|h| h.distance < self.laser.max_range);
             let (r, case) = self.laser.read(visible.map(|h| h.distance), rng);
@@ -143,7 +175,6 @@ impl<'w> Simulator<'w> {
             scan.hits.push(visible.map(|h| h.label));
             scan.true_ranges.push(visible.map(|h| h.distance));
         }
-        scan
     }
 }
 
