@@ -4,7 +4,7 @@
 use crate::keyframe::NO_LINE;
 use crate::matcher::{assess, check_inputs, converged, median_abs};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
-use glm_fit::{Pose2, RobustLoss};
+use glm_fit::{Pose2, RobustLoss, wrap_angle};
 
 /// Options of [`GlmMatcher`].
 ///
@@ -20,6 +20,12 @@ pub struct GlmOptions {
     /// Floor of the robust scale σ (metres); σ = max(1.4826 · MAD, floor). Default
     /// 0.01 m.
     pub sigma_floor: f64,
+    /// The point-to-line association (nearest reference point → its line) is reused
+    /// while the pose stays within this distance of where it was made (metres), and
+    /// always redone at the converged pose. Default 0.01 m.
+    pub reassociate_translation: f64,
+    /// Same, rotation (radians). Default 0.25°.
+    pub reassociate_rotation: f64,
 }
 
 impl Default for GlmOptions {
@@ -28,6 +34,8 @@ impl Default for GlmOptions {
             local: LocalOptions::default(),
             loss: RobustLoss::cauchy(),
             sigma_floor: 0.01,
+            reassociate_translation: 0.01,
+            reassociate_rotation: 0.25f64.to_radians(),
         }
     }
 }
@@ -73,29 +81,40 @@ impl ScanMatcher for GlmMatcher {
             .collect();
         let line_of = reference.line_of();
         let mut pose = initial;
-        let mut pairs: Vec<(u32, u32, f64)> = Vec::with_capacity(current.len());
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(current.len());
+        let mut errs: Vec<f64> = Vec::with_capacity(current.len());
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
+        let mut associated_at: Option<Pose2> = None;
         let mut iterations = 0;
         let mut residual = f64::NAN;
         for it in 1..=o.max_iterations {
             iterations = it;
-            pairs.clear();
             let probe = PointToLine::new(pose);
-            let (s, c) = pose.theta().sin_cos();
-            for k in 0..current.len() {
-                let (px, py) = (current.x()[k], current.y()[k]);
-                let qx = c * px - s * py + pose.x();
-                let qy = s * px + c * py + pose.y();
-                if let Some((j, _)) = reference.nearest(qx, qy, o.gate) {
-                    let l = line_of[j];
-                    if l != NO_LINE {
-                        let (nx, ny, d) = normals[l as usize];
-                        let e = probe.residual(px, py, nx, ny, d);
-                        if e.abs() < o.gate {
-                            pairs.push((k as u32, l, e));
+            let stale = associated_at.is_none_or(|a| {
+                let dt = ((a.x() - pose.x()).powi(2) + (a.y() - pose.y()).powi(2)).sqrt();
+                dt > self.options.reassociate_translation
+                    || wrap_angle(a.theta() - pose.theta()).abs()
+                        > self.options.reassociate_rotation
+            });
+            let fresh = stale;
+            if stale {
+                pairs.clear();
+                let (s, c) = pose.theta().sin_cos();
+                for k in 0..current.len() {
+                    let (px, py) = (current.x()[k], current.y()[k]);
+                    let qx = c * px - s * py + pose.x();
+                    let qy = s * px + c * py + pose.y();
+                    if let Some((j, _)) = reference.nearest(qx, qy, o.gate) {
+                        let l = line_of[j];
+                        if l != NO_LINE {
+                            let (nx, ny, d) = normals[l as usize];
+                            if probe.residual(px, py, nx, ny, d).abs() < o.gate {
+                                pairs.push((k as u32, l));
+                            }
                         }
                     }
                 }
+                associated_at = Some(pose);
             }
             if pairs.len() < o.min_correspondences {
                 return Err(MatchError::TooFewCorrespondences {
@@ -103,11 +122,17 @@ impl ScanMatcher for GlmMatcher {
                     needed: o.min_correspondences,
                 });
             }
+            errs.clear();
+            errs.extend(pairs.iter().map(|&(k, l)| {
+                let (nx, ny, d) = normals[l as usize];
+                let k = k as usize;
+                probe.residual(current.x()[k], current.y()[k], nx, ny, d)
+            }));
             scratch.clear();
-            scratch.extend(pairs.iter().map(|p| p.2));
+            scratch.extend_from_slice(&errs);
             let sigma = (1.4826 * median_abs(&mut scratch)).max(self.options.sigma_floor);
             let mut sys = PointToLine::new(pose);
-            for &(k, l, e) in &pairs {
+            for (&(k, l), &e) in pairs.iter().zip(&errs) {
                 let (nx, ny, d) = normals[l as usize];
                 let w = self.options.loss.weight(e / sigma);
                 let k = k as usize;
@@ -118,7 +143,12 @@ impl ScanMatcher for GlmMatcher {
             let done = converged(&pose, &next, o);
             pose = next;
             if done {
-                break;
+                if fresh {
+                    break;
+                }
+                // Converged on a reused association: associate once more at the
+                // converged pose before stopping.
+                associated_at = None;
             }
         }
         Ok(assess(reference, current, pose, iterations, residual, o))

@@ -15,7 +15,7 @@ pub const NO_LINE: u32 = u32::MAX;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeyframeOptions {
-    /// Nearest-neighbour structure. Default [`NnKind::Bearing`].
+    /// Nearest-neighbour structure. Default [`NnKind::KdTree`].
     pub nn: NnKind,
     /// Scan-order neighbours on each side used for a point's tangent normal. Default 2.
     pub normal_half_window: usize,
@@ -27,7 +27,7 @@ pub struct KeyframeOptions {
 impl Default for KeyframeOptions {
     fn default() -> Self {
         KeyframeOptions {
-            nn: NnKind::Bearing,
+            nn: NnKind::KdTree,
             normal_half_window: 2,
             normal_max_distance: 0.25,
         }

@@ -99,9 +99,9 @@ pub struct LocalOptions {
     pub max_iterations: usize,
     /// Pairs farther apart than this are rejected (metres). Default 0.5 m.
     pub gate: f64,
-    /// Convergence: translation change below this (metres). Default 1e-6 m.
+    /// Convergence: translation change below this (metres). Default 1e-5 m.
     pub tolerance_translation: f64,
-    /// Convergence: rotation change below this (radians). Default 1e-7 rad.
+    /// Convergence: rotation change below this (radians). Default 1e-5 rad.
     pub tolerance_rotation: f64,
     /// Fewer pairs than this is an error. Default 8.
     pub min_correspondences: usize,
@@ -117,8 +117,8 @@ impl Default for LocalOptions {
         LocalOptions {
             max_iterations: 60,
             gate: 0.5,
-            tolerance_translation: 1e-6,
-            tolerance_rotation: 1e-7,
+            tolerance_translation: 1e-5,
+            tolerance_rotation: 1e-5,
             min_correspondences: 8,
             inlier_distance: 0.1,
             degenerate_ratio: 0.02,

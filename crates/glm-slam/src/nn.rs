@@ -9,7 +9,10 @@
 //!   found (or the gate). Exact, no tree, and typically 1–3 beams per query once
 //!   the estimate is close.
 //!
-//! The criterion bench `slam/nn` compares them; [`NnKind::default`] is the winner.
+//! The criterion bench `slam/nn` compares them on a 361-beam benchmark scan: the
+//! bearing index builds in 11 µs against the kd-tree's 22 µs, but the 361 queries
+//! of one matching iteration take 122 µs against 33 µs, so the kd-tree wins
+//! ([`NnKind::default`]): a matcher queries 5–20 times per build.
 use glm_fit::wrap_angle;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use serde::{Deserialize, Serialize};
@@ -18,14 +21,15 @@ use std::f64::consts::FRAC_PI_2;
 /// Which nearest-neighbour structure a [`crate::Keyframe`] builds.
 ///
 /// ```
-/// assert_eq!(glm_slam::NnKind::default(), glm_slam::NnKind::Bearing);
+/// assert_eq!(glm_slam::NnKind::default(), glm_slam::NnKind::KdTree);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum NnKind {
-    /// kiddo kd-tree.
-    KdTree,
-    /// Bearing-ordered scan structure (the default: faster on scans, see the bench).
+    /// kiddo kd-tree (the default: 3.7× faster queries than [`NnKind::Bearing`] in
+    /// the bench `slam/nn`, 33 µs against 122 µs for the 361 queries of a scan).
     #[default]
+    KdTree,
+    /// Bearing-ordered scan structure (2× faster to build, slower to query).
     Bearing,
 }
 

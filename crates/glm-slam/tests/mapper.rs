@@ -9,7 +9,10 @@ use rand::RngExt;
 /// biased, so that dead reckoning drifts).
 fn trajectory(n: usize, seed: u64) -> (Vec<Pose2>, Vec<Pose2>) {
     let mut rng = rng_from_seed(seed);
-    let (mut truth, mut odom) = (vec![Pose2::new(-2.5, -1.5, 0.2)], vec![Pose2::new(-2.5, -1.5, 0.2)]);
+    let (mut truth, mut odom) = (
+        vec![Pose2::new(-2.5, -1.5, 0.2)],
+        vec![Pose2::new(-2.5, -1.5, 0.2)],
+    );
     for i in 1..n {
         let step = Pose2::new(0.12, 0.0, if i % 10 < 5 { 0.09 } else { 0.02 });
         let noisy = Pose2::new(
@@ -36,7 +39,10 @@ fn mapper_on_50_scans_stays_within_5_cm_ate() {
             m.add(&scan, &lines_of(&scan), Some(*o));
         }
         let e = ate(m.trajectory(), &truth).unwrap();
-        assert!(e < 0.05, "{name}: ATE {e} m (dead reckoning {dead_reckoning})");
+        assert!(
+            e < 0.05,
+            "{name}: ATE {e} m (dead reckoning {dead_reckoning})"
+        );
         assert!(e < dead_reckoning / 2.0, "{name}: {e} vs {dead_reckoning}");
         assert_eq!(m.failures(), 0);
         let worst = rpe(m.trajectory(), &truth)
