@@ -94,7 +94,7 @@ pub struct WsacGeOptions {
     /// t_c: column sums below it are not normalised (eq. 4.2). Default 1.
     pub t_c: f64,
     /// n_t: the loop ends after this many consecutive iterations (one addition and
-    /// one removal test each) without an accepted change. Default 100.
+    /// one removal test each) without an accepted change. Default 50.
     pub max_failures: usize,
     /// Safety bound on the total number of iterations. Default 20 000.
     pub max_iterations: usize,
@@ -159,7 +159,7 @@ impl Default for WsacGeOptions {
             sigma: 0.02,
             tukey_k: TUKEY_K,
             t_c: 1.0,
-            max_failures: 100,
+            max_failures: 50,
             max_iterations: 20_000,
             hypotheses: Hypotheses::default(),
             penalty: true,

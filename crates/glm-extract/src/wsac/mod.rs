@@ -68,15 +68,24 @@ pub(crate) fn cut_segments(
     tmp.clear();
     split_segments(scan, members, sld, tmp);
     let (x, y) = (scan.x(), scan.y());
+    let (angles, ranges) = (scan.angles(), scan.ranges());
+    let inv_sin_lambda = 1.0 / lambda.sin();
     for seg in tmp.drain(..) {
         let mut start = seg.start;
         for k in seg.start + 1..seg.end {
             let (i, j) = (members[k - 1], members[k]);
-            let dphi = (scan.angle(j) - scan.angle(i)).abs();
+            let dphi = (angles[j] - angles[i]).abs();
             if dphi < lambda {
-                let r_min = scan.range(i).min(scan.range(j));
+                let r_min = ranges[i].min(ranges[j]);
+                let d = (x[j] - x[i]).hypot(y[j] - y[i]);
+                // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
+                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
+                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + 3.0 * sigma;
+                if d <= low {
+                    continue;
+                }
                 let bound = r_min * dphi.sin() / (lambda - dphi).sin() + 3.0 * sigma;
-                if (x[j] - x[i]).hypot(y[j] - y[i]) > bound {
+                if d > bound {
                     segs.push(start..k);
                     start = k;
                 }
@@ -427,7 +436,12 @@ impl Wsac {
         } = sc;
         let mut line = hyp.line();
         let mut h = hyp;
-        let mut refined = None;
+        let mut refined = false;
+        // Passes only need the line roughly: a few IRLS iterations each.
+        let quick = RefineOptions {
+            max_iterations: o.refine.max_iterations.min(3),
+            ..o.refine
+        };
         prev.clear();
         for _ in 0..o.passes {
             members.clear();
@@ -463,11 +477,10 @@ impl Wsac {
             if kept.len() < 2 {
                 return false;
             }
-            let Some(r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &o.refine, resid)
-            else {
+            let Some(r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &quick, resid) else {
                 return false;
             };
-            refined = Some(r);
+            refined = true;
             line = r.line;
             let (s, c) = line.alpha().sin_cos();
             h = Hyp { c, s, r: line.r() };
@@ -477,7 +490,11 @@ impl Wsac {
             prev.clear();
             prev.extend_from_slice(kept);
         }
-        let Some(r) = refined else {
+        if !refined {
+            return false;
+        }
+        // The support is settled: refine to convergence.
+        let Some(r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &o.refine, resid) else {
             return false;
         };
         for &i in kept.iter() {

@@ -18,9 +18,9 @@ use std::f64::consts::PI;
 pub enum RefineScale {
     /// The sensor noise σ of the extractor's options.
     Sensor,
-    /// `min(σ, 1.4826 · median |e|)` recomputed every iteration (SPEC §1.2's robust
-    /// scale, capped by the sensor σ so that contamination never widens the weights),
-    /// floored at 1 µm. On noise-free data this rejects the few points of a
+    /// `min(σ, 1.4826 · median |e|)` re-estimated in the first three iterations
+    /// (SPEC §1.2's robust scale, capped by the sensor σ so that contamination never
+    /// widens the weights), floored at 1 µm. On noise-free data this rejects the few points of a
     /// neighbouring wall that fall inside the band near a corner, so that the fit is
     /// exact; on noisy data it behaves like [`RefineScale::Sensor`].
     Robust,
@@ -52,6 +52,9 @@ impl Default for RefineOptions {
         }
     }
 }
+
+/// Iterations in which the robust scale is re-estimated.
+const ROBUST_SCALE_ITERATIONS: usize = 3;
 
 /// Smallest robust scale, metres.
 const SCALE_FLOOR: f64 = 1e-6;
@@ -94,11 +97,14 @@ pub(crate) fn refine_tukey(
     let (sx, sy) = (x[idx[0]], y[idx[0]]);
     let mut line = start;
     let mut moments = None;
-    for _ in 0..options.max_iterations.max(1) {
+    let mut scale = sigma;
+    for iteration in 0..options.max_iterations.max(1) {
         let (s, c) = line.alpha().sin_cos();
         let r = line.r();
-        let scale = match options.scale {
+        // The robust scale settles within a few iterations; keep it fixed after.
+        scale = match options.scale {
             RefineScale::Sensor => sigma,
+            RefineScale::Robust if iteration >= ROBUST_SCALE_ITERATIONS => scale,
             RefineScale::Robust => {
                 resid.clear();
                 resid.extend(idx.iter().map(|&i| (x[i] * c + y[i] * s - r).abs()));
@@ -108,8 +114,9 @@ pub(crate) fn refine_tukey(
             }
         };
         let mut m = Moments::with_shift(sx, sy);
+        let inv = 1.0 / scale;
         for &i in idx {
-            let w = tukey_weight((x[i] * c + y[i] * s - r) / scale, k);
+            let w = tukey_weight((x[i] * c + y[i] * s - r) * inv, k);
             if w > 0.0 {
                 m.add(x[i], y[i], w);
             }
