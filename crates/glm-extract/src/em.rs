@@ -10,7 +10,7 @@
 //! (`duplicate` similarity) the weaker is dropped. At convergence every point goes to
 //! its most likely line when within `t` of it; SLD cuts each line's members into
 //! segments and the shared clean-up follows.
-use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
 use glm_fit::{GlmRng, Line, LineSimilarity, Moments};
 use serde::{Deserialize, Serialize};
@@ -98,6 +98,7 @@ impl EmExtractor {
 #[derive(Debug, Default)]
 struct Scratch {
     lines: Vec<Line>,
+    nf: Vec<Nf>,
     moments: Vec<Moments>,
     g: Vec<f64>,
     members: Cands,
@@ -153,10 +154,12 @@ impl Extractor for EmExtractor {
                 s.moments.resize(nl, Moments::new());
                 s.g.resize(nl, 0.0);
                 // E-step and the M-step accumulation in one pass.
+                s.nf.clear();
+                s.nf.extend(s.lines.iter().map(Nf::of));
                 for &i in v {
                     let mut sum = c_out;
-                    for (g, l) in s.g.iter_mut().zip(&s.lines) {
-                        let e = l.signed_distance_xy(x[i], y[i]);
+                    for (g, l) in s.g.iter_mut().zip(&s.nf) {
+                        let e = l.signed(x[i], y[i]);
                         let e2 = e * e;
                         *g = if e2 < cut2 {
                             norm * (-e2 * inv2s2).exp()
@@ -225,10 +228,12 @@ impl Extractor for EmExtractor {
             for _ in 0..nl {
                 s.members.push_new();
             }
+            s.nf.clear();
+            s.nf.extend(s.lines.iter().map(Nf::of));
             for &i in v {
                 let mut best = (usize::MAX, o.t);
-                for (k, l) in s.lines.iter().enumerate() {
-                    let e = l.signed_distance_xy(x[i], y[i]).abs();
+                for (k, l) in s.nf.iter().enumerate() {
+                    let e = l.dist(x[i], y[i]);
                     if e <= best.1 {
                         best = (k, e);
                     }

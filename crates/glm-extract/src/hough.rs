@@ -6,7 +6,7 @@
 //! `t` of the fit and refit (twice); cut the members into segments with SLD; accept
 //! the segments with enough points; remove the members (and their votes); stop when
 //! the strongest cell has fewer than `min_votes` votes.
-use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
 use glm_fit::{GlmRng, Line};
 use serde::{Deserialize, Serialize};
@@ -175,18 +175,21 @@ impl Extractor for HoughExtractor {
                 let mut band = o.r_resolution;
                 // Collect, refit, re-collect.
                 for _ in 0..3 {
+                    let nf = Nf::of(&line);
                     s.members.clear();
-                    s.members.extend(v.iter().copied().filter(|&i| {
-                        s.alive[i] && line.signed_distance_xy(x[i], y[i]).abs() <= band
-                    }));
+                    s.members.extend(
+                        v.iter()
+                            .copied()
+                            .filter(|&i| s.alive[i] && nf.dist(x[i], y[i]) <= band),
+                    );
                     match moments_of(scan, &s.members).line() {
                         Ok(l) => line = l,
                         Err(_) => break,
                     }
                     band = o.t;
                 }
-                s.members
-                    .retain(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t);
+                let nf = Nf::of(&line);
+                s.members.retain(|&i| nf.dist(x[i], y[i]) <= o.t);
                 if s.members.is_empty() {
                     s.acc[best] = 0;
                     continue;

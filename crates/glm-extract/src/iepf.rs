@@ -6,7 +6,7 @@
 //! split point starts both halves. Neighbouring pieces whose union passes the split
 //! test again are merged back (the merge of split-and-merge); the shared clean-up of
 //! [`PostOptions`] gives each split point to the closer line.
-use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
 use glm_fit::{GlmRng, Line};
 use serde::{Deserialize, Serialize};
@@ -136,9 +136,10 @@ pub(crate) fn split_run(
             }
             Reference::Fit => match moments_of(scan, &run[a..=b]).line() {
                 Ok(line) => {
+                    let line = Nf::of(&line);
                     let (mut k, mut dmax) = (a, -1.0);
                     for (j, &i) in run.iter().enumerate().take(b + 1).skip(a) {
-                        let d = line.signed_distance_xy(x[i], y[i]).abs();
+                        let d = line.dist(x[i], y[i]);
                         if d > dmax {
                             (k, dmax) = (j, d);
                         }

@@ -186,25 +186,26 @@ impl LineMap {
     /// Recomputes [`LineMap::unassociated`]: the valid readings of `scan` that support
     /// no line. Call once after the last line is added.
     pub fn finish(&mut self, scan: &Scan) {
-        // All supporting indices, sorted, at the front of the buffer; the answer is
-        // appended after them and the front is then dropped (no allocation once the
-        // buffer has grown).
-        self.unassociated.clear();
-        self.unassociated.extend_from_slice(&self.support);
-        self.unassociated.sort_unstable();
-        self.unassociated.dedup();
-        let used = self.unassociated.len();
-        let mut k = 0;
-        for &i in scan.valid_indices() {
-            while k < used && self.unassociated[k] < i {
-                k += 1;
+        // The buffer first marks the used readings (one slot per reading), then is
+        // compacted in place into the answer: when reading i is examined, at most
+        // i slots have been written, so its mark is still intact. No allocation once
+        // the buffer holds one slot per reading.
+        let u = &mut self.unassociated;
+        u.clear();
+        u.resize(scan.len(), 0);
+        for &i in &self.support {
+            if i < u.len() {
+                u[i] = 1;
             }
-            if k < used && self.unassociated[k] == i {
-                continue;
-            }
-            self.unassociated.push(i);
         }
-        self.unassociated.drain(..used);
+        let mut w = 0;
+        for &i in scan.valid_indices() {
+            if u[i] == 0 {
+                u[w] = i;
+                w += 1;
+            }
+        }
+        u.truncate(w);
     }
 
     /// The endpoints of every line's segment, for drawing.

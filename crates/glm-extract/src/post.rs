@@ -138,9 +138,38 @@ pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
     m
 }
 
+/// A line's normal form with its cosine and sine computed once, for distance loops
+/// (`Line::signed_distance_xy` evaluates them on every call).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Nf {
+    c: f64,
+    s: f64,
+    r: f64,
+}
+
+impl Nf {
+    #[inline]
+    pub(crate) fn of(line: &Line) -> Nf {
+        let (s, c) = line.alpha().sin_cos();
+        Nf { c, s, r: line.r() }
+    }
+
+    /// Signed orthogonal distance of (x, y).
+    #[inline]
+    pub(crate) fn signed(&self, x: f64, y: f64) -> f64 {
+        x * self.c + y * self.s - self.r
+    }
+
+    /// Orthogonal distance of (x, y).
+    #[inline]
+    pub(crate) fn dist(&self, x: f64, y: f64) -> f64 {
+        self.signed(x, y).abs()
+    }
+}
+
 #[inline]
-pub(crate) fn residual(scan: &Scan, line: &Line, i: usize) -> f64 {
-    line.signed_distance_xy(scan.x()[i], scan.y()[i]).abs()
+pub(crate) fn residual(scan: &Scan, line: &Nf, i: usize) -> f64 {
+    line.dist(scan.x()[i], scan.y()[i])
 }
 
 /// Moves boundary points between two candidates adjacent in scan order (`a`
@@ -160,6 +189,7 @@ fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostO
         let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
             return;
         };
+        let (la, lb) = (Nf::of(&la), Nf::of(&lb));
         if residual(scan, &la, a_last) <= residual(scan, &lb, a_last) || a.len() <= 2 {
             if b.len() > 2 || a.len() <= 2 {
                 b.remove(0);
@@ -178,6 +208,7 @@ fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostO
         let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
             return;
         };
+        let (la, lb) = (Nf::of(&la), Nf::of(&lb));
         let p = a[a.len() - 1];
         if a.len() > 2 && residual(scan, &lb, p) < residual(scan, &la, p) {
             a.pop();
@@ -205,6 +236,7 @@ fn trim_ends(scan: &Scan, set: &mut Vec<usize>, t: f64) {
     let (mut lo, mut hi) = (0, set.len());
     while hi - lo > 2 {
         let Ok(line) = m.line() else { break };
+        let line = Nf::of(&line);
         let (i, j) = (set[lo], set[hi - 1]);
         let (ei, ej) = (residual(scan, &line, i), residual(scan, &line, j));
         if ei.max(ej) <= t {

@@ -6,7 +6,7 @@
 //! re-collect them; cut them into segments with SLD; accept the segments with enough
 //! points; remove the inliers; repeat until the best consensus is below
 //! `PostOptions::min_points`.
-use crate::post::{Cands, finalize, moments_of, with_scratch};
+use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
 use glm_fit::{GlmRng, Line, adaptive_trial_count};
 use rand::RngExt;
@@ -150,20 +150,21 @@ impl Extractor for SequentialRansac {
                     break;
                 }
                 for _ in 0..2 {
+                    let nf = Nf::of(&line);
                     s.members.clear();
                     s.members.extend(
                         s.rem
                             .iter()
                             .copied()
-                            .filter(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t),
+                            .filter(|&i| nf.dist(x[i], y[i]) <= o.t),
                     );
                     match moments_of(scan, &s.members).line() {
                         Ok(l) => line = l,
                         Err(_) => break,
                     }
                 }
-                s.members
-                    .retain(|&i| line.signed_distance_xy(x[i], y[i]).abs() <= o.t);
+                let nf = Nf::of(&line);
+                s.members.retain(|&i| nf.dist(x[i], y[i]) <= o.t);
                 if s.members.is_empty() {
                     break;
                 }
