@@ -125,26 +125,36 @@ fn noisy_points(seed: u64, n: usize, outliers: usize) -> Vec<Point2> {
     pts
 }
 
+/// IRLS converged to its fixed point (tolerance 1e-12), so that two runs that start
+/// from different representations of the same line agree to rounding.
+fn tight(irls: Irls) -> Irls {
+    Irls {
+        tolerance: 1e-12,
+        max_iterations: 500,
+        ..irls
+    }
+}
+
 fn deterministic() -> Vec<(&'static str, Box<dyn LineEstimator>)> {
     vec![
         ("tls", Box::new(Tls)),
         ("wtls", Box::new(Wtls)),
-        ("irls-huber", Box::new(Irls::huber())),
-        ("irls-tukey", Box::new(Irls::tukey())),
-        ("irls-cauchy", Box::new(Irls::cauchy())),
+        ("irls-huber", Box::new(tight(Irls::huber()))),
+        ("irls-tukey", Box::new(tight(Irls::tukey()))),
+        ("irls-cauchy", Box::new(tight(Irls::cauchy()))),
         (
             "irls-huber-known",
-            Box::new(Irls {
+            Box::new(tight(Irls {
                 scale: Scale::Known(0.01),
                 ..Irls::huber()
-            }),
+            })),
         ),
         (
             "irls-cauchy-mad-each",
-            Box::new(Irls {
+            Box::new(tight(Irls {
                 scale: Scale::MadEachIteration,
                 ..Irls::cauchy()
-            }),
+            })),
         ),
     ]
 }
@@ -744,10 +754,10 @@ fn irls_losses_downweight_as_tabulated() {
     let tls = Tls.fit(&pts, None, &mut rng).unwrap();
     let off = |l: &Line| (l.r() - 1.0).abs();
     let known = Scale::Known(0.01);
-    let tukey = Irls {
+    let tukey = tight(Irls {
         scale: known,
         ..Irls::tukey()
-    }
+    })
     .fit(&pts, None, &mut rng)
     .unwrap();
     let huber = Irls {

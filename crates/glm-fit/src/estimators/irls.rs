@@ -99,7 +99,8 @@ pub struct Irls {
     /// Maximum number of WTLS solves. Default 50.
     pub max_iterations: usize,
     /// Convergence: stop when both abs(Δα) (rad) and abs(Δr) (m) fall below it.
-    /// Default 1e-10.
+    /// Default 1e-6 (1 µrad, 1 µm: ~10⁻⁴ of the sensor's σ_r; IRLS converges linearly,
+    /// so the remaining error is of the same order). Lower it for exact fixed points.
     pub tolerance: f64,
     /// Lower bound of σ, metres, so that noise-free data does not divide by zero.
     /// Default 1e-9 m.
@@ -113,7 +114,7 @@ impl Default for Irls {
             scale: Scale::Mad,
             start: IrlsStart::Tls,
             max_iterations: 50,
-            tolerance: 1e-10,
+            tolerance: 1e-6,
             min_scale: 1e-9,
         }
     }
@@ -392,21 +393,17 @@ impl Irls {
     ) -> Moments {
         match self.loss {
             RobustLoss::LeastSquares => sums::<SQ, _, _, _>(geo, a, index, |_| 1.0),
-            RobustLoss::Huber { k } => sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
-                let x = e.abs();
-                if x <= k { 1.0 } else { k / x }
-            }),
+            // Branch-free forms (outliers interleave with inliers in a scan, so a
+            // branch per point mispredicts): the same values as `RobustLoss::weight`.
+            RobustLoss::Huber { k } => {
+                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| k / e.abs().max(k))
+            }
             RobustLoss::Tukey { k } => {
                 let ik = 1.0 / k;
                 sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
                     let q = e * ik;
-                    let q2 = q * q;
-                    if q2 <= 1.0 {
-                        let u = 1.0 - q2;
-                        u * u
-                    } else {
-                        0.0
-                    }
+                    let u = (1.0 - q * q).max(0.0);
+                    u * u
                 })
             }
             RobustLoss::Cauchy { k } => {
