@@ -262,6 +262,14 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
             run.result.lines_total,
             run.result.assertiveness
         );
+        if !run.panicked.is_empty() {
+            tracing::warn!(
+                "{} panicked on {} scan(s) (first: {}); they count as empty maps",
+                e.name(),
+                run.panicked.len(),
+                run.panicked[0]
+            );
+        }
         runs.push(run);
     }
     bar.finish_and_clear();
@@ -285,6 +293,21 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         machine: machine_note(&load_at_start),
         sections: Vec::new(),
     };
+    let panics: String = runs
+        .iter()
+        .filter(|r| !r.panicked.is_empty())
+        .map(|r| {
+            format!(
+                "- `{}` panicked on {} scan(s): {:?} (scored as empty maps)\n",
+                r.result.name,
+                r.panicked.len(),
+                r.panicked
+            )
+        })
+        .collect();
+    if !panics.is_empty() {
+        info.sections.push(("Extractor failures".into(), panics));
+    }
     if let Some(t) = &a.tuning {
         info.sections
             .push(("Tuning (fair comparison, SPEC §4)".into(), read(t)?));

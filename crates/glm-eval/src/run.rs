@@ -266,7 +266,7 @@ pub fn scan_rng(seed: u64, method: &str, index: usize) -> GlmRng {
 /// One method's run: its summary and the score of every scan (scan order).
 ///
 /// ```
-/// let r = glm_eval::MethodRun { result: glm_eval::MethodAccumulator::new("m", &[]).finish(), scans: vec![] };
+/// let r = glm_eval::MethodRun { result: glm_eval::MethodAccumulator::new("m", &[]).finish(), scans: vec![], panicked: vec![] };
 /// assert!(r.scans.is_empty());
 /// ```
 #[derive(Debug, Clone)]
@@ -275,11 +275,15 @@ pub struct MethodRun {
     pub result: MethodResult,
     /// Per-scan scores, in scan order.
     pub scans: Vec<ScanScore>,
+    /// Indices of the scans on which the extractor panicked (scored as empty maps).
+    pub panicked: Vec<usize>,
 }
 
 /// Runs `extractor` on every scan of `data` on the current rayon pool, scores each
 /// map and times each extract call; `tick` is called once per scan (for a progress
-/// bar). The result does not depend on the thread count.
+/// bar). The result does not depend on the thread count. An extractor that panics on
+/// a scan is caught: that scan counts as an empty map and is listed in
+/// [`MethodRun::panicked`].
 ///
 /// ```
 /// use glm_eval::{Dataset, run_method};
@@ -300,27 +304,41 @@ pub fn run_method(
     tick: &(dyn Fn() + Sync),
 ) -> MethodRun {
     let name = extractor.name();
-    let per_scan: Vec<(ScanScore, f64)> = data
+    let per_scan: Vec<(ScanScore, f64, bool)> = data
         .cases
         .par_iter()
         .enumerate()
         .map_init(LineMap::new, |map, (i, c)| {
             let mut rng = scan_rng(seed, name, i);
             let t0 = Instant::now();
-            extractor.extract_into(&c.scan, &mut rng, map);
+            // A panicking extractor must not take the whole benchmark down: the scan
+            // then counts as an empty map and the panic is reported.
+            let ok = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                extractor.extract_into(&c.scan, &mut rng, map)
+            }))
+            .is_ok();
             let dt = t0.elapsed().as_secs_f64();
+            if !ok {
+                map.clear();
+            }
             let s = data.scorer.score(&c.world_from_sensor, map, &c.visible);
             tick();
-            (s, dt)
+            (s, dt, !ok)
         })
         .collect();
     let mut acc = MethodAccumulator::new(name, &data.labels());
-    for (s, dt) in &per_scan {
+    for (s, dt, _) in &per_scan {
         acc.add(s, *dt);
     }
     MethodRun {
         result: acc.finish(),
-        scans: per_scan.into_iter().map(|(s, _)| s).collect(),
+        panicked: per_scan
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.2)
+            .map(|(i, _)| i)
+            .collect(),
+        scans: per_scan.into_iter().map(|(s, _, _)| s).collect(),
     }
 }
 

@@ -570,3 +570,25 @@ fn figures_pick_the_differing_scan_and_zoom_on_a_wall() {
             .all(|f| f.file.starts_with("eval-") && f.svg.starts_with("<svg"))
     );
 }
+
+#[test]
+fn a_panicking_extractor_is_caught_and_reported() {
+    struct Flaky;
+    impl Extractor for Flaky {
+        fn name(&self) -> &str {
+            "flaky"
+        }
+        fn extract_into(&self, scan: &Scan, _: &mut GlmRng, out: &mut LineMap) {
+            out.clear();
+            if scan.range(0) > 0.0 {
+                panic!("flaky extractor");
+            }
+        }
+    }
+    let poses = [Pose2::new(0.3, -0.2, 0.4), Pose2::new(-0.5, 0.7, -2.0)];
+    let d = dataset(&poses);
+    let r = run_method(&Flaky, &d, 1, &|| {});
+    assert_eq!(r.panicked, vec![0, 1]);
+    assert_eq!(r.result.lines_total, 0);
+    assert_eq!(r.result.recall, 0.0);
+}
