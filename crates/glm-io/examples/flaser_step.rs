@@ -9,14 +9,14 @@
 //! `cargo run --release -p glm-io --example flaser_step -- ../shared/data/carmen/intel-corrected.log.gz`
 use glm_fit::Point2;
 use glm_io::{FlaserStep, LogFormat, ReadOptions, open_log};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn world_points(s: &glm_io::LogScan) -> Vec<Point2> {
     let pose = s.pose.unwrap_or_default();
     s.scan.valid_points().map(|(_, p)| pose * p).collect()
 }
 
-fn median_residual(path: &PathBuf, step: FlaserStep) -> Result<(f64, usize), glm_io::ReadError> {
+fn median_residual(path: &Path, step: FlaserStep) -> Result<(f64, usize), glm_io::ReadError> {
     let mut o = ReadOptions {
         format: Some(LogFormat::Carmen),
         ..Default::default()
