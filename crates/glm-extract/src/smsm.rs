@@ -140,26 +140,30 @@ impl Extractor for Smsm {
             let cands = &mut s.split.cands;
             let sets = cands.sets_mut();
             let mut w = 0;
+            // The line of the last kept segment, refitted only when it changes.
+            let mut prev_line = None;
             for r in 0..sets.len() {
+                let cur_line = moments_of(scan, &sets[r]).line().ok();
                 if w > 0 {
                     let (prev, cur) = (&sets[w - 1], &sets[r]);
                     let close = prev[prev.len() - 1] == cur[0]
                         || dist(prev[prev.len() - 1], cur[0]) < o.t_m;
-                    let similar =
-                        match (moments_of(scan, prev).line(), moments_of(scan, cur).line()) {
-                            (Ok(a), Ok(b)) => o.similarity.are_similar(&a, &b),
-                            _ => false,
-                        };
-                    if close && similar {
+                    let similar = match (&prev_line, &cur_line) {
+                        (Some(a), Some(b)) => close && o.similarity.are_similar(a, b),
+                        _ => false,
+                    };
+                    if similar {
                         let (left, right) = sets.split_at_mut(r);
                         let (dst, src) = (&mut left[w - 1], &right[0]);
                         let skip = usize::from(dst.last() == src.first());
                         dst.extend_from_slice(&src[skip..]);
+                        prev_line = moments_of(scan, dst).line().ok();
                         continue;
                     }
                 }
                 sets.swap(w, r);
                 w += 1;
+                prev_line = cur_line;
             }
             for set in &mut sets[w..] {
                 set.clear();

@@ -54,8 +54,16 @@ impl AbdBorges {
 impl BreakpointDetector for AbdBorges {
     fn breakpoints(&self, scan: &Scan, out: &mut Vec<usize>) {
         let (x, y, r, phi) = (scan.x(), scan.y(), scan.ranges(), scan.angles());
+        // D_max is linear in r_i for a given Δφ: cache its slope for the last Δφ
+        // (regular scans have a single Δφ between neighbours).
+        let mut memo = (f64::NAN, 0.0);
         scan_pairs(scan, out, |i, j| {
-            crate::post::dist(x[j] - x[i], y[j] - y[i]) > self.d_max(r[i], phi[j] - phi[i])
+            let d_phi = phi[j] - phi[i];
+            if d_phi != memo.0 {
+                memo = (d_phi, self.d_max(1.0, d_phi) - 3.0 * self.sigma_r);
+            }
+            let d_max = r[i] * memo.1 + 3.0 * self.sigma_r;
+            crate::post::dist(x[j] - x[i], y[j] - y[i]) > d_max
         });
     }
 }

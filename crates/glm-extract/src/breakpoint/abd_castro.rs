@@ -31,8 +31,13 @@ impl Default for AbdCastro {
 impl BreakpointDetector for AbdCastro {
     fn breakpoints(&self, scan: &Scan, out: &mut Vec<usize>) {
         let (x, y, r, phi) = (scan.x(), scan.y(), scan.ranges(), scan.angles());
+        let mut memo = (f64::NAN, 0.0);
         scan_pairs(scan, out, |i, j| {
-            let k1 = (2.0 * (1.0 - (phi[j] - phi[i]).cos())).max(0.0).sqrt();
+            let d_phi = phi[j] - phi[i];
+            if d_phi != memo.0 {
+                memo = (d_phi, (2.0 * (1.0 - d_phi.cos())).max(0.0).sqrt());
+            }
+            let k1 = memo.1;
             let t_b = self.k0 + k1 * r[i].min(r[j]);
             crate::post::dist(x[j] - x[i], y[j] - y[i]) > t_b
         });
