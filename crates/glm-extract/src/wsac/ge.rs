@@ -18,9 +18,9 @@
 //! same with `s_i − W_ij`. Column sums are recomputed from their (few) terms on every
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::refine_tukey;
-use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, precise};
+use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, precise, tukey_unit};
 use crate::{Extractor, LineMap, Scan, SldOptions};
-use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K, tukey_weight};
+use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -737,14 +737,13 @@ impl WsacGe {
     /// The row of `hyp` (Tukey weights, then algorithm 13's penalty) into q_idx/q_w.
     fn build_row(&self, scan: &Scan, hyp: &Hyp, sc: &mut GeScratch) {
         let o = &self.options;
-        let inv_sigma = 1.0 / o.sigma;
-        let reach = o.tukey_k * o.sigma;
+        let inv_reach = 1.0 / (o.tukey_k * o.sigma);
         sc.q_idx.clear();
         sc.q_w.clear();
         for (i, (&x, &y)) in sc.px.iter().zip(&sc.py).enumerate() {
-            let e = hyp.e(x, y);
-            if e.abs() < reach {
-                let w = tukey_weight(e * inv_sigma, o.tukey_k);
+            let u = hyp.e(x, y) * inv_reach;
+            if u * u < 1.0 {
+                let w = tukey_unit(u);
                 if w > 0.0 {
                     sc.q_idx.push(i as u32);
                     sc.q_w.push(w);
@@ -824,12 +823,25 @@ impl WsacGe {
             {
                 let line = hyp.line();
                 let similar = o.reject_similar && {
+                    // a ≥ a_min ⇔ (c_α Δα)² + (c_r Δr)² ≤ 1/a_min − 1: lines whose r
+                    // differ too much in both representations are rejected cheaply.
+                    let sim = &o.similarity;
+                    let max_cost = 1.0 / sim.min_similarity - 1.0;
                     let mut m = sc.active;
                     let mut found = false;
                     while m != 0 && !found {
                         let b = m.trailing_zeros() as usize;
                         m &= m - 1;
-                        found = o.similarity.are_similar(&line, &sc.lines[b]);
+                        let other = &sc.lines[b];
+                        let direct = sim.c_r * (line.r() - other.r());
+                        let flipped = sim.c_r * (line.r() + other.r());
+                        if sim.min_similarity > 0.0
+                            && direct * direct > max_cost
+                            && flipped * flipped > max_cost
+                        {
+                            continue;
+                        }
+                        found = sim.are_similar(&line, other);
                     }
                     found
                 };

@@ -11,7 +11,7 @@ pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
 pub use refine::{RefineOptions, RefineScale};
 
 use crate::{Extractor, LineMap, Scan, SldOptions, split_segments};
-use glm_fit::{GlmRng, TUKEY_K, tukey_weight};
+use glm_fit::{GlmRng, TUKEY_K};
 use rand::RngExt;
 use refine::refine_tukey;
 use serde::{Deserialize, Serialize};
@@ -92,6 +92,18 @@ pub(crate) fn cut_segments(
             }
         }
         segs.push(start..seg.end);
+    }
+}
+
+/// The Tukey weight of a residual already divided by kσ: `(1 − u²)²` for |u| < 1.
+#[inline]
+pub(crate) fn tukey_unit(u: f64) -> f64 {
+    let u2 = u * u;
+    if u2 < 1.0 {
+        let v = 1.0 - u2;
+        v * v
+    } else {
+        0.0
     }
 }
 
@@ -390,7 +402,7 @@ impl Wsac {
         let o = &self.options;
         let (x, y) = (scan.x(), scan.y());
         let nf = free.len();
-        let inv_sigma = 1.0 / o.sigma;
+        let inv_reach = 1.0 / (o.sigma * o.tukey_k);
         let mut best: Option<(Hyp, f64)> = None;
         for _ in 0..o.trials {
             let k = rng.random_range(0..=o.max_slide);
@@ -409,7 +421,7 @@ impl Wsac {
             };
             let consensus: f64 = win
                 .iter()
-                .map(|&i| tukey_weight(h.e(x[i], y[i]) * inv_sigma, o.tukey_k))
+                .map(|&i| tukey_unit(h.e(x[i], y[i]) * inv_reach))
                 .sum();
             if consensus > best.map_or(0.0, |b| b.1) {
                 best = Some((h, consensus));

@@ -30,14 +30,15 @@ pub enum RefineScale {
 ///
 /// ```
 /// let o = glm_extract::RefineOptions::default();
-/// assert_eq!(o.max_iterations, 20);
+/// assert_eq!(o.max_iterations, 10);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RefineOptions {
-    /// Largest number of IRLS iterations. Default 20.
+    /// Largest number of IRLS iterations. Default 10.
     pub max_iterations: usize,
     /// Convergence tolerance on both |Δα| (rad) and |Δr| (m) between iterations.
-    /// Default 1e-10.
+    /// Default 1e-7 (far below the noise; on noise-free data the robust scale makes
+    /// the weights 0 or 1 and IRLS stops at the exact fit).
     pub tolerance: f64,
     /// Residual scale. Default [`RefineScale::Robust`].
     pub scale: RefineScale,
@@ -46,8 +47,8 @@ pub struct RefineOptions {
 impl Default for RefineOptions {
     fn default() -> Self {
         RefineOptions {
-            max_iterations: 20,
-            tolerance: 1e-10,
+            max_iterations: 10,
+            tolerance: 1e-7,
             scale: RefineScale::Robust,
         }
     }
