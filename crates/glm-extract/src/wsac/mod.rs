@@ -449,9 +449,10 @@ impl Wsac {
         let mut line = hyp.line();
         let mut h = hyp;
         let mut refined = false;
-        // Passes only need the line roughly: a few IRLS iterations each.
+        // Passes only need the line roughly: two IRLS iterations at the sensor scale.
         let quick = RefineOptions {
-            max_iterations: o.refine.max_iterations.min(3),
+            max_iterations: o.refine.max_iterations.min(2),
+            scale: RefineScale::Sensor,
             ..o.refine
         };
         prev.clear();
