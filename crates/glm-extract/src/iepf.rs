@@ -6,7 +6,7 @@
 //! split point starts both halves. Neighbouring pieces whose union passes the split
 //! test again are merged back (the merge of split-and-merge); the shared clean-up of
 //! [`PostOptions`] gives each split point to the closer line.
-use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
+use crate::post::{Acc, Cands, Nf, finalize, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
 use glm_fit::{GlmRng, Line};
 use serde::{Deserialize, Serialize};
@@ -134,9 +134,8 @@ pub(crate) fn split_run(
                 let (k, d) = farthest_from_chord(scan, run, a, b);
                 (d > t).then_some(k)
             }
-            Reference::Fit => match moments_of(scan, &run[a..=b]).line() {
-                Ok(line) => {
-                    let line = Nf::of(&line);
+            Reference::Fit => match Acc::of(scan, &run[a..=b]).nf() {
+                Some(line) => {
                     let (mut k, mut dmax) = (a, -1.0);
                     for (j, &i) in run.iter().enumerate().take(b + 1).skip(a) {
                         let d = line.dist(x[i], y[i]);
@@ -154,7 +153,7 @@ pub(crate) fn split_run(
                         Some(k)
                     }
                 }
-                Err(_) => None,
+                None => None,
             },
         };
         match split {
@@ -172,13 +171,15 @@ pub(crate) fn split_run(
 fn union_spread(scan: &Scan, a: &[usize], b: &[usize], reference: Reference) -> f64 {
     let (x, y) = (scan.x(), scan.y());
     let line = match reference {
-        Reference::Chord => Line::through_points(scan.point(a[0]), scan.point(b[b.len() - 1])).ok(),
+        Reference::Chord => Line::through_points(scan.point(a[0]), scan.point(b[b.len() - 1]))
+            .ok()
+            .map(|l| Nf::of(&l)),
         Reference::Fit => {
-            let mut m = moments_of(scan, a);
+            let mut m = Acc::of(scan, a);
             for &i in b {
-                m.add(x[i], y[i], 1.0);
+                m.add(x[i], y[i]);
             }
-            m.line().ok()
+            m.nf()
         }
     };
     let Some(line) = line else {
@@ -186,7 +187,7 @@ fn union_spread(scan: &Scan, a: &[usize], b: &[usize], reference: Reference) -> 
     };
     a.iter()
         .chain(b)
-        .map(|&i| line.signed_distance_xy(x[i], y[i]).abs())
+        .map(|&i| line.dist(x[i], y[i]))
         .fold(0.0, f64::max)
 }
 

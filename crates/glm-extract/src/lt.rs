@@ -5,7 +5,7 @@
 //! than `max_gap` from the previous point); otherwise the line is closed and a new one
 //! starts at that point. Optionally (`max_outliers`) a few outlying points are
 //! skipped before the line is closed. The shared clean-up of [`PostOptions`] follows.
-use crate::post::{Cands, finalize, with_scratch};
+use crate::post::{Acc, Cands, finalize, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
 use glm_fit::GlmRng;
 use serde::{Deserialize, Serialize};
@@ -82,53 +82,6 @@ thread_local! {
     static SCRATCH: RefCell<Cands> = RefCell::default();
 }
 
-/// Running TLS moments for the growth test: the orthogonal distance of a point to
-/// the TLS line of the points so far, by the half-angle form of the principal
-/// direction (no trigonometric calls; the same line as `Moments::line`).
-#[derive(Debug, Clone, Copy, Default)]
-struct Track {
-    n: usize,
-    ox: f64,
-    oy: f64,
-    s: [f64; 5], // Σu, Σv, Σu², Σv², Σuv with (u, v) = p − first point
-}
-
-impl Track {
-    #[inline]
-    fn add(&mut self, x: f64, y: f64) {
-        if self.n == 0 {
-            (self.ox, self.oy) = (x, y);
-        }
-        let (u, v) = (x - self.ox, y - self.oy);
-        self.n += 1;
-        for (a, t) in self.s.iter_mut().zip([u, v, u * u, v * v, u * v]) {
-            *a += t;
-        }
-    }
-
-    /// Distance of (x, y) to the TLS line, or `None` when it is undefined.
-    #[inline]
-    fn distance(&self, x: f64, y: f64) -> Option<f64> {
-        let n = self.n as f64;
-        let (mu, mv) = (self.s[0] / n, self.s[1] / n);
-        let cxx = self.s[2] - n * mu * mu;
-        let cyy = self.s[3] - n * mv * mv;
-        let cxy = self.s[4] - n * mu * mv;
-        let (a, b) = (cxx - cyy, 2.0 * cxy);
-        let rho = (a * a + b * b).sqrt();
-        if self.n < 2 || !rho.is_finite() || rho <= 1e-14 * (self.s[2] + self.s[3]) {
-            return None;
-        }
-        let c2 = a / rho;
-        let (c, s) = (
-            (0.5 * (1.0 + c2)).max(0.0).sqrt(),
-            (0.5 * (1.0 - c2)).max(0.0).sqrt().copysign(b),
-        );
-        let (u, v) = (x - self.ox - mu, y - self.oy - mv);
-        Some((c * v - s * u).abs())
-    }
-}
-
 /// Appends the line-tracking runs of `valid` (reading indices in scan order) to `cands`.
 pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Cands) {
     let (x, y) = (scan.x(), scan.y());
@@ -136,7 +89,7 @@ pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Can
     let mut start = 0;
     while start < valid.len() {
         let set = cands.push_new();
-        let mut m = Track::default();
+        let mut m = Acc::default();
         let p0 = valid[start];
         m.add(x[p0], y[p0]);
         set.push(p0);
@@ -145,7 +98,7 @@ pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Can
             let p = valid[last];
             let gap = crate::post::dist(x[q] - x[p], y[q] - y[p]);
             let close = gap <= o.max_gap;
-            let near = m.n < seed || m.distance(x[q], y[q]).is_some_and(|d| d <= o.t);
+            let near = m.count() < seed || m.nf().is_some_and(|l| l.dist(x[q], y[q]) <= o.t);
             if !(close && near) {
                 fails += 1;
                 if fails > o.max_outliers {

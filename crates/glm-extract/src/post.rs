@@ -128,6 +128,83 @@ pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
+/// Running unweighted TLS sums of a point set (add and remove in O(1)), whose line
+/// comes as a [`Nf`] without trigonometric calls: the principal direction by the
+/// half-angle formulas. The same line as `Moments::line`; used where many fits are
+/// needed (growth tests, boundary refinement, trimming). Coordinates are taken
+/// relative to the first point added.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Acc {
+    n: usize,
+    ox: f64,
+    oy: f64,
+    s: [f64; 5], // Σu, Σv, Σu², Σv², Σuv with (u, v) = p − first point
+}
+
+impl Acc {
+    pub(crate) fn of(scan: &Scan, set: &[usize]) -> Acc {
+        let (x, y) = (scan.x(), scan.y());
+        let mut a = Acc::default();
+        for &i in set {
+            a.add(x[i], y[i]);
+        }
+        a
+    }
+
+    pub(crate) fn count(&self) -> usize {
+        self.n
+    }
+
+    #[inline]
+    fn acc(&mut self, x: f64, y: f64, sign: f64) {
+        let (u, v) = (x - self.ox, y - self.oy);
+        for (a, t) in self.s.iter_mut().zip([u, v, u * u, v * v, u * v]) {
+            *a += sign * t;
+        }
+    }
+
+    #[inline]
+    pub(crate) fn add(&mut self, x: f64, y: f64) {
+        if self.n == 0 {
+            (self.ox, self.oy) = (x, y);
+            self.s = [0.0; 5];
+        }
+        self.n += 1;
+        self.acc(x, y, 1.0);
+    }
+
+    #[inline]
+    pub(crate) fn remove(&mut self, x: f64, y: f64) {
+        self.n = self.n.saturating_sub(1);
+        self.acc(x, y, -1.0);
+    }
+
+    /// The TLS line, or `None` with fewer than 2 points or no defined direction.
+    #[inline]
+    pub(crate) fn nf(&self) -> Option<Nf> {
+        if self.n < 2 {
+            return None;
+        }
+        let n = self.n as f64;
+        let (mu, mv) = (self.s[0] / n, self.s[1] / n);
+        let cxx = self.s[2] - n * mu * mu;
+        let cyy = self.s[3] - n * mv * mv;
+        let cxy = self.s[4] - n * mu * mv;
+        let (a, b) = (cxx - cyy, 2.0 * cxy);
+        let rho = (a * a + b * b).sqrt();
+        if !rho.is_finite() || rho <= 1e-14 * (self.s[2] + self.s[3]) || rho <= 1e-300 {
+            return None;
+        }
+        let c2 = a / rho;
+        // Direction (dc, ds) of largest spread; the normal is (−ds, dc).
+        let dc = (0.5 * (1.0 + c2)).max(0.0).sqrt();
+        let ds = (0.5 * (1.0 - c2)).max(0.0).sqrt().copysign(b);
+        let (c, s) = (-ds, dc);
+        let r = c * (self.ox + mu) + s * (self.oy + mv);
+        Some(Nf { c, s, r })
+    }
+}
+
 /// Moments of the valid readings `set` of `scan`.
 pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
     let (x, y) = (scan.x(), scan.y());
@@ -183,21 +260,20 @@ fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostO
         return;
     }
     let (x, y) = (scan.x(), scan.y());
-    let mut ma = moments_of(scan, a);
-    let mut mb = moments_of(scan, b);
+    let mut ma = Acc::of(scan, a);
+    let mut mb = Acc::of(scan, b);
     if b_first == a_last {
-        let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
+        let (Some(la), Some(lb)) = (ma.nf(), mb.nf()) else {
             return;
         };
-        let (la, lb) = (Nf::of(&la), Nf::of(&lb));
         if residual(scan, &la, a_last) <= residual(scan, &lb, a_last) || a.len() <= 2 {
             if b.len() > 2 || a.len() <= 2 {
                 b.remove(0);
-                mb.remove(x[a_last], y[a_last], 1.0);
+                mb.remove(x[a_last], y[a_last]);
             }
         } else {
             a.pop();
-            ma.remove(x[a_last], y[a_last], 1.0);
+            ma.remove(x[a_last], y[a_last]);
         }
         if a.is_empty() || b.is_empty() || a.last() == b.first() {
             return;
@@ -205,24 +281,23 @@ fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostO
     }
     // Each point moves at most once in each direction: bounded by the set sizes.
     for _ in 0..(a.len() + b.len()) {
-        let (Ok(la), Ok(lb)) = (ma.line(), mb.line()) else {
+        let (Some(la), Some(lb)) = (ma.nf(), mb.nf()) else {
             return;
         };
-        let (la, lb) = (Nf::of(&la), Nf::of(&lb));
         let p = a[a.len() - 1];
         if a.len() > 2 && residual(scan, &lb, p) < residual(scan, &la, p) {
             a.pop();
-            ma.remove(x[p], y[p], 1.0);
+            ma.remove(x[p], y[p]);
             b.insert(0, p);
-            mb.add(x[p], y[p], 1.0);
+            mb.add(x[p], y[p]);
             continue;
         }
         let q = b[0];
         if b.len() > 2 && residual(scan, &la, q) < residual(scan, &lb, q) {
             b.remove(0);
-            mb.remove(x[q], y[q], 1.0);
+            mb.remove(x[q], y[q]);
             a.push(q);
-            ma.add(x[q], y[q], 1.0);
+            ma.add(x[q], y[q]);
             continue;
         }
         break;
@@ -232,21 +307,20 @@ fn refine_pair(scan: &Scan, a: &mut Vec<usize>, b: &mut Vec<usize>, opts: &PostO
 /// Trims end points farther than `t` from the set's TLS line, worst end first.
 fn trim_ends(scan: &Scan, set: &mut Vec<usize>, t: f64) {
     let (x, y) = (scan.x(), scan.y());
-    let mut m = moments_of(scan, set);
+    let mut m = Acc::of(scan, set);
     let (mut lo, mut hi) = (0, set.len());
     while hi - lo > 2 {
-        let Ok(line) = m.line() else { break };
-        let line = Nf::of(&line);
+        let Some(line) = m.nf() else { break };
         let (i, j) = (set[lo], set[hi - 1]);
         let (ei, ej) = (residual(scan, &line, i), residual(scan, &line, j));
         if ei.max(ej) <= t {
             break;
         }
         if ei >= ej {
-            m.remove(x[i], y[i], 1.0);
+            m.remove(x[i], y[i]);
             lo += 1;
         } else {
-            m.remove(x[j], y[j], 1.0);
+            m.remove(x[j], y[j]);
             hi -= 1;
         }
     }
