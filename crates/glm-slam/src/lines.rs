@@ -10,18 +10,18 @@ use std::f64::consts::PI;
 ///
 /// ```
 /// let o = glm_slam::LineInitOptions::default();
-/// assert_eq!(o.candidates, 3);
+/// assert_eq!(o.candidates, 5);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineInitOptions {
-    /// The longest current lines used to form hypothesis pairs. Default 10.
+    /// The longest current lines used to form hypothesis pairs. Default 16.
     pub max_current_lines: usize,
     /// The longest reference lines used to form hypothesis pairs. Default 24.
     pub max_reference_lines: usize,
     /// Lines shorter than this (metres) form no hypothesis (they still vote).
-    /// Default 0.3 m.
+    /// Default 0.2 m.
     pub min_segment_length: f64,
-    /// Minimum angle between the two lines of a pair (radians). Default 30°.
+    /// Minimum angle between the two lines of a pair (radians). Default 20°.
     pub min_pair_angle: f64,
     /// Rotation agreement of the two correspondences of a pair, and Δα of the
     /// consensus test (radians). Default 4°.
@@ -32,23 +32,30 @@ pub struct LineInitOptions {
     pub max_translation: f64,
     /// Hypotheses rotating more than this are discarded (radians). Default 100°.
     pub max_rotation: f64,
-    /// Distinct best hypotheses handed to the local matcher (besides the caller's
-    /// initial guess). Default 3.
+    /// Distinct best hypotheses (by line consensus) returned by [`line_hypotheses`]
+    /// and screened by [`LinesThen`] with a point consensus. Default 40.
+    pub screened: usize,
+    /// Point-consensus distance of the screening (metres). Default 0.2 m.
+    pub screen_distance: f64,
+    /// Best screened hypotheses handed to the local matcher (besides the caller's
+    /// initial guess). Default 5.
     pub candidates: usize,
 }
 
 impl Default for LineInitOptions {
     fn default() -> Self {
         LineInitOptions {
-            max_current_lines: 10,
+            max_current_lines: 16,
             max_reference_lines: 24,
-            min_segment_length: 0.3,
-            min_pair_angle: 30f64.to_radians(),
+            min_segment_length: 0.2,
+            min_pair_angle: 20f64.to_radians(),
             angle_tolerance: 4f64.to_radians(),
             distance_tolerance: 0.1,
             max_translation: 3.0,
             max_rotation: 100f64.to_radians(),
-            candidates: 3,
+            screened: 40,
+            screen_distance: 0.2,
+            candidates: 5,
         }
     }
 }
@@ -72,8 +79,8 @@ struct RefLine {
     t1: f64,
 }
 
-/// The distinct best hypotheses of `reference_from_current`, best first (at most
-/// `opts.candidates`). Empty when either keyframe has fewer than two usable lines.
+/// The distinct best hypotheses of `reference_from_current` by line consensus, best
+/// first (at most `opts.screened`). Empty when either keyframe has fewer than two usable lines.
 ///
 /// ```
 /// use glm_extract::{LineMap, Scan};
@@ -191,9 +198,9 @@ pub fn line_hypotheses(
         }
     }
     hyps.sort_by(|a, b| b.score.total_cmp(&a.score));
-    let mut out: Vec<LineHypothesis> = Vec::with_capacity(opts.candidates);
+    let mut out: Vec<LineHypothesis> = Vec::with_capacity(opts.screened);
     for h in hyps {
-        if out.len() >= opts.candidates {
+        if out.len() >= opts.screened {
             break;
         }
         let distinct = out.iter().all(|o| {
@@ -233,8 +240,10 @@ fn consensus(refs: &[RefLine], current: &Keyframe, pose: &Pose2, opts: &LineInit
 }
 
 /// A local matcher started from the caller's guess and from the best
-/// [`line_hypotheses`]; the alignment with the highest inlier ratio (then the
-/// smallest residual) wins.
+/// [`line_hypotheses`]: these are screened by point consensus (the fraction of
+/// current points within [`LineInitOptions::screen_distance`] of a reference point),
+/// the best [`LineInitOptions::candidates`] are refined, and the alignment with the
+/// highest inlier ratio (then the smallest residual) wins.
 ///
 /// ```
 /// use glm_slam::{GlmMatcher, LineInitOptions, LinesThen, ScanMatcher};
@@ -274,9 +283,20 @@ impl ScanMatcher for LinesThen {
             return Err(MatchError::NonFiniteInitialGuess);
         }
         let hyps = line_hypotheses(reference, current, &self.options);
+        let mut screened: Vec<(f64, Pose2)> = hyps
+            .iter()
+            .map(|h| {
+                (
+                    point_consensus(reference, current, &h.pose, self.options.screen_distance),
+                    h.pose,
+                )
+            })
+            .collect();
+        screened.sort_by(|a, b| b.0.total_cmp(&a.0));
+        screened.truncate(self.options.candidates);
         let mut best: Option<Alignment> = None;
         let mut last_err = None;
-        for start in std::iter::once(initial).chain(hyps.iter().map(|h| h.pose)) {
+        for start in std::iter::once(initial).chain(screened.iter().map(|h| h.1)) {
             match self.local.align(reference, current, start) {
                 Ok(a) => {
                     let better = match &best {
@@ -296,4 +316,22 @@ impl ScanMatcher for LinesThen {
         }
         best.ok_or_else(|| last_err.unwrap_or(MatchError::Diverged))
     }
+}
+
+/// Fraction of (every other) current point within `dist` of a reference point under
+/// `pose`.
+fn point_consensus(reference: &Keyframe, current: &Keyframe, pose: &Pose2, dist: f64) -> f64 {
+    let (s, c) = pose.theta().sin_cos();
+    let (mut hit, mut n) = (0usize, 0usize);
+    for k in (0..current.len()).step_by(2) {
+        let (px, py) = (current.x()[k], current.y()[k]);
+        n += 1;
+        if reference
+            .nearest(c * px - s * py + pose.x(), s * px + c * py + pose.y(), dist)
+            .is_some()
+        {
+            hit += 1;
+        }
+    }
+    hit as f64 / n.max(1) as f64
 }
