@@ -20,6 +20,12 @@ use std::ops::Range;
 use thiserror::Error;
 
 /// Why a set of WSAC or WSAC-GE options was refused.
+///
+/// ```
+/// use glm_extract::{Wsac, WsacOptions, WsacOptionsError};
+/// let e = Wsac::new(WsacOptions { sigma: -1.0, ..Default::default() }).unwrap_err();
+/// assert!(matches!(e, WsacOptionsError::Invalid { name: "sigma", .. }));
+/// ```
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum WsacOptionsError {
     /// A parameter is outside its domain.
