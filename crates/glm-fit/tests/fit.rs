@@ -882,3 +882,26 @@ fn sample_consensus_is_pluggable() {
     let on_line = pts.iter().filter(|p| fit.line.distance(p) < 1e-9).count();
     assert!(on_line >= 2);
 }
+
+#[test]
+fn wtls_fast_path_matches_the_moment_accumulator() {
+    let pts = noisy_points(17, 40, 3);
+    let w: Vec<f64> = (0..pts.len()).map(|i| 0.2 + (i % 7) as f64 * 0.3).collect();
+    for weights in [None, Some(&w[..])] {
+        let fit = fit_wtls(&pts, weights).unwrap();
+        let mut m = Moments::new();
+        for (i, p) in pts.iter().enumerate() {
+            m.add(p.x, p.y, weights.map_or(1.0, |w| w[i]));
+        }
+        let line = m.line().unwrap();
+        let (da, dr) = errors(&fit.line, &line);
+        assert!(da < 1e-12 && dr < 1e-12);
+        let (a, b) = (fit.covariance_unit, m.covariance_unit(&line));
+        for k in 0..4 {
+            assert!(
+                (a[k] - b[k]).abs() <= 1e-9 * b[k].abs().max(b[0]),
+                "{a} vs {b}"
+            );
+        }
+    }
+}

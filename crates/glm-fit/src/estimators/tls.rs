@@ -1,5 +1,6 @@
 //! Total least squares and weighted total least squares (SPEC §1.1, thesis §2.3.2–2.3.3,
 //! app. A): minimise Σ a_i (x_i cos α + y_i sin α − r)², closed form with atan2.
+use crate::fit::covariance_from_sums;
 use crate::{FitError, GlmRng, LineEstimator, LineFit, Moments, Point2, ResidualStats};
 
 /// Checks points (finite) and weights (one per point, finite, ≥ 0).
@@ -114,43 +115,64 @@ fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
         });
     }
     let (mx, my) = (sx / sw, sy / sw);
-    // Pass 2: moments about the weighted mean (with a and a²).
+    // Pass 2: moments about the weighted mean.
     let mut m1 = [[0.0f64; 4]; 5]; // Σa·[u, v, u², v², uv]
-    let mut m2 = [[0.0f64; 4]; 5]; // the same with a²
     unrolled::<MOMENT_LANES>(n, |i, k| {
         let ai = a(i);
         let p = &points[i];
         let (u, v) = (p.x - mx, p.y - my);
         let terms = [u, v, u * u, v * v, u * v];
-        let a2 = ai * ai;
         for t in 0..5 {
             m1[t][k] += ai * terms[t];
-            if W {
-                m2[t][k] += a2 * terms[t];
-            }
         }
     });
     let mut w = [sw, 0.0, 0.0, 0.0, 0.0, 0.0];
-    let mut w2 = [sw2, 0.0, 0.0, 0.0, 0.0, 0.0];
     for t in 0..5 {
         w[t + 1] = sum4(m1[t]);
-        // Unit weights: a² = a.
-        w2[t + 1] = if W { sum4(m2[t]) } else { w[t + 1] };
     }
-    let m = Moments::from_sums((mx, my), used, w, w2);
+    // The a² sums are only needed for the covariance: with unit weights they equal the
+    // a sums; otherwise pass 3 accumulates them along the fitted line.
+    let m = Moments::from_sums((mx, my), used, w, w);
     let line = m.line()?;
-    // Pass 3: residual statistics over the points of positive weight.
+    // Pass 3: residual statistics over the points of positive weight (and, weighted,
+    // Σa² τ and Σa² τ² with τ the coordinate along the line about the mean).
     let (sn, cs) = line.alpha().sin_cos();
     let r = line.r();
     let (mut sq, mut sa, mut mx_abs) = ([0.0f64; 4], [0.0f64; 4], [0.0f64; 4]);
-    unrolled::<4>(n, |i, k| {
+    let (mut s2t, mut s2tt) = ([0.0f64; 4], [0.0f64; 4]);
+    let mut body = |i: usize, k: usize| {
         let p = &points[i];
         let e = (p.x * cs + p.y * sn - r).abs();
-        let on = if !W || a(i) > 0.0 { 1.0 } else { 0.0 };
+        let ai = a(i);
+        let on = if !W || ai > 0.0 { 1.0 } else { 0.0 };
         sq[k] += on * e * e;
         sa[k] += on * e;
         mx_abs[k] = mx_abs[k].max(on * e);
-    });
+        if W {
+            let tau = -sn * (p.x - mx) + cs * (p.y - my);
+            let a2 = ai * ai;
+            s2t[k] += a2 * tau;
+            s2tt[k] += a2 * tau * tau;
+        }
+    };
+    if W {
+        unrolled::<MOMENT_LANES>(n, &mut body);
+    } else {
+        unrolled::<4>(n, &mut body);
+    }
+    let covariance_unit = if W {
+        let tau = -sn * w[1] + cs * w[2];
+        let tau2 = sn * sn * w[3] - 2.0 * sn * cs * w[5] + cs * cs * w[4];
+        let centroid = Point2::new(mx + w[1] / sw, my + w[2] / sw);
+        covariance_from_sums(
+            &line,
+            centroid,
+            [sw, tau, tau2],
+            [sw2, sum4(s2t), sum4(s2tt)],
+        )
+    } else {
+        m.covariance_unit(&line)
+    };
     let count = used as f64;
     let residuals = ResidualStats {
         count: used,
@@ -160,7 +182,7 @@ fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
     };
     Ok(LineFit {
         line,
-        covariance_unit: m.covariance_unit(&line),
+        covariance_unit,
         residuals,
         inliers: None,
         iterations: 1,
