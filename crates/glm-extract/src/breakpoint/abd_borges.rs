@@ -59,7 +59,7 @@ impl BreakpointDetector for AbdBorges {
         let mut memo = (f64::NAN, 0.0);
         scan_pairs(scan, out, |i, j| {
             let d_phi = phi[j] - phi[i];
-            if d_phi != memo.0 {
+            if (d_phi - memo.0).abs() > 1e-12 || memo.0.is_nan() {
                 memo = (d_phi, self.d_max(1.0, d_phi) - 3.0 * self.sigma_r);
             }
             let d_max = r[i] * memo.1 + 3.0 * self.sigma_r;

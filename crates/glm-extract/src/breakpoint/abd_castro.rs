@@ -34,7 +34,7 @@ impl BreakpointDetector for AbdCastro {
         let mut memo = (f64::NAN, 0.0);
         scan_pairs(scan, out, |i, j| {
             let d_phi = phi[j] - phi[i];
-            if d_phi != memo.0 {
+            if (d_phi - memo.0).abs() > 1e-12 || memo.0.is_nan() {
                 memo = (d_phi, (2.0 * (1.0 - d_phi.cos())).max(0.0).sqrt());
             }
             let k1 = memo.1;
