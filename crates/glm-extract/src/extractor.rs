@@ -8,6 +8,18 @@ use glm_fit::GlmRng;
 /// scans, possibly from several threads; deterministic ones ignore `rng`, random ones
 /// draw from it only, so the same seed gives the same map bit for bit. Invalid,
 /// empty or degenerate scans give a valid, possibly empty, map — never a panic.
+///
+/// ```
+/// use glm_extract::{Extractor, LineMap, Scan};
+/// use glm_fit::Point2;
+/// let pts: Vec<_> = (0..30).map(|i| Point2::new(2.0, -0.75 + 0.05 * i as f64)).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let ex = glm_extract::extractor("smsm").unwrap();
+/// let mut map = LineMap::new();
+/// ex.extract_into(&scan, &mut glm_fit::rng_from_seed(0), &mut map);
+/// assert_eq!(map.len(), 1);
+/// assert!((map.lines()[0].line.r() - 2.0).abs() < 1e-9);
+/// ```
 pub trait Extractor: Send + Sync {
     /// The registry name of this configuration (e.g. `"smsm"`, `"wsac-ge"`).
     fn name(&self) -> &str;

@@ -10,6 +10,18 @@ use std::ops::Range;
 
 /// One extracted line: polar parameters, their covariance, the segment spanned by its
 /// supporting points, and where those points are in the map's support buffer.
+///
+/// ```
+/// use glm_extract::{LineMap, Scan};
+/// use glm_fit::Point2;
+/// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let mut map = LineMap::new();
+/// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+/// let l = map.lines()[0];
+/// assert!((l.line.r() - 1.0).abs() < 1e-12 && l.covariance[(1, 1)] > 0.0);
+/// assert!((l.segment.length() - 0.5).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MapLine {
     /// The line in the sensor frame.
@@ -23,6 +35,16 @@ pub struct MapLine {
 
 impl MapLine {
     /// Number of supporting points.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 1..5, 0.02).unwrap();
+    /// assert_eq!(map.lines()[0].n_points(), 4);
+    /// ```
     pub fn n_points(&self) -> usize {
         self.support.1 - self.support.0
     }
@@ -56,11 +78,26 @@ pub struct LineMap {
 
 impl LineMap {
     /// An empty map.
+    ///
+    /// ```
+    /// assert!(glm_extract::LineMap::new().is_empty());
+    /// ```
     pub fn new() -> LineMap {
         LineMap::default()
     }
 
     /// Empties the map, keeping its buffers.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+    /// map.clear();
+    /// assert!(map.is_empty() && map.unassociated().is_empty());
+    /// ```
     pub fn clear(&mut self) {
         self.lines.clear();
         self.support.clear();
@@ -68,26 +105,73 @@ impl LineMap {
     }
 
     /// Number of lines.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..3, 0.02).unwrap();
+    /// map.push_fitted(&scan, 3..6, 0.02).unwrap();
+    /// assert_eq!(map.len(), 2);
+    /// ```
     pub fn len(&self) -> usize {
         self.lines.len()
     }
 
     /// True when the map has no line.
+    ///
+    /// ```
+    /// let map = glm_extract::LineMap::new();
+    /// assert!(map.is_empty() && map.len() == 0);
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.lines.is_empty()
     }
 
     /// The lines, in the order they were added.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+    /// assert!(map.lines()[0].line.alpha().abs() < 1e-12);
+    /// ```
     pub fn lines(&self) -> &[MapLine] {
         &self.lines
     }
 
     /// Supporting point indices (scan order) of line `k`.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, [4, 2, 3], 0.02).unwrap();
+    /// assert_eq!(map.support(0), &[2, 3, 4]);
+    /// ```
     pub fn support(&self, k: usize) -> &[usize] {
         &self.support[self.lines[k].range()]
     }
 
     /// The valid readings that belong to no line, increasing.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..4, 0.02).unwrap();
+    /// map.finish(&scan);
+    /// assert_eq!(map.unassociated(), &[4, 5]);
+    /// ```
     pub fn unassociated(&self) -> &[usize] {
         &self.unassociated
     }
@@ -95,6 +179,18 @@ impl LineMap {
     /// Adds a line with its covariance; `indices` are its supporting readings (sorted
     /// here into scan order). The segment spans the projections of the first and last
     /// supporting points. Returns an error when fewer than 2 valid indices are given.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// use glm_fit::{Line, Matrix2};
+    /// let mut map = LineMap::new();
+    /// map.push(&scan, Line::new(0.0, 1.0), Matrix2::identity() * 1e-4, [0, 5]).unwrap();
+    /// assert!((map.lines()[0].segment.length() - 0.5).abs() < 1e-12);
+    /// assert!(map.push(&scan, Line::new(0.0, 1.0), Matrix2::zeros(), [3]).is_err());
+    /// ```
     pub fn push(
         &mut self,
         scan: &Scan,
@@ -159,6 +255,18 @@ impl LineMap {
 
     /// Fits a line by TLS on the readings `indices` and adds it, with the covariance
     /// for isotropic point noise `sigma` (metres).
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+    /// // var(α) = σ² / Σ t², t the offsets along the line from the centroid.
+    /// let st2: f64 = (0..6).map(|i| (0.1 * i as f64 - 0.25).powi(2)).sum();
+    /// assert!((map.lines()[0].covariance[(0, 0)] - 0.02f64.powi(2) / st2).abs() < 1e-12);
+    /// ```
     pub fn push_fitted(
         &mut self,
         scan: &Scan,
@@ -177,6 +285,17 @@ impl LineMap {
     }
 
     /// Removes the last line added (and its support).
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+    /// assert!(map.pop().is_some());
+    /// assert!(map.is_empty() && map.pop().is_none());
+    /// ```
     pub fn pop(&mut self) -> Option<MapLine> {
         let l = self.lines.pop()?;
         self.support.truncate(l.support.0);
@@ -185,6 +304,17 @@ impl LineMap {
 
     /// Recomputes [`LineMap::unassociated`]: the valid readings of `scan` that support
     /// no line. Call once after the last line is added.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 2..6, 0.02).unwrap();
+    /// map.finish(&scan);
+    /// assert_eq!(map.unassociated(), &[0, 1]);
+    /// ```
     pub fn finish(&mut self, scan: &Scan) {
         // The buffer first marks the used readings (one slot per reading), then is
         // compacted in place into the answer: when reading i is examined, at most
@@ -209,6 +339,17 @@ impl LineMap {
     }
 
     /// The endpoints of every line's segment, for drawing.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..6, 0.02).unwrap();
+    /// let (a, b) = map.segments().next().unwrap();
+    /// assert!((a - Point2::new(1.0, 0.0)).norm() < 1e-12 && (b - Point2::new(1.0, 0.5)).norm() < 1e-12);
+    /// ```
     pub fn segments(&self) -> impl Iterator<Item = (Point2, Point2)> + '_ {
         self.lines
             .iter()

@@ -10,6 +10,12 @@ use std::f64::consts::TAU;
 use thiserror::Error;
 
 /// Why a scan could not be built.
+///
+/// ```
+/// use glm_extract::{Scan, ScanError, ScanGeometry};
+/// let g = ScanGeometry { angle_min: 0.0, angle_increment: 0.0, range_min: 0.0, range_max: 10.0 };
+/// assert_eq!(Scan::new(g, vec![1.0, 2.0]), Err(ScanError::ZeroIncrement));
+/// ```
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ScanError {
     /// `angle_min` or `angle_increment` is NaN or infinite.
@@ -67,6 +73,12 @@ pub struct ScanGeometry {
 
 impl ScanGeometry {
     /// The thesis's SICK LMS209-S02: −90° … +90° at 0.5°, ranges (0, 32 m).
+    ///
+    /// ```
+    /// let g = glm_extract::ScanGeometry::sick_lms();
+    /// assert_eq!(g.angle_increment, 0.5f64.to_radians());
+    /// assert_eq!(g.angle_min, -std::f64::consts::FRAC_PI_2);
+    /// ```
     pub fn sick_lms() -> ScanGeometry {
         ScanGeometry {
             angle_min: -std::f64::consts::FRAC_PI_2,
@@ -122,6 +134,14 @@ pub struct Scan {
 
 impl Scan {
     /// A scan with regularly spaced beams `angle_min + i · angle_increment`.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.valid_indices(), &[0, 2]); // NaN and max range are no points
+    /// assert!((scan.angle(2) - std::f64::consts::PI).abs() < 1e-15);
+    /// ```
     pub fn new(geometry: ScanGeometry, ranges: Vec<f64>) -> Result<Scan, ScanError> {
         geometry.validate(ranges.len())?;
         let angles = (0..ranges.len())
@@ -286,86 +306,208 @@ impl Scan {
     }
 
     /// The beam geometry and range limits.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.geometry().range_max, 10.0);
+    /// ```
     pub fn geometry(&self) -> &ScanGeometry {
         &self.geometry
     }
 
     /// Number of readings (valid or not).
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.len(), 4);
+    /// ```
     pub fn len(&self) -> usize {
         self.ranges.len()
     }
 
     /// True when the scan has no readings.
+    ///
+    /// ```
+    /// let g = glm_extract::ScanGeometry::sick_lms();
+    /// assert!(glm_extract::Scan::new(g, vec![]).unwrap().is_empty());
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.ranges.is_empty()
     }
 
     /// The raw ranges, metres.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.ranges()[3], 10.0);
+    /// ```
     pub fn ranges(&self) -> &[f64] {
         &self.ranges
     }
 
     /// Range of reading `i`, metres (may be invalid: see [`Scan::is_valid`]).
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.range(2), 2.0);
+    /// ```
     pub fn range(&self, i: usize) -> f64 {
         self.ranges[i]
     }
 
     /// Intensities, when the source had them.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!(scan.intensities().is_none());
+    /// let s = Scan::with_intensities(g, vec![1.0], vec![7.0]).unwrap();
+    /// assert_eq!(s.intensities(), Some(&[7.0][..]));
+    /// ```
     pub fn intensities(&self) -> Option<&[f64]> {
         self.intensities.as_deref()
     }
 
     /// Beam angles, radians, sensor frame.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.angles().len(), 4);
+    /// ```
     pub fn angles(&self) -> &[f64] {
         &self.angles
     }
 
     /// Angle of beam `i`, radians.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!((scan.angle(1) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    /// ```
     pub fn angle(&self, i: usize) -> f64 {
         self.angles[i]
     }
 
     /// Whether reading `i` is a point (SPEC §2.1).
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!(scan.is_valid(0) && !scan.is_valid(1) && !scan.is_valid(3));
+    /// ```
     pub fn is_valid(&self, i: usize) -> bool {
         self.valid[i]
     }
 
     /// Validity flag of every reading.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.validity(), &[true, false, true, false]);
+    /// ```
     pub fn validity(&self) -> &[bool] {
         &self.valid
     }
 
     /// Indices of the valid readings, increasing.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.valid_indices(), &[0, 2]);
+    /// ```
     pub fn valid_indices(&self) -> &[usize] {
         &self.valid_indices
     }
 
     /// Number of valid readings.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert_eq!(scan.num_valid(), 2);
+    /// ```
     pub fn num_valid(&self) -> usize {
         self.valid_indices.len()
     }
 
     /// x coordinates (sensor frame, metres) of every reading; NaN where invalid.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!((scan.x()[2] + 2.0).abs() < 1e-12 && scan.x()[1].is_nan());
+    /// ```
     pub fn x(&self) -> &[f64] {
         &self.x
     }
 
     /// y coordinates (sensor frame, metres) of every reading; NaN where invalid.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!(scan.y()[0].abs() < 1e-12 && scan.y()[3].is_nan());
+    /// ```
     pub fn y(&self) -> &[f64] {
         &self.y
     }
 
     /// Point of reading `i` in the sensor frame (NaN coordinates where invalid).
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// assert!((scan.point(0) - glm_fit::Point2::new(1.0, 0.0)).norm() < 1e-12);
+    /// ```
     pub fn point(&self, i: usize) -> Point2 {
         Point2::new(self.x[i], self.y[i])
     }
 
     /// The valid points in beam order, sensor frame.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// let idx: Vec<usize> = scan.valid_points().map(|(i, _)| i).collect();
+    /// assert_eq!(idx, vec![0, 2]);
+    /// ```
     pub fn valid_points(&self) -> impl Iterator<Item = (usize, Point2)> + '_ {
         self.valid_indices.iter().map(|&i| (i, self.point(i)))
     }
 
     /// The valid points transformed by `target_from_sensor` (e.g. `world_from_scan`).
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// let g = ScanGeometry { angle_min: 0.0, angle_increment: std::f64::consts::FRAC_PI_2, range_min: 0.1, range_max: 10.0 };
+    /// let scan = Scan::new(g, vec![1.0, f64::NAN, 2.0, 10.0]).unwrap();
+    /// let world_from_scan = glm_fit::Pose2::new(1.0, 0.0, 0.0);
+    /// let pts = scan.points_in(&world_from_scan);
+    /// assert!((pts[0] - glm_fit::Point2::new(2.0, 0.0)).norm() < 1e-12);
+    /// ```
     pub fn points_in(&self, target_from_sensor: &Pose2) -> Vec<Point2> {
         self.valid_points()
             .map(|(_, p)| target_from_sensor * &p)
