@@ -108,7 +108,7 @@ pub struct WsacGeOptions {
     /// λ (rad): consecutive members of a row segment are also cut when farther
     /// apart than a surface at incidence ≤ 90° − λ allows (as
     /// [`WsacOptions::min_grazing_angle`](crate::WsacOptions::min_grazing_angle)). 0
-    /// disables. Default 5°.
+    /// disables. Default 10° (SPEC §2.2's λ for ABD).
     pub min_grazing_angle: f64,
     /// Beyond the thesis: final lines with a larger α standard deviation (rad) are
     /// not reported. Default ∞.
@@ -164,7 +164,7 @@ impl Default for WsacGeOptions {
             hypotheses: Hypotheses::default(),
             penalty: true,
             sld: SldOptions::default(),
-            min_grazing_angle: 5f64.to_radians(),
+            min_grazing_angle: 10f64.to_radians(),
             max_alpha_std: f64::INFINITY,
             max_r_std: 0.03,
             penalty_min_points: 3,

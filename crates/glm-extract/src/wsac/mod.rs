@@ -101,6 +101,35 @@ pub(crate) fn cut_segments(
     }
 }
 
+/// Whether the points of one segment run along `line`: the angle between their own
+/// TLS line and `line` is at most `sigmas` standard deviations of that fit's angle
+/// (σ_α from first-order propagation with noise `sigma`), and never less than 2°.
+/// A cluster of another surface that crosses the band at an angle fails; a piece of
+/// the same wall passes. `sigmas = ∞` disables the test.
+pub(crate) fn aligned(
+    x: &[f64],
+    y: &[f64],
+    pts: &[usize],
+    line: &glm_fit::Line,
+    sigma: f64,
+    sigmas: f64,
+) -> bool {
+    if !sigmas.is_finite() || pts.len() < 3 {
+        return true;
+    }
+    let mut m = glm_fit::Moments::with_shift(x[pts[0]], y[pts[0]]);
+    for &i in pts {
+        m.add(x[i], y[i], 1.0);
+    }
+    let Ok(own) = m.line() else {
+        return true;
+    };
+    let std = m.covariance_unit(&own)[(0, 0)].sqrt() * sigma;
+    // Directions are compared modulo π.
+    let d = glm_fit::wrap_angle(2.0 * (own.alpha() - line.alpha())).abs() / 2.0;
+    d <= (sigmas * std).max(2f64.to_radians())
+}
+
 /// The Tukey weight of a residual already divided by kσ: `(1 − u²)²` for |u| < 1.
 #[inline]
 pub(crate) fn tukey_unit(u: f64) -> f64 {
@@ -154,7 +183,7 @@ pub struct WsacOptions {
     pub sld: SldOptions,
     /// λ (rad): beyond the thesis, consecutive members of a segment are also cut
     /// when farther apart than a surface at incidence ≤ 90° − λ allows (see the
-    /// module docs). 0 disables. Default 5°.
+    /// module docs). 0 disables. Default 10° (SPEC §2.2's λ for ABD).
     pub min_grazing_angle: f64,
     /// Beyond the thesis: lines whose first-order standard deviation of α (rad)
     /// exceeds this are not reported (their points stay associated). Default ∞.
@@ -163,6 +192,11 @@ pub struct WsacOptions {
     /// exceeds this are not reported; far, short, grazing segments have a long lever
     /// arm. Default 0.03 m.
     pub max_r_std: f64,
+    /// Beyond the thesis: from the second gathering pass on, a segment whose own TLS
+    /// direction differs from the line's by more than this many standard deviations
+    /// of that direction (at least 2°) is dropped — a chance alignment of another
+    /// surface crossing the band. ∞ disables. Default 2.
+    pub max_misalignment: f64,
     /// Segments with fewer points are dropped from the gathered set. Default 5.
     pub min_segment_points: usize,
     /// Segments whose first and last points are closer (m) are dropped. Default
@@ -199,9 +233,10 @@ impl Default for WsacOptions {
             tukey_k: TUKEY_K,
             band: 0.06,
             sld: SldOptions::default(),
-            min_grazing_angle: 5f64.to_radians(),
+            min_grazing_angle: 10f64.to_radians(),
             max_alpha_std: f64::INFINITY,
             max_r_std: 0.03,
+            max_misalignment: 2.0,
             min_segment_points: 5,
             min_segment_length: 0.15,
             min_segment_density: 0.3,
@@ -264,6 +299,11 @@ impl WsacOptions {
             self.max_alpha_std >= 0.0 && self.max_r_std >= 0.0,
             "max_alpha_std/max_r_std",
             "non-negative",
+        )?;
+        check(
+            self.max_misalignment > 0.0,
+            "max_misalignment",
+            "positive (∞ disables)",
         )?;
         check(self.passes >= 1, "passes", "at least 1")?;
         check(
@@ -462,7 +502,7 @@ impl Wsac {
             ..o.refine
         };
         prev.clear();
-        for _ in 0..o.passes {
+        for pass in 0..o.passes {
             members.clear();
             members.extend(
                 free.iter()
@@ -487,6 +527,15 @@ impl Wsac {
                 if seg.len() >= o.min_segment_points.max(2)
                     && len >= o.min_segment_length
                     && density >= o.min_segment_density
+                    && (pass == 0
+                        || aligned(
+                            x,
+                            y,
+                            &members[seg.clone()],
+                            &line,
+                            o.sigma,
+                            o.max_misalignment,
+                        ))
                 {
                     let st = kept.len();
                     kept.extend_from_slice(&members[seg.clone()]);
