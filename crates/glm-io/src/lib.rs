@@ -58,4 +58,4 @@ pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_top
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
 pub use scan_json::LaserScanJsonReader;
 pub use scan_out::{ScanFormat, ScanWriter};
-pub use svg::{SvgFigure, SvgStyle, map_svg, scan_svg};
+pub use svg::{PALETTE, SvgFigure, SvgStyle, map_svg, scan_svg};
