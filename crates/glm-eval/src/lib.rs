@@ -28,6 +28,7 @@ mod results;
 mod run;
 mod score;
 mod sim;
+pub mod slam;
 mod visibility;
 
 pub use error::EvalError;

@@ -38,14 +38,8 @@ enum Command {
     /// Grid sweep of each method's distance threshold on a tuning seed (SPEC §4 "Fair
     /// comparison"); writes tune.md and tune.json.
     Tune(tune::TuneArgs),
-    // ---- SLAM (issue 8) -------------------------------------------------------------
-    // Reserved for the glm-slam engineer: add `pub mod slam;` to src/lib.rs with
-    // `pub struct SlamArgs` (clap `Args`) and `pub fn run(&SlamArgs) -> anyhow::Result<()>`,
-    // then add here:
-    //     /// Scan matching and global map building (SPEC §5).
-    //     Slam(glm_eval::slam::SlamArgs),
-    // and in `main`: `Some(Command::Slam(a)) => glm_eval::slam::run(&a),`.
-    // ---- END SLAM -------------------------------------------------------------------
+    /// Scan matching and global map building (SPEC §5).
+    Slam(glm_eval::slam::SlamArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -97,6 +91,14 @@ fn main() {
     let bench = match cli.command {
         None => cli.bench,
         Some(Command::Bench(a)) => a,
+        Some(Command::Slam(a)) => {
+            init_logs(false);
+            if let Err(e) = glm_eval::slam::run(&a) {
+                eprintln!("glm-eval: error: {e:#}");
+                std::process::exit(2);
+            }
+            return;
+        }
         Some(Command::Tune(a)) => {
             init_logs(false);
             match tune::run(&a) {

@@ -19,8 +19,7 @@ use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
 use glm_fit::{Point2, Pose2, rng_from_seed};
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
 use glm_slam::{
-    MATCHER_NAMES, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std,
-    relative,
+    MATCHER_NAMES, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -108,9 +107,9 @@ struct Prepared {
 }
 
 fn data_dir(args: &SlamArgs) -> PathBuf {
-    args.data.clone().unwrap_or_else(|| {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data")
-    })
+    args.data
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"))
 }
 
 fn prepare(
@@ -207,7 +206,10 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
         ..MapperOptions::default()
     };
     let mut mapper = Mapper::new(m, opts);
-    let pb = bar(d.scans.len() as u64, &format!("{} {}", d.name, matcher_name));
+    let pb = bar(
+        d.scans.len() as u64,
+        &format!("{} {}", d.name, matcher_name),
+    );
     let mut times = Vec::with_capacity(d.scans.len());
     for (i, (scan, lines)) in d.scans.iter().enumerate() {
         let odom = d.odometry.as_ref().map(|o| o[i]);
@@ -304,7 +306,13 @@ pub fn map_figure(mapper: &Mapper, title: &str) -> String {
 
 fn slug(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -374,7 +382,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         }
     }
     let mut rows = Vec::new();
-    let mut emit = |d: &Prepared, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
+    let emit = |d: &Prepared, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
         let (row, mapper) = run_one(d, m)?;
         tracing::info!(
             "{} {}: success {:.1} %, RPE {:.4} m {:.3}°, {:.2} ms, failures {}",
@@ -436,7 +444,9 @@ pub fn run(args: &SlamArgs) -> Result<()> {
             100.0 * r.success_rate,
             r.rpe_trans_mean_m,
             r.rpe_rot_mean_deg,
-            r.ate_m.map(|a| format!("{a:.4}")).unwrap_or_else(|| "—".into()),
+            r.ate_m
+                .map(|a| format!("{a:.4}"))
+                .unwrap_or_else(|| "—".into()),
             r.mean_ms,
             r.failures,
             r.rotation_slope

@@ -27,6 +27,8 @@ enum Command {
     Extract(cmd::extract::ExtractArgs),
     /// Convert a log to .dat, LaserScan JSON Lines or CSV.
     Convert(cmd::convert::ConvertArgs),
+    /// Register every scan (scan matching) into a trajectory and a global map.
+    Map(cmd::map::MapArgs),
 }
 
 fn init_tracing(verbose: u8) {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Info(a) => cmd::info::run(&ctx, a),
         Command::Extract(a) => cmd::extract::run(&ctx, a),
         Command::Convert(a) => cmd::convert::run(&ctx, a),
+        Command::Map(a) => cmd::map::run(&ctx, a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,6 @@
 //! A tiny ray caster for the tests: walls as segments, a 361-beam 180° laser.
 #![allow(dead_code)]
-use glm_extract::{Extractor, LineMap, Scan, ScanGeometry, extractor};
+use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
 use glm_fit::{GlmRng, Point2, Pose2};
 use glm_slam::Keyframe;
 use rand_distr::{Distribution, Normal};

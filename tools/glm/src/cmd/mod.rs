@@ -4,9 +4,18 @@ use clap::Args;
 use glm_io::{AngleUnit, CsvColumns, FlaserStep, LogFormat, ReadOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
+/// `writeln!` into a `String` buffer (printed at the end with [`emit`]).
+macro_rules! outln {
+    ($o:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($o, $($arg)*);
+    }};
+}
+
 pub mod convert;
 pub mod extract;
 pub mod info;
+pub mod map;
 
 /// What every subcommand gets from the global flags.
 pub struct Ctx {
@@ -101,6 +110,16 @@ impl ReadArgs {
         o.csv.angle_unit = self.angle_unit;
         o.csv.columns = self.csv_columns;
         Ok(o)
+    }
+}
+
+/// Writes `text` to stdout; a closed pipe (`glm info … | head`) is not an error.
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
 }
 
