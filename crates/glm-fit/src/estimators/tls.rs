@@ -45,6 +45,8 @@ pub fn fit_wtls(points: &[Point2], weights: Option<&[f64]>) -> Result<LineFit, F
                     weights: w.len(),
                 });
             }
+            // Re-slicing to the points' length lets the compiler drop the bounds checks.
+            let w = &w[..points.len()];
             wtls_core::<true, _>(points, |i| w[i], Some(w))
         }
     }
