@@ -18,7 +18,7 @@
 //! same with `s_i − W_ij`. Column sums are recomputed from their (few) terms on every
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::refine_tukey;
-use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, precise, tukey_unit};
+use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, dist, precise, tukey_unit};
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
 use rand::RngExt;
@@ -385,6 +385,8 @@ struct Delta {
 
 impl GeScratch {
     fn reset(&mut self, scan: &Scan) {
+        // Zero what the previous run left in W (its active rows).
+        self.clear_rows();
         self.px.clear();
         self.py.clear();
         self.sidx.clear();
@@ -394,8 +396,11 @@ impl GeScratch {
             self.sidx.push(i);
         }
         let n = self.sidx.len();
-        self.wd.clear();
-        self.wd.resize(n * MAX_LINES, 0.0);
+        // W is all zeros here (rows are cleared on removal and by `clear_rows`
+        // above), so it only has to grow.
+        if self.wd.len() < n * MAX_LINES {
+            self.wd.resize(n * MAX_LINES, 0.0);
+        }
         self.mask.clear();
         self.mask.resize(n, 0);
         self.s.clear();
@@ -418,6 +423,19 @@ impl GeScratch {
         self.h.resize(MAX_LINES, 0.0);
         self.active = 0;
         self.score = 0.0;
+    }
+
+    /// Zeroes the rows still in W (keeps W all zeros between runs).
+    fn clear_rows(&mut self) {
+        let mut m = self.active;
+        while m != 0 {
+            let j = m.trailing_zeros() as usize;
+            m &= m - 1;
+            for &i in &self.rows[j] {
+                self.wd[i as usize * MAX_LINES + j] = 0.0;
+            }
+        }
+        self.active = 0;
     }
 
     /// Column sum of point i from its terms (no drift).
@@ -773,7 +791,7 @@ impl WsacGe {
             {
                 0.0
             } else {
-                let len = (sc.px[b] - sc.px[a]).hypot(sc.py[b] - sc.py[a]);
+                let len = dist(sc.px[b] - sc.px[a], sc.py[b] - sc.py[a]);
                 if len < o.penalty_min_length {
                     o.penalty_factor
                 } else {
@@ -970,7 +988,7 @@ impl WsacGe {
                     let min = o.min_points.max(o.min_segment_points).max(2);
                     for seg in &sc.segs {
                         let (a, b) = (sc.bucket[seg.start], sc.bucket[seg.end - 1]);
-                        let len = (x[b] - x[a]).hypot(y[b] - y[a]);
+                        let len = dist(x[b] - x[a], y[b] - y[a]);
                         if seg.len() >= min && len >= o.min_segment_length {
                             let pts = sc.bucket[seg.clone()].iter().copied();
                             let _ = out.push(scan, r.line, r.covariance, pts);

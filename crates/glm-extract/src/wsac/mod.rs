@@ -83,15 +83,16 @@ pub(crate) fn cut_segments(
             let dphi = (angles[j] - angles[i]).abs();
             if dphi < lambda {
                 let r_min = ranges[i].min(ranges[j]);
-                let d = (x[j] - x[i]).hypot(y[j] - y[i]);
+                let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
+                let d2 = dx * dx + dy * dy;
                 // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
                 // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
                 let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + 3.0 * sigma;
-                if d <= low {
+                if d2 <= low * low {
                     continue;
                 }
-                let bound = r_min * dphi.sin() / (lambda - dphi).sin() + 3.0 * sigma;
-                if d > bound {
+                let bound = r_min * sin_small(dphi) / sin_small(lambda - dphi) + 3.0 * sigma;
+                if d2 > bound * bound {
                     segs.push(start..k);
                     start = k;
                 }
@@ -140,6 +141,21 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// Length of (dx, dy) (no overflow care needed for scan coordinates; faster than
+/// `hypot`).
+#[inline]
+pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// sin x for 0 ≤ x < π/2 by its Taylor series to x⁹ (relative error < 3e-5 at π/2,
+/// < 1e-12 below 10°): the incidence bound needs it for every pair of members.
+#[inline]
+fn sin_small(x: f64) -> f64 {
+    let x2 = x * x;
+    x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))))
 }
 
 /// Whether a line's standard deviations are within the reporting limits.
@@ -379,7 +395,7 @@ impl Hyp {
     #[inline]
     fn through(x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Hyp> {
         let (dx, dy) = (x2 - x1, y2 - y1);
-        let len = dx.hypot(dy);
+        let len = (dx * dx + dy * dy).sqrt();
         if !(len > 0.0 && len.is_finite()) {
             return None;
         }
@@ -522,7 +538,7 @@ impl Wsac {
             kept_segs.clear();
             for seg in segs.iter() {
                 let (first, last) = (members[seg.start], members[seg.end - 1]);
-                let len = (x[last] - x[first]).hypot(y[last] - y[first]);
+                let len = dist(x[last] - x[first], y[last] - y[first]);
                 let density = seg.len() as f64 / (last - first + 1) as f64;
                 if seg.len() >= o.min_segment_points.max(2)
                     && len >= o.min_segment_length
