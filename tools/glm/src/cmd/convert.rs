@@ -1,5 +1,5 @@
 //! `glm convert FILE --to dat|json|csv --out FILE`.
-use super::{Ctx, ReadArgs, progress};
+use super::{Ctx, ReadArgs, emit, progress};
 use clap::Args;
 use glm_io::{ScanFormat, ScanWriter};
 use std::path::PathBuf;
@@ -33,11 +33,14 @@ pub fn run(ctx: &Ctx, args: &ConvertArgs) -> anyhow::Result<()> {
     let n = writer.count();
     writer.finish()?;
     if !ctx.quiet {
-        println!(
+        let mut o = String::new();
+        outln!(
+            o,
             "{n} scans from {from} to {} in {}",
             args.to,
             args.out.display()
         );
+        return emit(&o);
     }
     Ok(())
 }

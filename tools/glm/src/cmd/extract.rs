@@ -3,7 +3,7 @@
 //!
 //! Scan `k` is extracted with the generator `rng_from_seed(scan_seed(N, k))`, so a
 //! scan gives the same map alone (`--scan k`) or within `--all`, serial or parallel.
-use super::{Ctx, ReadArgs, progress};
+use super::{Ctx, ReadArgs, emit, progress};
 use anyhow::{Context, bail};
 use clap::Args;
 use glm_extract::{Extractor, LineMap};
@@ -79,10 +79,11 @@ const MAP_SVG_POINTS: usize = 60_000;
 /// Runs `glm extract`.
 pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
     if args.list {
+        let mut o = String::new();
         for n in glm_extract::names() {
-            println!("{n}");
+            outln!(o, "{n}");
         }
-        return Ok(());
+        return emit(&o);
     }
     let Some(file) = args.file.as_ref() else {
         bail!("no input file");
@@ -141,7 +142,9 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
             w.finish()?;
         }
         if !ctx.quiet {
-            print_scan(&s, &map, extractor.name());
+            let mut o = String::new();
+            print_scan(&mut o, &s, &map, extractor.name());
+            return emit(&o);
         }
         return Ok(());
     }
@@ -200,11 +203,14 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
         w.finish()?;
     }
     if !ctx.quiet {
-        println!(
+        let mut o = String::new();
+        outln!(
+            o,
             "{scans} scans, {lines} lines ({}, seed {})",
             extractor.name(),
             args.seed
         );
+        return emit(&o);
     }
     Ok(())
 }
@@ -225,21 +231,31 @@ fn scan_lines<'a>(s: &LogScan, map: &'a LineMap) -> ScanLines<'a> {
     }
 }
 
-fn print_scan(s: &LogScan, map: &LineMap, method: &str) {
-    println!(
+fn print_scan(o: &mut String, s: &LogScan, map: &LineMap, method: &str) {
+    outln!(
+        o,
         "scan {}: {} valid readings, {} lines, {} unassociated points ({method})",
         s.index,
         s.scan.num_valid(),
         map.len(),
         map.unassociated().len()
     );
-    println!(
+    outln!(
+        o,
         "{:>4} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>6}",
-        "line", "radius_m", "angle_deg", "start_x", "start_y", "end_x", "end_y", "points"
+        "line",
+        "radius_m",
+        "angle_deg",
+        "start_x",
+        "start_y",
+        "end_x",
+        "end_y",
+        "points"
     );
     for (k, l) in map.lines().iter().enumerate() {
         let (a, b) = (l.segment.start(), l.segment.end());
-        println!(
+        outln!(
+            o,
             "{k:>4} {:>10.4} {:>10.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>6}",
             l.line.r(),
             l.line.alpha().to_degrees(),

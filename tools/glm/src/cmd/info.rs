@@ -1,5 +1,5 @@
 //! `glm info FILE`: format, scans, beams, field of view, time span.
-use super::{Ctx, ReadArgs, progress};
+use super::{Ctx, ReadArgs, emit, progress};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -64,39 +64,45 @@ pub fn run(ctx: &Ctx, args: &InfoArgs) -> anyhow::Result<()> {
         st.odometry += s.odometry.is_some() as usize;
     }
     bar.finish_and_clear();
-    println!("file:          {}", args.file.display());
-    println!("format:        {format}");
-    println!("scans:         {}", st.scans);
+    let mut o = String::new();
+    outln!(o, "file:          {}", args.file.display());
+    outln!(o, "format:        {format}");
+    outln!(o, "scans:         {}", st.scans);
     if st.scans == 0 {
-        return Ok(());
+        return emit(&o);
     }
     if st.beams_min == st.beams_max {
-        println!("beams:         {}", st.beams_max);
+        outln!(o, "beams:         {}", st.beams_max);
     } else {
-        println!("beams:         {} to {}", st.beams_min, st.beams_max);
+        outln!(o, "beams:         {} to {}", st.beams_min, st.beams_max);
     }
     let span = (st.last_angle - st.first_angle).to_degrees();
-    println!(
+    outln!(
+        o,
         "field of view: {:.2}° to {:.2}° ({:.2}° from first to last beam, step {:.4}°)",
         st.first_angle.to_degrees(),
         st.last_angle.to_degrees(),
         span,
         st.step.to_degrees()
     );
-    println!("range limits:  [{}, {}) m", st.range_min, st.range_max);
-    println!(
+    outln!(o, "range limits:  [{}, {}) m", st.range_min, st.range_max);
+    outln!(
+        o,
         "valid:         {} of {} readings ({:.1}%)",
         st.valid,
         st.readings,
         100.0 * st.valid as f64 / st.readings.max(1) as f64
     );
     match (st.t_min, st.t_max) {
-        (Some(a), Some(b)) => println!("time span:     {a:.6} to {b:.6} s ({:.3} s)", b - a),
-        _ => println!("time span:     (no timestamps)"),
+        (Some(a), Some(b)) => outln!(o, "time span:     {a:.6} to {b:.6} s ({:.3} s)", b - a),
+        _ => outln!(o, "time span:     (no timestamps)"),
     }
-    println!(
+    outln!(
+        o,
         "poses:         {} of {} scans; odometry: {}",
-        st.poses, st.scans, st.odometry
+        st.poses,
+        st.scans,
+        st.odometry
     );
-    Ok(())
+    emit(&o)
 }
