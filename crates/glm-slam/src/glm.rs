@@ -26,6 +26,11 @@ pub struct GlmOptions {
     pub reassociate_translation: f64,
     /// Same, rotation (radians). Default 0.25°.
     pub reassociate_rotation: f64,
+    /// Use the GPLM's unassociated points too (SPEC vocabulary: a GLM plus the points
+    /// that belong to no line): a current point whose nearest reference point
+    /// supports no line is matched to that point's local tangent. Default true;
+    /// false uses the lines only.
+    pub use_unassociated: bool,
 }
 
 impl Default for GlmOptions {
@@ -36,13 +41,15 @@ impl Default for GlmOptions {
             sigma_floor: 0.01,
             reassociate_translation: 0.01,
             reassociate_rotation: 0.25f64.to_radians(),
+            use_unassociated: true,
         }
     }
 }
 
 /// The GLM matcher. Needs the reference keyframe's lines ([`crate::Keyframe::new`]
 /// with its line map); current points whose nearest reference point belongs to no
-/// line are not used. The line's normal form replaces the per-point tangent
+/// line use that point's local tangent ([`GlmOptions::use_unassociated`]) or are
+/// dropped. The line's normal form replaces the per-point tangent
 /// estimation of `tangent`/`pca-lorentz`, which is where its speed comes from.
 ///
 /// ```
@@ -71,7 +78,7 @@ impl ScanMatcher for GlmMatcher {
         if reference.lines().is_empty() {
             return Err(MatchError::NoLines);
         }
-        let normals: Vec<(f64, f64, f64)> = reference
+        let mut normals: Vec<(f64, f64, f64)> = reference
             .lines()
             .iter()
             .map(|l| {
@@ -79,6 +86,7 @@ impl ScanMatcher for GlmMatcher {
                 (c, s, l.r())
             })
             .collect();
+        let n_lines = normals.len();
         let line_of = reference.line_of();
         let mut pose = initial;
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(current.len());
@@ -99,6 +107,7 @@ impl ScanMatcher for GlmMatcher {
             let fresh = stale;
             if stale {
                 pairs.clear();
+                normals.truncate(n_lines);
                 let (s, c) = pose.theta().sin_cos();
                 for k in 0..current.len() {
                     let (px, py) = (current.x()[k], current.y()[k]);
@@ -106,7 +115,17 @@ impl ScanMatcher for GlmMatcher {
                     let qy = s * px + c * py + pose.y();
                     if let Some((j, _)) = reference.nearest(qx, qy, o.gate) {
                         let l = line_of[j];
-                        if l != NO_LINE {
+                        let id = if l != NO_LINE {
+                            Some(l)
+                        } else if self.options.use_unassociated
+                            && let Some([nx, ny]) = reference.normal(j)
+                        {
+                            normals.push((nx, ny, nx * reference.x()[j] + ny * reference.y()[j]));
+                            Some((normals.len() - 1) as u32)
+                        } else {
+                            None
+                        };
+                        if let Some(l) = id {
                             let (nx, ny, d) = normals[l as usize];
                             if probe.residual(px, py, nx, ny, d).abs() < o.gate {
                                 pairs.push((k as u32, l));
