@@ -395,7 +395,14 @@ pub fn open_log(path: &Path, options: &ReadOptions) -> Result<LogReader, ReadErr
     let inner: Box<dyn Iterator<Item = Result<LogScan, ReadError>> + Send> = match format {
         LogFormat::Dat => Box::new(DatReader::open(path, options.dat)?),
         LogFormat::Carmen => Box::new(CarmenReader::open(path, options.carmen)?.scans()),
-        LogFormat::Ros2Bag => Box::new(Ros2BagReader::open(path, topic)?),
+        LogFormat::Ros2Bag => {
+            let (meta, files) = crate::rosbag2::bag_files(path)?;
+            if meta.storage == "mcap" {
+                Box::new(crate::rosbag2::McapBagReader::new(files, topic))
+            } else {
+                Box::new(Ros2BagReader::open(path, topic)?)
+            }
+        }
         LogFormat::Mcap => Box::new(McapReader::open(path, topic)?),
         LogFormat::Csv => Box::new(CsvReader::open(path, options.csv)?),
         LogFormat::LaserScanJson => Box::new(LaserScanJsonReader::open(path)?),

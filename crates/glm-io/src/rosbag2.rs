@@ -23,6 +23,8 @@ pub struct BagMetadata {
     pub storage: String,
     /// `relative_file_paths`, relative to the bag directory.
     pub files: Vec<String>,
+    /// `compression_format` (empty when the bag is not compressed).
+    pub compression: String,
 }
 
 impl BagMetadata {
@@ -41,6 +43,9 @@ impl BagMetadata {
             let trimmed = line.trim();
             if let Some(v) = trimmed.strip_prefix("storage_identifier:") {
                 m.storage = unquote(v);
+                in_files = false;
+            } else if let Some(v) = trimmed.strip_prefix("compression_format:") {
+                m.compression = unquote(v);
                 in_files = false;
             } else if trimmed.starts_with("relative_file_paths:") {
                 in_files = true;
@@ -74,6 +79,16 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
             let text = std::fs::read_to_string(&mp)
                 .map_err(|e| ReadError::new(&mp, Location::File, ReadErrorKind::Io(e)))?;
             let meta = BagMetadata::parse(&text);
+            if !meta.compression.is_empty() {
+                return Err(ReadError::new(
+                    &mp,
+                    Location::File,
+                    ReadErrorKind::UnknownFormat(format!(
+                        "compressed bag ({}); decompress it first (ros2 bag convert)",
+                        meta.compression
+                    )),
+                ));
+            }
             if meta.files.is_empty() {
                 return Err(ReadError::new(
                     &mp,
@@ -89,6 +104,7 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
             BagMetadata {
                 storage: "sqlite3".into(),
                 files: vec![path.display().to_string()],
+                compression: String::new(),
             },
             vec![path.to_path_buf()],
         )),
@@ -206,7 +222,8 @@ pub(crate) fn choose_topic<'a>(
 impl Ros2BagReader {
     /// Opens a bag (its directory, its `metadata.yaml`, or a single `.db3`) and selects
     /// the LaserScan topic (`topic`, or automatic when `None`). Fails when the topic is
-    /// absent or the storage is not sqlite3.
+    /// absent or the storage is not sqlite3 ([`crate::open_log`] reads bags with mcap
+    /// storage through [`crate::McapReader`]).
     pub fn open(path: &Path, topic: Option<&str>) -> Result<Ros2BagReader, ReadError> {
         let (meta, files) = bag_files(path)?;
         if meta.storage != "sqlite3" {
@@ -337,5 +354,67 @@ impl Iterator for Ros2BagReader {
             self.failed = true;
         }
         Some(result)
+    }
+}
+
+/// The scans of a bag with mcap storage: its `.mcap` files one after another, indexed
+/// continuously.
+pub(crate) struct McapBagReader {
+    files: VecDeque<PathBuf>,
+    topic: Option<String>,
+    current: Option<crate::McapReader>,
+    index: usize,
+    failed: bool,
+}
+
+impl McapBagReader {
+    pub(crate) fn new(files: Vec<PathBuf>, topic: Option<&str>) -> McapBagReader {
+        McapBagReader {
+            files: files.into(),
+            topic: topic.map(str::to_string),
+            current: None,
+            index: 0,
+            failed: false,
+        }
+    }
+}
+
+impl Iterator for McapBagReader {
+    type Item = Result<LogScan, ReadError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.failed {
+            if self.current.is_none() {
+                let f = self.files.pop_front()?;
+                match crate::McapReader::open(&f, self.topic.as_deref()) {
+                    Ok(r) => self.current = Some(r),
+                    Err(e) => {
+                        self.failed = true;
+                        return Some(Err(e));
+                    }
+                }
+            }
+            match self.current.as_mut().and_then(Iterator::next) {
+                Some(Ok(mut s)) => {
+                    s.index = self.index;
+                    self.index += 1;
+                    return Some(Ok(s));
+                }
+                // A split bag's later file may lack the topic: skip it, unless no
+                // file had any scan.
+                Some(Err(e))
+                    if matches!(e.kind(), ReadErrorKind::MissingTopic { .. })
+                        && (self.index > 0 || !self.files.is_empty()) =>
+                {
+                    self.current = None;
+                }
+                Some(Err(e)) => {
+                    self.failed = true;
+                    return Some(Err(e));
+                }
+                None => self.current = None,
+            }
+        }
+        None
     }
 }

@@ -444,3 +444,29 @@ fn writers_are_atomic_and_fail_cleanly() {
     assert_eq!(std::fs::read_dir(&d.0).unwrap().count(), 1);
     assert!(ScanWriter::create(&d.0.join("no/such/dir.csv"), ScanFormat::Csv).is_err());
 }
+
+#[test]
+fn bag_with_mcap_storage_and_compressed_bags() {
+    let d = TempDir::new("mcap-bag");
+    let msgs: Vec<_> = (0..4).map(laser_msg).collect();
+    write_mcap_laser_scans(&d.0.join("b_0.mcap"), "/scan", msgs[..2].iter()).unwrap();
+    write_mcap_laser_scans(&d.0.join("b_1.mcap"), "/scan", msgs[2..].iter()).unwrap();
+    std::fs::write(
+        d.0.join("metadata.yaml"),
+        "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths:\n    - b_0.mcap\n    - b_1.mcap\n  compression_format: \"\"\n",
+    )
+    .unwrap();
+    let scans = read_all(&d.0).unwrap();
+    assert_eq!(
+        scans.iter().map(|s| s.index).collect::<Vec<_>>(),
+        vec![0, 1, 2, 3]
+    );
+    assert_eq!(scans[3].scan.range(0), 4.0);
+    std::fs::write(
+        d.0.join("metadata.yaml"),
+        "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths:\n    - b_0.db3\n  compression_format: zstd\n",
+    )
+    .unwrap();
+    let e = open_log(&d.0, &ReadOptions::default()).err().unwrap();
+    assert!(e.to_string().contains("compressed"), "{e}");
+}
