@@ -569,6 +569,9 @@ fn tune_benchmark() {
         Box::new(Wsac::new(wo).unwrap()),
         Box::new(WsacGe::new(go).unwrap()),
         glm_extract::extractor("smsm").unwrap(),
+        glm_extract::extractor("wsac-ge/window").unwrap(),
+        glm_extract::extractor("wsac-ge/no-penalty").unwrap(),
+        glm_extract::extractor("wsac-ge/no-similar").unwrap(),
     ];
     let scans = benchmark_scans(seed);
     let repeats = env("REPEATS", 1.0) as usize;
