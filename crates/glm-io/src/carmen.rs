@@ -93,6 +93,10 @@ impl CarmenOptions {
     /// The `FLASER` no-return range used when neither an option nor a `PARAM` sets
     /// one: 50 m, the `robot_front_laser_max` of the CSAIL log; the SICK LMS reports no
     /// return as its maximum code (81.83–81.91 m in the Radish logs, 50.0 in aces).
+    ///
+    /// ```
+    /// assert_eq!(glm_io::CarmenOptions::DEFAULT_RANGE_MAX, 50.0);
+    /// ```
     pub const DEFAULT_RANGE_MAX: f64 = 50.0;
 }
 
@@ -109,6 +113,14 @@ impl Default for CarmenOptions {
 }
 
 /// One record of a CARMEN log that the reader understands.
+///
+/// ```
+/// let p = std::env::temp_dir().join(format!("glm-doc-rec-{}.log", std::process::id()));
+/// std::fs::write(&p, "ODOM 1 2 0.5 0 0 0 3.0 h 3.0\n").unwrap();
+/// let r = glm_io::CarmenReader::open(&p, Default::default()).unwrap().next().unwrap().unwrap();
+/// assert!(matches!(r, glm_io::CarmenRecord::Odom { timestamp: Some(3.0), .. }));
+/// # std::fs::remove_file(&p).ok();
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub enum CarmenRecord {
     /// A `FLASER` or `ROBOTLASER1` scan (its `index` counts scans only).

@@ -42,6 +42,16 @@ impl Default for DatOptions {
 
 /// Streaming reader of `.dat` files as [`LogScan`]s (`pose` = the shot's robot pose,
 /// `world_from_sensor`; no timestamps).
+///
+/// ```
+/// let p = std::env::temp_dir().join(format!("glm-doc-dat-{}.dat", std::process::id()));
+/// std::fs::write(&p, "1000 2000 90\n-90 1500 0 2500\n0 0 0\n-90 1000 0 32000\n").unwrap();
+/// let shots: Vec<_> = glm_io::DatReader::open(&p, Default::default()).unwrap().collect::<Result<_, _>>().unwrap();
+/// assert_eq!(shots.len(), 2);
+/// assert_eq!(shots[0].pose.unwrap().x(), 1.0);
+/// assert_eq!(shots[1].scan.valid_indices(), &[0]); // 32 m is no return
+/// # std::fs::remove_file(&p).ok();
+/// ```
 pub struct DatReader {
     path: PathBuf,
     inner: glm_sim::DatReader<Box<dyn BufRead + Send>>,

@@ -37,6 +37,11 @@ impl fmt::Display for Location {
 }
 
 /// What went wrong while reading a log.
+///
+/// ```
+/// let k = glm_io::ReadErrorKind::BeamCount { declared: 361, found: 360 };
+/// assert_eq!(k.to_string(), "declares 361 beams but has data for 360");
+/// ```
 #[derive(Debug, Error)]
 pub enum ReadErrorKind {
     /// The operating system could not open or read the file (this includes corrupt or

@@ -63,6 +63,12 @@ impl fmt::Display for LineMapFormat {
 }
 
 /// The line map of one scan with what is known about the scan.
+///
+/// ```
+/// let map = glm_extract::LineMap::new();
+/// let s = glm_io::ScanLines { index: 3, timestamp: Some(1.5), pose: None, n_valid: 0, map: &map };
+/// assert_eq!(s.map.len(), 0);
+/// ```
 #[derive(Debug, Clone, Copy)]
 pub struct ScanLines<'a> {
     /// Index of the scan in its log.

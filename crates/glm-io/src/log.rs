@@ -18,6 +18,10 @@ use std::str::FromStr;
 
 /// The largest beam count any reader accepts (a larger declared count is an error, not
 /// an allocation).
+///
+/// ```
+/// assert_eq!(glm_io::MAX_BEAMS, 1_048_576);
+/// ```
 pub const MAX_BEAMS: usize = 1 << 20;
 
 /// One scan of a log with what the log says about it.
@@ -347,6 +351,15 @@ fn detect_text(text: &str) -> Option<LogFormat> {
 }
 
 /// A stream of scans from any supported log (see [`open_log`]).
+///
+/// ```
+/// let p = std::env::temp_dir().join(format!("glm-doc-lr-{}.csv", std::process::id()));
+/// std::fs::write(&p, "angle,range\n0,1\n0.1,1\n").unwrap();
+/// let r = glm_io::open_log(&p, &Default::default()).unwrap();
+/// assert_eq!(r.format(), glm_io::LogFormat::Csv);
+/// assert_eq!(r.count(), 1);
+/// # std::fs::remove_file(&p).ok();
+/// ```
 pub struct LogReader {
     format: LogFormat,
     inner: Box<dyn Iterator<Item = Result<LogScan, ReadError>> + Send>,

@@ -14,6 +14,10 @@ use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 /// The first bytes of every MCAP file.
+///
+/// ```
+/// assert_eq!(glm_io::MCAP_MAGIC.len(), 8);
+/// ```
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 
 /// Streaming reader of the LaserScan messages of an MCAP file.
@@ -168,6 +172,10 @@ fn mcap_io(e: mcap::McapError) -> std::io::Error {
 }
 
 /// The `ros2msg` text of `sensor_msgs/msg/LaserScan`, stored as the MCAP schema.
+///
+/// ```
+/// assert!(glm_io::LASER_SCAN_DEFINITION.contains("float32[] ranges"));
+/// ```
 pub const LASER_SCAN_DEFINITION: &str = "std_msgs/Header header\n\
 float32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\nfloat32 time_increment\n\
 float32 scan_time\nfloat32 range_min\nfloat32 range_max\nfloat32[] ranges\nfloat32[] intensities\n\

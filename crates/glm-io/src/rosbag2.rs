@@ -12,6 +12,10 @@ use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 
 /// The ROS 2 type name of laser scans.
+///
+/// ```
+/// assert_eq!(glm_io::LASER_SCAN_TYPE, "sensor_msgs/msg/LaserScan");
+/// ```
 pub const LASER_SCAN_TYPE: &str = "sensor_msgs/msg/LaserScan";
 
 const PAGE: i64 = 128;
@@ -112,6 +116,11 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
 }
 
 /// A topic of a bag database.
+///
+/// ```
+/// let t = glm_io::BagTopic { name: "/scan".into(), type_name: glm_io::LASER_SCAN_TYPE.into(), count: 508 };
+/// assert_eq!(t.count, 508);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct BagTopic {
     /// Topic name, e.g. `/scan`.
@@ -149,6 +158,14 @@ fn sql_err(path: &Path, e: rusqlite::Error) -> ReadError {
 }
 
 /// The topics of one bag database.
+///
+/// ```no_run
+/// # fn main() -> Result<(), glm_io::ReadError> {
+/// for t in glm_io::bag_topics("bag/bag_0.db3".as_ref())? {
+///     println!("{} {} {}", t.name, t.type_name, t.count);
+/// }
+/// # Ok(()) }
+/// ```
 pub fn bag_topics(db: &Path) -> Result<Vec<BagTopic>, ReadError> {
     let conn = open_db(db)?;
     topics_of(db, &conn)

@@ -20,6 +20,10 @@ use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 /// Unit of CSV angles when the header does not say.
+///
+/// ```
+/// assert_eq!(glm_io::AngleUnit::default(), glm_io::AngleUnit::Radians);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AngleUnit {
     /// Radians (the default).
@@ -30,6 +34,10 @@ pub enum AngleUnit {
 }
 
 /// Meaning of a header-less CSV's two data columns.
+///
+/// ```
+/// assert_eq!(glm_io::CsvColumns::default(), glm_io::CsvColumns::AngleRange);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CsvColumns {
     /// `angle, range` (the default).

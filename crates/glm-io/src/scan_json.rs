@@ -170,6 +170,14 @@ enum Source {
 
 /// Reader of LaserScan-shaped JSON. Objects one after another are streamed; a
 /// top-level array is parsed whole (prefer JSON Lines for long logs).
+///
+/// ```
+/// let p = std::env::temp_dir().join(format!("glm-doc-js-{}.json", std::process::id()));
+/// std::fs::write(&p, r#"{"angle_min": 0, "angle_increment": 0.1, "range_max": 5, "ranges": [1, null, 2]}"#).unwrap();
+/// let s = glm_io::LaserScanJsonReader::open(&p).unwrap().next().unwrap().unwrap();
+/// assert_eq!(s.scan.valid_indices(), &[0, 2]);
+/// # std::fs::remove_file(&p).ok();
+/// ```
 pub struct LaserScanJsonReader {
     path: PathBuf,
     source: Source,

@@ -44,6 +44,10 @@ impl Default for SvgStyle {
 }
 
 /// A colour per line, cycled.
+///
+/// ```
+/// assert_eq!(glm_io::PALETTE.len(), 8);
+/// ```
 pub const PALETTE: [&str; 8] = [
     "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2", "#bcbd22",
 ];
