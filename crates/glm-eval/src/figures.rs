@@ -10,7 +10,7 @@ use glm_extract::LineMap;
 use glm_fit::Point2;
 use std::fmt::Write;
 
-/// An axis-aligned box of the sensor frame [m].
+/// An axis-aligned box of the sensor frame (m).
 ///
 /// ```
 /// let b = glm_eval::figures::Rect::around(&[glm_fit::Point2::new(1.0, 2.0)], 0.5);
@@ -18,13 +18,13 @@ use std::fmt::Write;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
-    /// Smallest x (forward) [m].
+    /// Smallest x (forward) (m).
     pub x0: f64,
-    /// Largest x [m].
+    /// Largest x (m).
     pub x1: f64,
-    /// Smallest y (left) [m].
+    /// Smallest y (left) (m).
     pub y0: f64,
-    /// Largest y [m].
+    /// Largest y (m).
     pub y1: f64,
 }
 
@@ -392,7 +392,7 @@ pub fn full_view(data: &Dataset, index: usize) -> Option<Rect> {
     Some(Rect::around(&pts, 0.3))
 }
 
-/// A bar chart of mean |Δr| per wall [mm] for the given methods (table 5.3 as a
+/// A bar chart of mean |Δr| per wall (mm) for the given methods (table 5.3 as a
 /// figure); walls a method never found get no bar.
 ///
 /// ```

@@ -112,15 +112,15 @@ pub fn display_name(name: &str) -> String {
 pub struct Thesis54 {
     /// Registry name of the method.
     pub name: &'static str,
-    /// Largest time per scan [ms].
+    /// Largest time per scan (ms).
     pub max_ms: f64,
     /// Lines associated n_s.
     pub lines_associated: usize,
-    /// Mean |Δr| [mm].
+    /// Mean |Δr| (mm).
     pub mean_abs_dr_mm: f64,
-    /// Mean |Δα| [°].
+    /// Mean |Δα| (°).
     pub mean_abs_da_deg: f64,
-    /// Assertiveness [0–1].
+    /// Assertiveness (0–1).
     pub assertiveness: f64,
 }
 
@@ -162,15 +162,15 @@ pub const THESIS_5_4: [Thesis54; 3] = [
 pub struct Thesis31 {
     /// Registry name of the method.
     pub name: &'static str,
-    /// Mean time per scan [ms].
+    /// Mean time per scan (ms).
     pub ms: f64,
     /// Number of lines.
     pub lines: usize,
-    /// σ_Δr [cm].
+    /// σ_Δr (cm).
     pub sigma_dr_cm: f64,
-    /// σ_Δα [°].
+    /// σ_Δα (°).
     pub sigma_da_deg: f64,
-    /// Assertiveness [0–1].
+    /// Assertiveness (0–1).
     pub assertiveness: f64,
 }
 
@@ -326,7 +326,7 @@ fn pct(v: f64) -> String {
     format!("{:.1} %", 100.0 * v)
 }
 
-/// Table 5.3, ours: per wall, mean |Δr| [mm] and mean |Δα| [°] of SMSM, WSAC and
+/// Table 5.3, ours: per wall, mean |Δr| (mm) and mean |Δα| (°) of SMSM, WSAC and
 /// WSAC-GE (those that ran), "—" where never found.
 ///
 /// ```
@@ -664,7 +664,7 @@ pub struct RunInfo {
     /// Worker threads used (timings were taken with that many extractors running at
     /// once).
     pub threads: usize,
-    /// Wall-clock time of the whole run [s].
+    /// Wall-clock time of the whole run (s).
     pub run_seconds: f64,
     /// A note on the machine (cores, load) printed with the timing remark.
     pub machine: String,

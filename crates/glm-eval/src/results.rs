@@ -70,11 +70,11 @@ impl Results {
 pub struct MethodResult {
     /// Registry name of the method.
     pub name: String,
-    /// Mean wall-clock time of one extract call [ms].
+    /// Mean wall-clock time of one extract call (ms).
     pub mean_ms: f64,
-    /// Median time of one extract call [ms].
+    /// Median time of one extract call (ms).
     pub median_ms: f64,
-    /// Largest time of one extract call [ms].
+    /// Largest time of one extract call (ms).
     pub max_ms: f64,
     /// n_t: extracted lines over all scans.
     pub lines_total: usize,
@@ -86,13 +86,13 @@ pub struct MethodResult {
     pub recall: f64,
     /// Harmonic mean of assertiveness and recall; 0 when both are 0.
     pub f1: f64,
-    /// Mean |Δr| over all correspondences [mm].
+    /// Mean |Δr| over all correspondences (mm).
     pub mean_abs_dr_mm: Option<f64>,
-    /// Mean |Δα| over all correspondences [°].
+    /// Mean |Δα| over all correspondences (°).
     pub mean_abs_da_deg: Option<f64>,
-    /// Standard deviation of the signed Δr over all correspondences [cm].
+    /// Standard deviation of the signed Δr over all correspondences (cm).
     pub sigma_dr_cm: Option<f64>,
-    /// Standard deviation of the signed Δα over all correspondences [°].
+    /// Standard deviation of the signed Δα over all correspondences (°).
     pub sigma_da_deg: Option<f64>,
     /// One entry per wall of the world, by increasing label.
     pub per_wall: Vec<WallResult>,
@@ -112,9 +112,9 @@ pub struct WallResult {
     /// Number of extracted lines (over all scans) that correspond to this wall; 0 means
     /// never found ("—" in table 5.3).
     pub found: usize,
-    /// Mean |Δr| of those lines [mm]; `null` when never found.
+    /// Mean |Δr| of those lines (mm); `null` when never found.
     pub mean_abs_dr_mm: Option<f64>,
-    /// Mean |Δα| of those lines [°]; `null` when never found.
+    /// Mean |Δα| of those lines (°); `null` when never found.
     pub mean_abs_da_deg: Option<f64>,
 }
 
@@ -163,7 +163,7 @@ impl ErrSums {
 /// use glm_eval::{Correspondence, MethodAccumulator, ScanScore};
 /// let mut acc = MethodAccumulator::new("m", &[0, 1]);
 /// let m = Correspondence { line: 0, label: 1, d_r: 0.004, d_alpha: 0.0, similarity: 1.0 };
-/// acc.add(&ScanScore { lines: 2, matches: vec![m], visible: 1, detected: 1 }, 0.001);
+/// acc.add(&ScanScore { lines: 2, matches: vec!(m), visible: 1, detected: 1 }, 0.001);
 /// let r = acc.finish();
 /// assert_eq!(r.assertiveness, 0.5);
 /// assert_eq!(r.recall, 1.0);
@@ -205,7 +205,7 @@ impl MethodAccumulator {
         }
     }
 
-    /// Adds one scan's score and the time of its extract call [s].
+    /// Adds one scan's score and the time of its extract call (s).
     ///
     /// ```
     /// let mut acc = glm_eval::MethodAccumulator::new("m", &[]);

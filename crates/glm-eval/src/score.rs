@@ -85,12 +85,12 @@ impl LabelledWall {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScoreOptions {
-    /// Largest |Δα| of a correspondence [rad]; default 5° (SPEC §4).
+    /// Largest |Δα| of a correspondence (rad); default 5° (SPEC §4).
     pub max_d_alpha: f64,
-    /// Largest |Δr| of a correspondence [m]; default 0.10 m (SPEC §4).
+    /// Largest |Δr| of a correspondence (m); default 0.10 m (SPEC §4).
     pub max_d_r: f64,
     /// Smallest overlap of the extracted segment, projected onto the wall line, with
-    /// the wall, as a fraction of the extracted segment's length [0–1]; default 0.5.
+    /// the wall, as a fraction of the extracted segment's length (0–1); default 0.5.
     pub min_overlap: f64,
     /// Similarity used to pick the best of several candidate walls (SPEC §1.4);
     /// default `LineSimilarity::default()` (c_α = 1/3°, c_r = 1/5 cm).
@@ -152,9 +152,9 @@ pub struct Correspondence {
     pub line: usize,
     /// Label of the corresponding wall.
     pub label: u32,
-    /// Signed Δr = r_extracted − r_wall [m] (after aligning representations).
+    /// Signed Δr = r_extracted − r_wall (m) (after aligning representations).
     pub d_r: f64,
-    /// Signed Δα = α_extracted − α_wall [rad], wrapped to (−π, π].
+    /// Signed Δα = α_extracted − α_wall (rad), wrapped to (−π, π].
     pub d_alpha: f64,
     /// Similarity of the two lines (SPEC §1.4), in (0, 1].
     pub similarity: f64,

@@ -17,9 +17,9 @@ use glm_fit::Point2;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VisibilityOptions {
-    /// Smallest number of case-C readings on the wall [beams]; default 10.
+    /// Smallest number of case-C readings on the wall (beams); default 10.
     pub min_readings: usize,
-    /// Smallest span of their hit points along the wall [m]; default 0.20 m.
+    /// Smallest span of their hit points along the wall (m); default 0.20 m.
     pub min_length: f64,
 }
 
@@ -73,7 +73,7 @@ pub fn beam_hit_point(wall_in_sensor: &LabelledWall, angle: f64) -> Option<Point
 /// The labels (increasing, unique) of the walls visible in one scan.
 ///
 /// `walls_in_sensor` are the walls in the scan's sensor frame, `angles` the beam
-/// angles [rad] in that frame and `beams` the per-beam truth (one per angle).
+/// angles (rad) in that frame and `beams` the per-beam truth (one per angle).
 ///
 /// ```
 /// use glm_eval::{BeamTruth, LabelledWall, VisibilityOptions, visible_walls};
