@@ -92,8 +92,9 @@ pub struct SlamRow {
     pub failures: usize,
     /// Pairs with RPE < 0.10 m and < 2°, over all pairs.
     pub success_rate: f64,
-    /// Least-squares slope of estimated against reference rotation between
-    /// consecutive scans (1 when the beam step is right).
+    /// Least-squares slope (through the origin) of estimated against reference
+    /// rotation between consecutive scans, over the successful pairs (1 when the
+    /// beam step is right; a step wrong by a factor k gives about k).
     pub rotation_slope: f64,
 }
 
@@ -226,9 +227,12 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
     for i in 1..traj.len() {
         let est = relative(&traj[i - 1], &traj[i]);
         let tru = relative(&d.truth[i - 1], &d.truth[i]);
-        errors.push(PoseError::between(&est, &tru));
-        sxy += est.theta() * tru.theta();
-        sxx += tru.theta() * tru.theta();
+        let e = PoseError::between(&est, &tru);
+        if e.translation < 0.10 && e.rotation < 2f64.to_radians() {
+            sxy += est.theta() * tru.theta();
+            sxx += tru.theta() * tru.theta();
+        }
+        errors.push(e);
     }
     let ok: Vec<&PoseError> = errors
         .iter()
