@@ -325,7 +325,10 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         parameters_section(&names),
     ));
     // Outputs.
-    write_atomic(&a.out.join("results.json"), &results.to_json())?;
+    let results_path = a.out.join("results.json");
+    let existing = std::fs::read_to_string(&results_path).ok();
+    let results_text = results.to_json_keeping_slam(existing.as_deref());
+    write_atomic(&results_path, &results_text)?;
     write_atomic(
         &a.out.join("report.md"),
         &report::report_markdown(&results, &info, &figures, ""),
@@ -348,7 +351,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         )?;
     }
     if a.json {
-        print!("{}", results.to_json());
+        print!("{results_text}");
     } else {
         println!("\n{}", report::terminal_tables(&results));
         println!(

@@ -3,7 +3,9 @@
 use crate::{EvalError, ScanScore};
 use serde::{Deserialize, Serialize};
 
-/// Everything one benchmark run measured: the `results.json` file.
+/// Everything one benchmark run measured: the `results.json` file. Top-level keys
+/// other than these (the `"slam"` rows of `glm-eval slam`) are ignored on reading;
+/// inside `methods` unknown keys are errors.
 ///
 /// ```
 /// let r = glm_eval::Results { seed: 1, scans: 0, world: "benchmark".into(), methods: vec![] };
@@ -11,7 +13,6 @@ use serde::{Deserialize, Serialize};
 /// assert_eq!(back, r);
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Results {
     /// Seed of the simulation (and of the per-scan extractor RNGs).
     pub seed: u64,
@@ -32,6 +33,34 @@ impl Results {
     /// ```
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+        s.push('\n');
+        s
+    }
+
+    /// The JSON text of these results with the `"slam"` rows of an existing
+    /// `results.json` (`existing`, if any) carried over, so that the benchmark and
+    /// `glm-eval slam` can share one file. Without such rows this is [`Results::to_json`].
+    ///
+    /// ```
+    /// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
+    /// let merged = r.to_json_keeping_slam(Some(r#"{"slam": [{"dataset": "intel"}], "seed": 9}"#));
+    /// let v: serde_json::Value = serde_json::from_str(&merged).unwrap();
+    /// assert_eq!(v["seed"], 1);
+    /// assert_eq!(v["slam"][0]["dataset"], "intel");
+    /// assert_eq!(r.to_json_keeping_slam(None), r.to_json());
+    /// ```
+    pub fn to_json_keeping_slam(&self, existing: Option<&str>) -> String {
+        let slam = existing
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(t).ok())
+            .and_then(|v| v.get("slam").cloned());
+        let Some(slam) = slam else {
+            return self.to_json();
+        };
+        let mut v = serde_json::to_value(self).unwrap_or_default();
+        if let Some(o) = v.as_object_mut() {
+            o.insert("slam".into(), slam);
+        }
+        let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
         s.push('\n');
         s
     }

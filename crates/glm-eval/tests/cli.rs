@@ -201,3 +201,28 @@ fn tune_sweeps_on_a_tuning_seed_and_its_choice_can_be_used() {
     assert!(md.contains("Tuned values used in this run") && md.contains("Tuning (fair comparison"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn benchmark_keeps_the_slam_rows_of_an_existing_results_json() {
+    let out = tmp("slamrows");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(
+        out.join("results.json"),
+        r#"{"slam": [{"dataset": "intel", "matcher": "glm"}]}"#,
+    )
+    .unwrap();
+    let o = bin()
+        .args(["--json", "--scans", "2", "--methods", "lt", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["slam"][0]["dataset"], "intel");
+    assert_eq!(v["methods"][0]["name"], "lt");
+    let r =
+        glm_eval::Results::from_json(&std::fs::read_to_string(out.join("results.json")).unwrap())
+            .unwrap();
+    assert_eq!(r.scans, 2);
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -455,9 +455,11 @@ fn results_json_round_trip_and_schema() {
         let x = m[f].as_f64().unwrap();
         assert!((0.0..=1.0).contains(&x), "{f} = {x}");
     }
-    // Unknown fields are rejected.
-    let bad = text.replacen("\"seed\"", "\"extra\": 1, \"seed\"", 1);
+    // Unknown fields inside a method are rejected; a top-level "slam" is ignored.
+    let bad = text.replacen("\"name\"", "\"extra\": 1, \"name\"", 1);
     assert!(Results::from_json(&bad).is_err());
+    let with_slam = text.replacen("\"seed\"", "\"slam\": [], \"seed\"", 1);
+    assert_eq!(Results::from_json(&with_slam).unwrap(), results);
 }
 
 #[test]
