@@ -27,6 +27,24 @@
 //!
 //! # Metrics
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
+//!
+//! # Measured (`glm-eval slam`, wsac-ge GLMs, one core shared with other work)
+//! A pair succeeds when its RPE against the reference is below 0.10 m and 2°; RPE
+//! is the mean over successful pairs.
+//!
+//! | dataset (guess) | best combination | success | RPE | ms / alignment |
+//! |---|---|---|---|---|
+//! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.9 mm, 0.056° (ATE 9.8 cm) | 0.27 |
+//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 88.3 % / 86.1 % | 2.7 cm, 0.41° / 2.6 cm, 0.44° | 2.0 / 0.7–0.8 |
+//! | aces (no odometry) | `lines+pca-lorentz` / `lines+glm` | 76.8 % / 74.5 % | 3.3 cm, 0.31° / 3.2 cm, 0.32° | 1.2 / 0.7–1.0 |
+//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.1 % / 88.1 % | 2.6 cm, 0.40° / 2.6 cm, 0.40° | 4.6 / 4.2 |
+//! | freiburg-079 (constant velocity) | `glm` | 98.1 % | 2.4 cm, 0.46° | 0.4 |
+//!
+//! The reference poses of the corrected logs are themselves SLAM estimates: even
+//! the best pairs sit at about 2 cm / 0.4° from them. Local matchers alone, from a
+//! constant-velocity guess, reach only 19–61 % on intel, aces and csail (motions of
+//! 0.5–1.8 m and up to 78° between scans); the line hypotheses fail mostly in
+//! corridors, where no two non-parallel lines are seen.
 #![warn(missing_docs)]
 
 mod error;
