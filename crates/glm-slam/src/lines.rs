@@ -239,8 +239,8 @@ fn consensus(refs: &[RefLine], current: &Keyframe, pose: &Pose2, opts: &LineInit
     score
 }
 
-/// A local matcher started from the caller's guess and from the best
-/// [`line_hypotheses`]: these are screened by point consensus (the fraction of
+/// A local matcher started from the caller's guess, from no motion, and from the
+/// best [`line_hypotheses`]: these are screened by point consensus (the fraction of
 /// current points within [`LineInitOptions::screen_distance`] of a reference point),
 /// the best [`LineInitOptions::candidates`] are refined, and the alignment with the
 /// highest inlier ratio (then the smallest residual) wins.
@@ -296,7 +296,14 @@ impl ScanMatcher for LinesThen {
         screened.truncate(self.options.candidates);
         let mut best: Option<Alignment> = None;
         let mut last_err = None;
-        for start in std::iter::once(initial).chain(screened.iter().map(|h| h.1)) {
+        // The caller's guess, no motion (when the guess is a motion: a wrong
+        // constant-velocity guess after a turn), then the screened hypotheses.
+        let still = (initial.x().hypot(initial.y()) > 1e-9 || initial.theta().abs() > 1e-9)
+            .then(Pose2::identity);
+        for start in std::iter::once(initial)
+            .chain(still)
+            .chain(screened.iter().map(|h| h.1))
+        {
             match self.local.align(reference, current, start) {
                 Ok(a) => {
                     let better = match &best {
