@@ -35,9 +35,9 @@
 //! | dataset (guess) | best combination | success | RPE | ms / alignment |
 //! |---|---|---|---|---|
 //! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.9 mm, 0.056° (ATE 9.8 cm) | 0.27 |
-//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 88.3 % / 86.1 % | 2.7 cm, 0.41° / 2.6 cm, 0.44° | 2.0 / 0.7–0.8 |
-//! | aces (no odometry) | `lines+pca-lorentz` / `lines+glm` | 76.8 % / 74.5 % | 3.3 cm, 0.31° / 3.2 cm, 0.32° | 1.2 / 0.7–1.0 |
-//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.1 % / 88.1 % | 2.6 cm, 0.40° / 2.6 cm, 0.40° | 4.6 / 4.2 |
+//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.6 % / 89.9 % | 2.7 cm, 0.41° / 2.7 cm, 0.43° | 4.0 / 2.1 |
+//! | aces (no odometry) | `lines+pca-lorentz` / `lines+glm` | 80.9 % / 80.4 % | 3.3 cm, 0.30° / 3.2 cm, 0.32° | 4.0 / 1.8 |
+//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.9 % / 89.9 % | 2.6 cm, 0.39° / 2.6 cm, 0.40° | 12.6 / 7.3 |
 //! | freiburg-079 (constant velocity) | `glm` | 98.1 % | 2.4 cm, 0.46° | 0.4 |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
