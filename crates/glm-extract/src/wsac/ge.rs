@@ -17,7 +17,7 @@
 //! with weight at point i (one or two in practice; at worst O(n·l)). Removal is the
 //! same with `s_i − W_ij`. Column sums are recomputed from their (few) terms on every
 //! change, so they do not drift; `h_j` are updated by the exact increments.
-use super::refine::refine_tukey;
+use super::refine::{Refined, refine_tukey};
 use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, dist, precise, tukey_unit};
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -151,6 +151,28 @@ pub struct WsacGeOptions {
     /// `min_segment_points` points or shorter than `min_segment_length` are left
     /// unassociated. Default true.
     pub split_segments: bool,
+    /// Beyond the thesis: association–refinement passes of the final stage (≥ 1).
+    /// Pass 1 is the thesis's: each point goes to the line of largest c_ij and each
+    /// line is refined by IRLS from its two-point hypothesis. Every further pass
+    /// re-associates each valid point to the *refined* line nearest to it, if within
+    /// `regather_band`, drops the points of that line's SLD segments that could not be
+    /// reported (fewer than `min_segment_points`, shorter than `min_segment_length`,
+    /// sparser than `penalty_min_density`) from its fit, and refines again — WSAC's
+    /// gather–prune–refine passes (see [`WsacOptions::passes`](crate::WsacOptions::passes)).
+    /// The hypothesis that won H is a noisy two-point line whose Tukey reach (kσ ≈
+    /// 9.4 cm) takes points of neighbouring surfaces and misses the far end of a
+    /// long wall; the refined line does neither. Stops early when no association
+    /// changes. 1 is the thesis's literal algorithm. Default 3.
+    pub passes: usize,
+    /// Half-width (m) of the band of a refined line in which passes ≥ 2 gather its
+    /// points. Default 0.06 m (3σ, as WSAC's `band`).
+    pub regather_band: f64,
+    /// Beyond the thesis: from the second pass on, a refined line similar (app. B,
+    /// `similarity`) to a refined line with more points is dropped before
+    /// re-association, so that one wall held by two map rows (hypotheses that
+    /// crossed it at a small angle, each taking the part nearer to it) is fitted
+    /// once on all its points. Default true.
+    pub merge_similar: bool,
 }
 
 impl Default for WsacGeOptions {
@@ -178,6 +200,9 @@ impl Default for WsacGeOptions {
             min_segment_points: 5,
             min_segment_length: 0.10,
             split_segments: true,
+            passes: 3,
+            regather_band: 0.06,
+            merge_similar: true,
         }
     }
 }
@@ -217,6 +242,12 @@ impl WsacGeOptions {
             "finite and non-negative",
         )?;
         check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")?;
+        check(self.passes >= 1, "passes", "at least 1")?;
+        check(
+            self.regather_band.is_finite() && self.regather_band > 0.0,
+            "regather_band",
+            "finite and positive",
+        )?;
         check(
             self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
             "min_segment_length",
@@ -356,7 +387,11 @@ struct GeScratch {
     // Final association.
     assign: Vec<u8>,
     bucket: Vec<usize>,
+    kept: Vec<usize>,
     resid: Vec<f64>,
+    // Refined line of each map row (final stage), as (cos α, sin α, r) too.
+    fits: Vec<Option<Refined>>,
+    fit_h: Vec<Hyp>,
 }
 
 thread_local! {
@@ -922,7 +957,9 @@ impl WsacGe {
     }
 
     /// Steps 3–4: association by the largest c_ij (= largest W_ij, the normaliser is
-    /// per point), IRLS refinement, lines with fewer than `min_points` dropped.
+    /// per point), IRLS refinement, lines with fewer than `min_points` dropped; then
+    /// (passes ≥ 2) re-association to the nearest refined line within
+    /// `regather_band`, pruning of unreportable segments and refinement again.
     fn finish(&self, scan: &Scan, sc: &mut GeScratch, out: &mut LineMap) {
         let o = &self.options;
         let n = sc.px.len();
@@ -943,32 +980,158 @@ impl WsacGe {
             sc.assign[i] = best.0;
         }
         let (x, y) = (scan.x(), scan.y());
-        let mut m = sc.active;
+        sc.fits.clear();
+        sc.fits.resize(MAX_LINES, None);
+        sc.fit_h.clear();
+        sc.fit_h.resize(
+            MAX_LINES,
+            Hyp {
+                c: 1.0,
+                s: 0.0,
+                r: 0.0,
+            },
+        );
+        let min_points = o.min_points.max(2);
+        let mut fitted = 0u64;
+        let mut count = [0usize; MAX_LINES];
+        for pass in 0..o.passes {
+            if pass > 0 && o.merge_similar {
+                // Refined lines similar (app. B) to one with more points are dropped:
+                // their points go to it on re-association.
+                let mut m = fitted;
+                while m != 0 {
+                    let j = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let Some(a) = sc.fits[j] else { continue };
+                    let mut rest = m;
+                    while rest != 0 {
+                        let k = rest.trailing_zeros() as usize;
+                        rest &= rest - 1;
+                        let Some(b) = sc.fits[k] else { continue };
+                        if o.similarity.are_similar(&a.line, &b.line) {
+                            if count[k] <= count[j] {
+                                fitted &= !(1 << k);
+                                m &= !(1 << k);
+                            } else {
+                                fitted &= !(1 << j);
+                                break;
+                            }
+                        }
+                    }
+                }
+            }
+            if pass > 0 {
+                // Re-associate every valid point to the nearest refined line.
+                let mut moved = false;
+                for i in 0..n {
+                    let mut best = (NONE, o.regather_band);
+                    let mut m = fitted;
+                    while m != 0 {
+                        let j = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        let e = sc.fit_h[j].e(sc.px[i], sc.py[i]).abs();
+                        if e < best.1 {
+                            best = (j as u8, e);
+                        }
+                    }
+                    moved |= sc.assign[i] != best.0;
+                    sc.assign[i] = best.0;
+                }
+                if !moved {
+                    break;
+                }
+            }
+            let lines = if pass == 0 { sc.active } else { fitted };
+            fitted = 0;
+            let mut m = lines;
+            while m != 0 {
+                let j = m.trailing_zeros() as usize;
+                m &= m - 1;
+                sc.bucket.clear();
+                for i in 0..n {
+                    if sc.assign[i] as usize == j {
+                        sc.bucket.push(sc.sidx[i]);
+                    }
+                }
+                let previous = sc.fits[j].map(|r| r.line);
+                sc.fits[j] = None;
+                if sc.bucket.len() < min_points {
+                    continue;
+                }
+                let start = if pass == 0 {
+                    sc.lines[j]
+                } else {
+                    // Fit only the points of segments that can be reported.
+                    cut_segments(
+                        scan,
+                        &sc.bucket,
+                        &o.sld,
+                        o.min_grazing_angle,
+                        o.sigma,
+                        &mut sc.segs,
+                        &mut sc.tmp,
+                    );
+                    sc.kept.clear();
+                    let min = o.min_points.max(o.min_segment_points).max(2);
+                    for seg in &sc.segs {
+                        let (a, b) = (sc.bucket[seg.start], sc.bucket[seg.end - 1]);
+                        let len = dist(x[b] - x[a], y[b] - y[a]);
+                        let density = seg.len() as f64 / (b - a + 1) as f64;
+                        if seg.len() >= min
+                            && len >= o.min_segment_length
+                            && density >= o.penalty_min_density
+                        {
+                            sc.kept.extend_from_slice(&sc.bucket[seg.clone()]);
+                        }
+                    }
+                    if sc.kept.len() < min_points {
+                        continue;
+                    }
+                    std::mem::swap(&mut sc.bucket, &mut sc.kept);
+                    match previous {
+                        Some(l) => l,
+                        None => continue,
+                    }
+                };
+                let Some(r) = refine_tukey(
+                    x,
+                    y,
+                    &sc.bucket,
+                    start,
+                    o.sigma,
+                    o.tukey_k,
+                    &o.refine,
+                    &mut sc.resid,
+                ) else {
+                    continue;
+                };
+                let (s, c) = r.line.alpha().sin_cos();
+                sc.fit_h[j] = Hyp {
+                    c,
+                    s,
+                    r: r.line.r(),
+                };
+                sc.fits[j] = Some(r);
+                count[j] = sc.bucket.len();
+                fitted |= 1 << j;
+            }
+        }
+        let mut m = fitted;
         while m != 0 {
             let j = m.trailing_zeros() as usize;
             m &= m - 1;
+            let Some(r) = sc.fits[j] else {
+                continue;
+            };
             sc.bucket.clear();
             for i in 0..n {
                 if sc.assign[i] as usize == j {
                     sc.bucket.push(sc.sidx[i]);
                 }
             }
-            if sc.bucket.len() < o.min_points.max(2) {
+            if sc.bucket.len() < min_points {
                 continue;
             }
-            let start = sc.lines[j];
-            let Some(r) = refine_tukey(
-                x,
-                y,
-                &sc.bucket,
-                start,
-                o.sigma,
-                o.tukey_k,
-                &o.refine,
-                &mut sc.resid,
-            ) else {
-                continue;
-            };
             if !precise(&r.covariance, o.max_alpha_std, o.max_r_std) {
                 continue;
             }
