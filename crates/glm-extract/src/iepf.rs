@@ -1,14 +1,25 @@
 //! IEPF, iterative end-point fit (split-and-merge's split), SPEC §2.4, thesis alg. 8.
 //!
-//! The valid readings are first cut where consecutive points are farther apart than
-//! `max_gap`; each run is then split recursively at the point farthest from the
-//! chord joining its first and last points while that distance exceeds `t`. The
-//! split point starts both halves. Neighbouring pieces whose union passes the split
-//! test again are merged back (the merge of split-and-merge); the shared clean-up of
-//! [`PostOptions`] gives each split point to the closer line.
+//! As split-and-merge is used in practice (Nguyen et al. 2005 run a breakpoint
+//! detector before IEPF):
+//! 1. **Clusters**: the valid readings are cut where consecutive points are farther
+//!    apart than `max_gap`; clusters of fewer than `min_cluster` points (isolated
+//!    short returns, e.g. chair legs) are set aside (unassociated), and consecutive
+//!    surviving clusters whose facing ends are within `max_gap` are joined again
+//!    (a wall cut only by clutter in front of it).
+//! 2. **Split**: each cluster is split recursively at the point farthest from the
+//!    chord joining its first and last points while that distance exceeds `t`. The
+//!    split point starts both halves.
+//! 3. **Merge**: neighbouring pieces whose union passes the split test again are
+//!    merged back; pieces of fewer than `post.min_points` are dropped; consecutive
+//!    pieces with similar lines (app. B, `similarity`) whose facing ends are within
+//!    `max_gap` merge and are refitted.
+//! 4. **Outliers**: points farther than `max_residual` from their segment's TLS line
+//!    are removed and the line refitted; then the shared clean-up of
+//!    [`PostOptions`] gives each split point to the closer line.
 use crate::post::{Acc, Cands, Nf, finalize, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
-use glm_fit::{GlmRng, Line};
+use glm_fit::{GlmRng, Line, LineSimilarity};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
@@ -19,6 +30,7 @@ use std::cell::RefCell;
 /// assert_eq!(o.t, 0.05);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct IepfOptions {
     /// t: a set is split while its farthest point is more than `t` from the
     /// reference line (the chord for IEPF, the TLS fit for RLF), metres. Default
@@ -27,6 +39,19 @@ pub struct IepfOptions {
     /// Consecutive valid points farther apart than this start a new run before any
     /// split (a Cartesian SBD), metres. Default 0.25 m (the SLD t_b).
     pub max_gap: f64,
+    /// Clusters (runs between gaps wider than `max_gap`) of fewer points are set
+    /// aside before the split, points. Short returns in front of a wall are
+    /// isolated readings that would otherwise cut every wall; 1 keeps every
+    /// cluster. Default 3.
+    pub min_cluster: usize,
+    /// Consecutive split pieces merge when their TLS lines are similar by this
+    /// measure (app. B) and their facing ends are within `max_gap`. Default
+    /// [`LineSimilarity::default`] (3°, 5 cm, a ≥ 0.5).
+    pub similarity: LineSimilarity,
+    /// Points of a merged segment farther than this from its TLS line are removed
+    /// before the final fit (repeatedly, refitting), metres; `f64::INFINITY`
+    /// disables. Default 0.05 m (2.5 σ of the default sensor).
+    pub max_residual: f64,
     /// Shared clean-up and acceptance (defaults of [`PostOptions`]).
     pub post: PostOptions,
 }
@@ -36,6 +61,9 @@ impl Default for IepfOptions {
         IepfOptions {
             t: 0.05,
             max_gap: 0.25,
+            min_cluster: 3,
+            similarity: LineSimilarity::default(),
+            max_residual: 0.05,
             post: PostOptions::default(),
         }
     }
@@ -218,45 +246,168 @@ pub(crate) fn merge_pieces(scan: &Scan, cands: &mut Cands, t: f64, reference: Re
     }
 }
 
-/// Cuts `valid` at gaps wider than `max_gap` and splits every run.
-pub(crate) fn split_all(
+/// Step 1 (clusters): cuts `valid` at gaps wider than `max_gap`, sets aside runs
+/// of fewer than `min_cluster` points and joins consecutive surviving runs whose
+/// facing ends are within `max_gap` or only `1..=max_skipped` readings apart (the
+/// readings between were set aside or invalid: clutter in front of one wall).
+/// Fills `members` (reading indices in scan order) and `groups` (ranges of
+/// `members`).
+pub(crate) fn clusters(
     scan: &Scan,
     valid: &[usize],
-    t: f64,
     max_gap: f64,
-    reference: Reference,
-    scratch: &mut SplitScratch,
+    max_skipped: usize,
+    min_cluster: usize,
+    members: &mut Vec<usize>,
+    groups: &mut Vec<(usize, usize)>,
 ) {
     let (x, y) = (scan.x(), scan.y());
+    let gap = |p: usize, q: usize| {
+        let d = crate::post::dist(x[q] - x[p], y[q] - y[p]);
+        d.is_nan() || d > max_gap
+    };
+    members.clear();
+    groups.clear();
     let mut start = 0;
     for k in 1..=valid.len() {
-        let cut = k == valid.len() || {
-            let (p, q) = (valid[k - 1], valid[k]);
-            let d = crate::post::dist(x[q] - x[p], y[q] - y[p]);
-            d.is_nan() || d > max_gap
-        };
-        if cut {
-            split_run(scan, &valid[start..k], t, reference, scratch);
-            start = k;
+        if k < valid.len() && !gap(valid[k - 1], valid[k]) {
+            continue;
+        }
+        let run = &valid[start..k];
+        start = k;
+        if run.len() < min_cluster.max(1) {
+            continue;
+        }
+        let join = members
+            .last()
+            .is_some_and(|&l| !gap(l, run[0]) || bridged(l, run[0], max_skipped));
+        members.extend_from_slice(run);
+        match groups.last_mut() {
+            Some(last) if join => last.1 = members.len(),
+            _ => groups.push((members.len() - run.len(), members.len())),
         }
     }
 }
 
+/// Whether readings `l < f` are separated by at least one and at most
+/// `max_skipped` readings (SPEC §2.3's k_d): a gap left by set-aside clutter.
+fn bridged(l: usize, f: usize, max_skipped: usize) -> bool {
+    l + 1 < f && f - l - 1 <= max_skipped
+}
+
+/// Drops candidates of fewer than `min_points`, then merges consecutive candidates
+/// whose TLS lines are similar and whose facing ends are shared, within `max_gap`
+/// or only `1..=max_skipped` readings apart, refitting the merged line (SMSM's
+/// step 4, app. B).
+pub(crate) fn merge_similar(
+    scan: &Scan,
+    cands: &mut Cands,
+    min_points: usize,
+    max_gap: f64,
+    max_skipped: usize,
+    similarity: &LineSimilarity,
+) {
+    for s in cands.sets_mut() {
+        if s.len() < min_points {
+            s.clear();
+        }
+    }
+    cands.compact();
+    let (x, y) = (scan.x(), scan.y());
+    let dist = |i: usize, j: usize| crate::post::dist(x[j] - x[i], y[j] - y[i]);
+    let sets = cands.sets_mut();
+    let mut w = 0;
+    // The line of the last kept segment, refitted only when it changes.
+    let mut prev_line: Option<Nf> = None;
+    for r in 0..sets.len() {
+        let cur_line = Acc::of(scan, &sets[r]).nf();
+        if w > 0 {
+            let (prev, cur) = (&sets[w - 1], &sets[r]);
+            let (l, f) = (prev[prev.len() - 1], cur[0]);
+            let close = l == f || (l < f && (dist(l, f) <= max_gap || bridged(l, f, max_skipped)));
+            let similar = match (&prev_line, &cur_line) {
+                (Some(a), Some(b)) => close && similarity.are_similar(&a.line(), &b.line()),
+                _ => false,
+            };
+            if similar {
+                let (left, right) = sets.split_at_mut(r);
+                let (dst, src) = (&mut left[w - 1], &right[0]);
+                let skip = usize::from(dst.last() == src.first());
+                dst.extend_from_slice(&src[skip..]);
+                prev_line = Acc::of(scan, dst).nf();
+                continue;
+            }
+        }
+        sets.swap(w, r);
+        w += 1;
+        prev_line = cur_line;
+    }
+    for set in &mut sets[w..] {
+        set.clear();
+    }
+    cands.compact();
+}
+
+/// Removes from every candidate the points farther than `max_residual` from its
+/// TLS line, refitting after each pass (at most 3 passes: the line moves little
+/// once the gross outliers are gone).
+pub(crate) fn reject_outliers(scan: &Scan, cands: &mut Cands, max_residual: f64) {
+    if max_residual.is_nan() || max_residual == f64::INFINITY {
+        return;
+    }
+    let (x, y) = (scan.x(), scan.y());
+    for s in cands.sets_mut() {
+        for _ in 0..3 {
+            let Some(line) = Acc::of(scan, s).nf() else {
+                break;
+            };
+            let n = s.len();
+            s.retain(|&i| line.dist(x[i], y[i]) <= max_residual);
+            if s.len() == n || s.len() < 2 {
+                break;
+            }
+        }
+    }
+}
+
+/// Scratch of IEPF and RLF: splitter, cluster members, cluster ranges.
+pub(crate) type Scratch = (SplitScratch, Vec<usize>, Vec<(usize, usize)>);
+
 thread_local! {
-    static SCRATCH: RefCell<SplitScratch> = RefCell::default();
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
 }
 
 pub(crate) fn extract_split(
     scan: &Scan,
     o: &IepfOptions,
     reference: Reference,
-    key: &'static std::thread::LocalKey<RefCell<SplitScratch>>,
+    key: &'static std::thread::LocalKey<RefCell<Scratch>>,
     out: &mut LineMap,
 ) {
-    with_scratch(key, |s| {
+    with_scratch(key, |(s, members, groups)| {
         s.cands.clear();
-        split_all(scan, scan.valid_indices(), o.t, o.max_gap, reference, s);
+        clusters(
+            scan,
+            scan.valid_indices(),
+            o.max_gap,
+            o.post.sld.max_skipped,
+            o.min_cluster,
+            members,
+            groups,
+        );
+        for &(a, b) in groups.iter() {
+            split_run(scan, &members[a..b], o.t, reference, s);
+        }
         merge_pieces(scan, &mut s.cands, o.t, reference);
+        merge_similar(
+            scan,
+            &mut s.cands,
+            o.post.min_points.max(2),
+            o.max_gap,
+            o.post.sld.max_skipped,
+            &o.similarity,
+        );
+        reject_outliers(scan, &mut s.cands, o.max_residual);
         finalize(scan, &mut s.cands, &o.post, out);
     });
 }

@@ -231,6 +231,11 @@ impl Nf {
         Nf { c, s, r: line.r() }
     }
 
+    /// The line in polar form.
+    pub(crate) fn line(&self) -> Line {
+        Line::new(self.s.atan2(self.c), self.r)
+    }
+
     /// Signed orthogonal distance of (x, y).
     #[inline]
     pub(crate) fn signed(&self, x: f64, y: f64) -> f64 {

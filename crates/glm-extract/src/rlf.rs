@@ -1,7 +1,7 @@
 //! RLF, recursive line fitting, SPEC §2.4: IEPF whose reference line is the TLS fit
 //! of the set instead of the chord. When the fit is worst at an end point the set is
 //! split where the chord is worst, so every split makes progress.
-use crate::iepf::{Reference, SplitScratch, extract_split};
+use crate::iepf::{Reference, Scratch, extract_split};
 use crate::{Extractor, IepfOptions, LineMap, Scan};
 use glm_fit::GlmRng;
 use std::cell::RefCell;
@@ -35,7 +35,7 @@ impl Rlf {
 }
 
 thread_local! {
-    static SCRATCH: RefCell<SplitScratch> = RefCell::default();
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
 }
 
 impl Extractor for Rlf {

@@ -6,11 +6,14 @@
 //!    consecutive groups when the distance from the last point of one to the first
 //!    point of the next is below `t_m`.
 //! 3. Split each group with IEPF (threshold `t`).
-//! 4. Merge consecutive segments whose TLS lines are similar (app. B) and whose
-//!    facing ends are closer than `t_m`, and refit; then the shared clean-up of
-//!    [`PostOptions`].
-use crate::iepf::{Reference, SplitScratch, split_run};
-use crate::post::{finalize, moments_of, with_scratch};
+//! 4. Drop segments of fewer than `post.min_points` (pieces cut off by clutter
+//!    points inside a group), merge consecutive segments whose TLS lines are
+//!    similar (app. B) and whose facing ends are closer than `t_m`, and refit.
+//! 5. (Clean-up beyond Zhang & Ghosh.) Remove the points farther than
+//!    `max_residual` from their segment's TLS line (clutter merged in with a
+//!    wall) and refit; then the shared clean-up of [`PostOptions`].
+use crate::iepf::{Reference, SplitScratch, merge_similar, reject_outliers, split_run};
+use crate::post::{finalize, with_scratch};
 use crate::{AnyBreakpoints, BreakpointDetector, Extractor, LineMap, PostOptions, Scan};
 use glm_fit::{GlmRng, LineSimilarity};
 use serde::{Deserialize, Serialize};
@@ -23,6 +26,7 @@ use std::cell::RefCell;
 /// assert_eq!(o.t_m, 0.2);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SmsmOptions {
     /// Step 1 detector. Default Borges & Aldon's ABD (λ = 10°, σ_r = 0.02 m).
     pub breakpoints: AnyBreakpoints,
@@ -36,6 +40,10 @@ pub struct SmsmOptions {
     /// Similarity of step 4 (app. B). Default [`LineSimilarity::default`]
     /// (3°, 5 cm, a ≥ 0.5).
     pub similarity: LineSimilarity,
+    /// Points of a merged segment farther than this from its TLS line are removed
+    /// before the final fit (repeatedly, refitting), metres; `f64::INFINITY`
+    /// disables. Default 0.05 m (2.5 σ of the default sensor).
+    pub max_residual: f64,
     /// Shared clean-up and acceptance (defaults of [`PostOptions`]).
     pub post: PostOptions,
 }
@@ -48,6 +56,7 @@ impl Default for SmsmOptions {
             t_m: 0.2,
             t: 0.05,
             similarity: LineSimilarity::default(),
+            max_residual: 0.05,
             post: PostOptions::default(),
         }
     }
@@ -136,38 +145,18 @@ impl Extractor for Smsm {
             for &(a, b) in &s.merged {
                 split_run(scan, &s.members[a..b], o.t, Reference::Chord, &mut s.split);
             }
-            // 4. Merge similar consecutive segments.
+            // 4. Drop tiny pieces, merge similar consecutive segments.
             let cands = &mut s.split.cands;
-            let sets = cands.sets_mut();
-            let mut w = 0;
-            // The line of the last kept segment, refitted only when it changes.
-            let mut prev_line = None;
-            for r in 0..sets.len() {
-                let cur_line = moments_of(scan, &sets[r]).line().ok();
-                if w > 0 {
-                    let (prev, cur) = (&sets[w - 1], &sets[r]);
-                    let close = prev[prev.len() - 1] == cur[0]
-                        || dist(prev[prev.len() - 1], cur[0]) < o.t_m;
-                    let similar = match (&prev_line, &cur_line) {
-                        (Some(a), Some(b)) => close && o.similarity.are_similar(a, b),
-                        _ => false,
-                    };
-                    if similar {
-                        let (left, right) = sets.split_at_mut(r);
-                        let (dst, src) = (&mut left[w - 1], &right[0]);
-                        let skip = usize::from(dst.last() == src.first());
-                        dst.extend_from_slice(&src[skip..]);
-                        prev_line = moments_of(scan, dst).line().ok();
-                        continue;
-                    }
-                }
-                sets.swap(w, r);
-                w += 1;
-                prev_line = cur_line;
-            }
-            for set in &mut sets[w..] {
-                set.clear();
-            }
+            merge_similar(
+                scan,
+                cands,
+                o.post.min_points.max(2),
+                o.t_m,
+                o.post.sld.max_skipped,
+                &o.similarity,
+            );
+            // 5. Outlying points out, refit.
+            reject_outliers(scan, cands, o.max_residual);
             finalize(scan, cands, &o.post, out);
         });
     }

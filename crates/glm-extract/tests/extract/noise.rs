@@ -46,10 +46,11 @@ fn benchmark_lines_are_real() {
     }
     eprintln!("real/total lines: {report:?}");
     for (name, real, total) in report {
-        // IEPF and RLF split runs of consecutive points and have no defence against
-        // the short returns (case B) that cut every wall: they find few lines.
-        let min_total = if matches!(*name, "iepf" | "rlf") {
-            10
+        // The split-and-merge family set short returns (case B) aside as tiny
+        // clusters before splitting, so it finds about 3 walls per scan (156, 180
+        // and 145 lines here when written); the others at least 1 per scan.
+        let min_total = if matches!(*name, "iepf" | "rlf" | "smsm") {
+            120
         } else {
             50
         };
