@@ -219,6 +219,14 @@ fn invalid_options_are_errors() {
             max_failures: 0,
             ..Default::default()
         },
+        WsacGeOptions {
+            passes: 0,
+            ..Default::default()
+        },
+        WsacGeOptions {
+            regather_band: 0.0,
+            ..Default::default()
+        },
     ];
     for o in bad {
         assert!(WsacGe::new(o).is_err());
@@ -452,6 +460,51 @@ fn benchmark_precision_accuracy_and_short_walls() {
     assert!(
         5 * short_found >= 2 * short_visible,
         "{short_found}/{short_visible}"
+    );
+}
+
+/// WSAC-GE's final re-association passes (nearest refined line within the band,
+/// similar refined lines merged) against the thesis's single association by the
+/// largest c_ij, on 50 scans of the benchmark world with a tuning seed.
+#[test]
+fn ge_reassociation_passes_improve_accuracy() {
+    let scans = benchmark_scans(12345);
+    let run = |o: WsacGeOptions| {
+        let ex = WsacGe::new(o).unwrap();
+        let mut s = Score::default();
+        for (k, (scan, truth, _)) in scans.iter().enumerate() {
+            s.add(score(
+                &ex.extract(scan, &mut rng_from_seed(k as u64)),
+                truth,
+            ));
+        }
+        s
+    };
+    let d = WsacGeOptions::default();
+    let thesis = run(WsacGeOptions { passes: 1, ..d });
+    let no_merge = run(WsacGeOptions {
+        merge_similar: false,
+        ..d
+    });
+    let ours = run(d);
+    eprintln!(
+        "mean |Δr|: 1 pass {:.2} mm, no merge {:.2} mm, default {:.2} mm; precision {:.3} → {:.3}",
+        thesis.mean_dr() * 1e3,
+        no_merge.mean_dr() * 1e3,
+        ours.mean_dr() * 1e3,
+        thesis.precision(),
+        ours.precision()
+    );
+    assert!(ours.mean_dr() < 0.85 * thesis.mean_dr());
+    assert!(ours.mean_dr() < no_merge.mean_dr());
+    assert!(ours.precision() >= thesis.precision() - 0.005);
+    // Fewer matched lines is expected (duplicates of one wall are merged), but not
+    // many fewer (glm-eval's per-wall recall is unchanged).
+    assert!(
+        ours.matched as f64 >= 0.9 * thesis.matched as f64,
+        "{} vs {}",
+        ours.matched,
+        thesis.matched
     );
 }
 

@@ -162,7 +162,8 @@ pub struct WsacGeOptions {
     /// The hypothesis that won H is a noisy two-point line whose Tukey reach (kσ ≈
     /// 9.4 cm) takes points of neighbouring surfaces and misses the far end of a
     /// long wall; the refined line does neither. Stops early when no association
-    /// changes. 1 is the thesis's literal algorithm. Default 3.
+    /// changes. 1 is the thesis's literal algorithm. Default 5 (chosen on tuning seeds
+    /// 12345, 2024 and 99: 3 → 5 lowers the mean |Δr| by about 0.15 mm, 8 adds little).
     pub passes: usize,
     /// Half-width (m) of the band of a refined line in which passes ≥ 2 gather its
     /// points. Default 0.06 m (3σ, as WSAC's `band`).
@@ -200,7 +201,7 @@ impl Default for WsacGeOptions {
             min_segment_points: 5,
             min_segment_length: 0.10,
             split_segments: true,
-            passes: 3,
+            passes: 5,
             regather_band: 0.06,
             merge_similar: true,
         }
