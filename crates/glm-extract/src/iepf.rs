@@ -12,8 +12,9 @@
 //!    split point starts both halves.
 //! 3. **Merge**: neighbouring pieces whose union passes the split test again are
 //!    merged back; pieces of fewer than `post.min_points` are dropped; consecutive
-//!    pieces with similar lines (app. B, `similarity`) whose facing ends are within
-//!    `max_gap` merge and are refitted.
+//!    pieces with similar lines (app. B, `similarity`) or whose union lies within
+//!    `max_spread` of its TLS line, and whose facing ends are within `max_gap`,
+//!    merge and are refitted.
 //! 4. **Outliers**: points farther than `max_residual` from their segment's TLS line
 //!    are removed and the line refitted; then the shared clean-up of
 //!    [`PostOptions`] gives each split point to the closer line.
@@ -42,12 +43,19 @@ pub struct IepfOptions {
     /// Clusters (runs between gaps wider than `max_gap`) of fewer points are set
     /// aside before the split, points. Short returns in front of a wall are
     /// isolated readings that would otherwise cut every wall; 1 keeps every
-    /// cluster. Default 3.
+    /// cluster. Default 2 (a single reading between gaps; tuned on seeds
+    /// 12345/2024/99: 3 also drops the many 2-point runs of wall between short
+    /// returns).
     pub min_cluster: usize,
     /// Consecutive split pieces merge when their TLS lines are similar by this
     /// measure (app. B) and their facing ends are within `max_gap`. Default
     /// [`LineSimilarity::default`] (3°, 5 cm, a ≥ 0.5).
     pub similarity: LineSimilarity,
+    /// Consecutive close pieces also merge when every point of their union is
+    /// within this distance of the union's TLS line (the merge test of
+    /// split-and-merge; app. B similarity cannot judge short noisy pieces),
+    /// metres; `f64::INFINITY` disables. Default 0.06 m (3 σ of the default sensor).
+    pub max_spread: f64,
     /// Points of a merged segment farther than this from its TLS line are removed
     /// before the final fit (repeatedly, refitting), metres; `f64::INFINITY`
     /// disables. Default 0.05 m (2.5 σ of the default sensor).
@@ -61,8 +69,9 @@ impl Default for IepfOptions {
         IepfOptions {
             t: 0.05,
             max_gap: 0.25,
-            min_cluster: 3,
+            min_cluster: 2,
             similarity: LineSimilarity::default(),
+            max_spread: 0.06,
             max_residual: 0.05,
             post: PostOptions::default(),
         }
@@ -298,7 +307,10 @@ fn bridged(l: usize, f: usize, max_skipped: usize) -> bool {
 /// Drops candidates of fewer than `min_points`, then merges consecutive candidates
 /// whose TLS lines are similar and whose facing ends are shared, within `max_gap`
 /// or only `1..=max_skipped` readings apart, refitting the merged line (SMSM's
-/// step 4, app. B).
+/// step 4, app. B). With `max_spread` finite, close neighbours also merge when
+/// every point of their union is within `max_spread` of the union's TLS line (the
+/// merge test of split-and-merge; app. B similarity in (α, r) is blind to the
+/// collinearity of short pieces far from the foot of their normal).
 pub(crate) fn merge_similar(
     scan: &Scan,
     cands: &mut Cands,
@@ -306,6 +318,7 @@ pub(crate) fn merge_similar(
     max_gap: f64,
     max_skipped: usize,
     similarity: &LineSimilarity,
+    max_spread: f64,
 ) {
     for s in cands.sets_mut() {
         if s.len() < min_points {
@@ -325,10 +338,13 @@ pub(crate) fn merge_similar(
             let (prev, cur) = (&sets[w - 1], &sets[r]);
             let (l, f) = (prev[prev.len() - 1], cur[0]);
             let close = l == f || (l < f && (dist(l, f) <= max_gap || bridged(l, f, max_skipped)));
-            let similar = match (&prev_line, &cur_line) {
-                (Some(a), Some(b)) => close && similarity.are_similar(&a.line(), &b.line()),
-                _ => false,
-            };
+            let similar = close
+                && (match (&prev_line, &cur_line) {
+                    (Some(a), Some(b)) => similarity.are_similar(&a.line(), &b.line()),
+                    _ => false,
+                } || (max_spread.is_finite()
+                    && union_spread(scan, prev, &cur[usize::from(l == f)..], Reference::Fit)
+                        <= max_spread));
             if similar {
                 let (left, right) = sets.split_at_mut(r);
                 let (dst, src) = (&mut left[w - 1], &right[0]);
@@ -406,6 +422,7 @@ pub(crate) fn extract_split(
             o.max_gap,
             o.post.sld.max_skipped,
             &o.similarity,
+            o.max_spread,
         );
         reject_outliers(scan, &mut s.cands, o.max_residual);
         finalize(scan, &mut s.cands, &o.post, out);

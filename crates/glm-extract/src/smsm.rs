@@ -8,7 +8,8 @@
 //! 3. Split each group with IEPF (threshold `t`).
 //! 4. Drop segments of fewer than `post.min_points` (pieces cut off by clutter
 //!    points inside a group), merge consecutive segments whose TLS lines are
-//!    similar (app. B) and whose facing ends are closer than `t_m`, and refit.
+//!    similar (app. B) or whose union lies within `max_spread` of its TLS line, and
+//!    whose facing ends are closer than `t_m`, and refit.
 //! 5. (Clean-up beyond Zhang & Ghosh.) Remove the points farther than
 //!    `max_residual` from their segment's TLS line (clutter merged in with a
 //!    wall) and refit; then the shared clean-up of [`PostOptions`].
@@ -30,7 +31,8 @@ use std::cell::RefCell;
 pub struct SmsmOptions {
     /// Step 1 detector. Default Borges & Aldon's ABD (λ = 10°, σ_r = 0.02 m).
     pub breakpoints: AnyBreakpoints,
-    /// Groups of fewer points are set aside before step 2. Default 3.
+    /// Groups of fewer points are set aside before step 2. Default 2 (a single
+    /// reading between breakpoints; tuned on seeds 12345/2024/99).
     pub min_group: usize,
     /// t_m: largest distance between the last point of a group (segment) and the
     /// first of the next for them to merge in steps 2 and 4, metres. Default 0.2 m.
@@ -40,6 +42,10 @@ pub struct SmsmOptions {
     /// Similarity of step 4 (app. B). Default [`LineSimilarity::default`]
     /// (3°, 5 cm, a ≥ 0.5).
     pub similarity: LineSimilarity,
+    /// Step 4 also merges close consecutive segments when every point of their
+    /// union is within this distance of the union's TLS line, metres;
+    /// `f64::INFINITY` disables. Default 0.06 m (3 σ of the default sensor).
+    pub max_spread: f64,
     /// Points of a merged segment farther than this from its TLS line are removed
     /// before the final fit (repeatedly, refitting), metres; `f64::INFINITY`
     /// disables. Default 0.05 m (2.5 σ of the default sensor).
@@ -52,10 +58,11 @@ impl Default for SmsmOptions {
     fn default() -> Self {
         SmsmOptions {
             breakpoints: AnyBreakpoints::default(),
-            min_group: 3,
+            min_group: 2,
             t_m: 0.2,
             t: 0.05,
             similarity: LineSimilarity::default(),
+            max_spread: 0.06,
             max_residual: 0.05,
             post: PostOptions::default(),
         }
@@ -83,7 +90,7 @@ impl Smsm {
     ///
     /// ```
     /// let e = glm_extract::Smsm::new(Default::default());
-    /// assert_eq!(e.options.min_group, 3);
+    /// assert_eq!(e.options.min_group, 2);
     /// ```
     pub fn new(options: SmsmOptions) -> Self {
         Smsm { options }
@@ -154,6 +161,7 @@ impl Extractor for Smsm {
                 o.t_m,
                 o.post.sld.max_skipped,
                 &o.similarity,
+                o.max_spread,
             );
             // 5. Outlying points out, refit.
             reject_outliers(scan, cands, o.max_residual);

@@ -46,14 +46,18 @@ fn benchmark_lines_are_real() {
     }
     eprintln!("real/total lines: {report:?}");
     for (name, real, total) in report {
-        // The split-and-merge family set short returns (case B) aside as tiny
-        // clusters before splitting, so it finds about 3 walls per scan (156, 180
-        // and 145 lines here when written); the others at least 1 per scan.
-        let min_total = if matches!(*name, "iepf" | "rlf" | "smsm") {
-            120
-        } else {
-            50
-        };
+        // The split-and-merge family sets short returns (case B) aside as tiny
+        // clusters before splitting and merges the pieces of a wall again, so it
+        // finds over 4 walls per scan (229, 224 and 221 lines, ≥ 99 % real, when
+        // written; LT 244); the others at least 1 per scan.
+        let split_merge = matches!(*name, "iepf" | "rlf" | "smsm");
+        let min_total = if split_merge { 200 } else { 50 };
+        if split_merge {
+            assert!(
+                real as f64 >= 0.9 * total as f64,
+                "{name}: {real} of {total} lines real"
+            );
+        }
         assert!(total >= min_total, "{name}: only {total} lines in 50 scans");
         assert!(
             real as f64 >= 0.7 * total as f64,
