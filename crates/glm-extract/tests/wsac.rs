@@ -654,3 +654,30 @@ fn tune_benchmark() {
         );
     }
 }
+
+/// A wall seen at grazing incidence with a two-beam opening (the beams hit a wall
+/// behind it): SLD lets the gap through (≤ k_d skipped readings, < t_b apart), the
+/// see-through cut splits it.
+#[test]
+fn wsac_cuts_where_beams_see_through_the_line() {
+    let pts: Vec<glm_fit::Point2> = (0..100)
+        .map(|k| {
+            let th = (10.0 + 0.5 * k as f64).to_radians();
+            let y = if k == 20 || k == 21 { 1.5 } else { 1.0 };
+            glm_fit::Point2::new(y / th.tan(), y)
+        })
+        .collect();
+    let scan = Scan::from_points(&pts).unwrap();
+    let cut = Wsac::default().extract(&scan, &mut rng_from_seed(4));
+    let whole = Wsac::new(WsacOptions {
+        see_through_margin: f64::INFINITY,
+        ..Default::default()
+    })
+    .unwrap()
+    .extract(&scan, &mut rng_from_seed(4));
+    assert_eq!(whole.len(), 1, "{:?}", whole.lines());
+    assert_eq!(cut.len(), 2, "{:?}", cut.lines());
+    for l in cut.lines() {
+        assert!((l.line.r() - 1.0).abs() < 1e-9);
+    }
+}

@@ -102,6 +102,41 @@ pub(crate) fn cut_segments(
     }
 }
 
+/// Beyond the thesis: cuts the segments `segs` of `members` (scan order) of `line`
+/// between consecutive members that skip a valid reading lying beyond the line — on
+/// the far side from the sensor by more than `margin` (m): that beam passed through
+/// where the line would be, so there is an opening there (a doorway seen at grazing
+/// incidence, whose few beams SLD's k_d lets through). Readings in front of the line
+/// (occlusions) never cut. Lines passing within `margin` of the sensor and
+/// `margin = ∞` are left alone.
+fn cut_see_through(
+    scan: &Scan,
+    members: &[usize],
+    line: &Hyp,
+    margin: f64,
+    segs: &mut Vec<Range<usize>>,
+    tmp: &mut Vec<Range<usize>>,
+) {
+    if !margin.is_finite() || line.r.abs() <= margin {
+        return;
+    }
+    let sign = line.r.signum();
+    let (x, y, valid) = (scan.x(), scan.y(), scan.validity());
+    tmp.clear();
+    tmp.append(segs);
+    for seg in tmp.drain(..) {
+        let mut start = seg.start;
+        for k in seg.start + 1..seg.end {
+            let (i, j) = (members[k - 1], members[k]);
+            if j > i + 1 && (i + 1..j).any(|b| valid[b] && sign * line.e(x[b], y[b]) > margin) {
+                segs.push(start..k);
+                start = k;
+            }
+        }
+        segs.push(start..seg.end);
+    }
+}
+
 /// Whether the points of one segment run along `line`: the angle between their own
 /// TLS line and `line` is at most `sigmas` standard deviations of that fit's angle
 /// (σ_α from first-order propagation with noise `sigma`), and never less than 2°.
@@ -229,6 +264,14 @@ pub struct WsacOptions {
     /// refined line (stopping early when the set no longer changes), which recovers
     /// the far end of a wall the noisy local line missed. Default 3.
     pub passes: usize,
+    /// Beyond the thesis: a segment is also cut between consecutive members that
+    /// skip a valid reading lying beyond the line by more than this (m, on the far
+    /// side from the sensor): a beam saw through the line there, so there is an
+    /// opening (a doorway seen at grazing incidence spans only a few beams, which
+    /// SLD's k_d lets through, so one segment would span the collinear walls on both
+    /// sides). Readings in front (occlusions) never cut. ∞ disables. Default 0.12 m
+    /// (6σ: a wall reading beyond the line by 6σ is practically impossible).
+    pub see_through_margin: f64,
     /// IRLS refinement options.
     pub refine: RefineOptions,
     /// Beyond the thesis: report each surviving SLD segment of a line as its own map
@@ -257,6 +300,7 @@ impl Default for WsacOptions {
             min_segment_length: 0.15,
             min_segment_density: 0.3,
             passes: 3,
+            see_through_margin: 0.12,
             refine: RefineOptions::default(),
             split_segments: true,
         }
@@ -322,6 +366,11 @@ impl WsacOptions {
             "positive (∞ disables)",
         )?;
         check(self.passes >= 1, "passes", "at least 1")?;
+        check(
+            self.see_through_margin > 0.0,
+            "see_through_margin",
+            "positive (∞ disables)",
+        )?;
         check(
             self.refine.tolerance.is_finite() && self.refine.tolerance >= 0.0,
             "refine.tolerance",
@@ -534,6 +583,7 @@ impl Wsac {
                 segs,
                 tmp,
             );
+            cut_see_through(scan, members, &h, o.see_through_margin, segs, tmp);
             kept.clear();
             kept_segs.clear();
             for seg in segs.iter() {
