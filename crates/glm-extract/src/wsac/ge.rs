@@ -18,7 +18,10 @@
 //! same with `s_i − W_ij`. Column sums are recomputed from their (few) terms on every
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::{Refined, refine_tukey};
-use super::{Hyp, RefineOptions, WsacOptionsError, check, cut_segments, dist, precise, tukey_unit};
+use super::{
+    Hyp, RefineOptions, WsacOptionsError, check, cut_see_through, cut_segments, dist, precise,
+    tukey_unit,
+};
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
 use rand::RngExt;
@@ -174,6 +177,12 @@ pub struct WsacGeOptions {
     /// crossed it at a small angle, each taking the part nearer to it) is fitted
     /// once on all its points. Default true.
     pub merge_similar: bool,
+    /// Beyond the thesis: the segments of a refined line are also cut between
+    /// consecutive points that skip a valid reading lying beyond the line by more
+    /// than this (m): a beam saw through the line there (see
+    /// [`WsacOptions::see_through_margin`](crate::WsacOptions::see_through_margin)).
+    /// ∞ disables. Default 0.12 m (6σ).
+    pub see_through_margin: f64,
 }
 
 impl Default for WsacGeOptions {
@@ -204,6 +213,7 @@ impl Default for WsacGeOptions {
             passes: 5,
             regather_band: 0.06,
             merge_similar: true,
+            see_through_margin: 0.12,
         }
     }
 }
@@ -244,6 +254,11 @@ impl WsacGeOptions {
         )?;
         check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")?;
         check(self.passes >= 1, "passes", "at least 1")?;
+        check(
+            self.see_through_margin > 0.0,
+            "see_through_margin",
+            "positive (∞ disables)",
+        )?;
         check(
             self.regather_band.is_finite() && self.regather_band > 0.0,
             "regather_band",
@@ -1072,6 +1087,14 @@ impl WsacGe {
                         &mut sc.segs,
                         &mut sc.tmp,
                     );
+                    cut_see_through(
+                        scan,
+                        &sc.bucket,
+                        &sc.fit_h[j],
+                        o.see_through_margin,
+                        &mut sc.segs,
+                        &mut sc.tmp,
+                    );
                     sc.kept.clear();
                     let min = o.min_points.max(o.min_segment_points).max(2);
                     for seg in &sc.segs {
@@ -1143,6 +1166,14 @@ impl WsacGe {
                     &o.sld,
                     o.min_grazing_angle,
                     o.sigma,
+                    &mut sc.segs,
+                    &mut sc.tmp,
+                );
+                cut_see_through(
+                    scan,
+                    &sc.bucket,
+                    &sc.fit_h[j],
+                    o.see_through_margin,
                     &mut sc.segs,
                     &mut sc.tmp,
                 );
