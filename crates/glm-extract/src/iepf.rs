@@ -10,17 +10,18 @@
 //! 2. **Split**: each cluster is split recursively at the point farthest from the
 //!    chord joining its first and last points while that distance exceeds `t`. The
 //!    split point starts both halves.
-//! 3. **Merge**: neighbouring pieces whose union passes the split test again are
-//!    merged back; pieces of fewer than `post.min_points` are dropped; consecutive
+//! 3. **Merge**: pieces of fewer than `post.min_points` are dropped; consecutive
 //!    pieces with similar lines (app. B, `similarity`) or whose union lies within
-//!    `max_spread` of its TLS line, and whose facing ends are within `max_gap`,
-//!    merge and are refitted.
+//!    `max_spread` of its TLS line (the merge of split-and-merge: a split at a point
+//!    in the middle of a wall, farthest from a long chord across other walls, is
+//!    undone here), and whose facing ends are within `max_gap`, merge and are
+//!    refitted.
 //! 4. **Outliers**: points farther than `max_residual` from their segment's TLS line
 //!    are removed and the line refitted; then the shared clean-up of
 //!    [`PostOptions`] gives each split point to the closer line.
-use crate::post::{Acc, Cands, Nf, finalize, with_scratch};
+use crate::post::{Acc, Cands, finalize, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan};
-use glm_fit::{GlmRng, Line, LineSimilarity};
+use glm_fit::{GlmRng, LineSimilarity};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
@@ -203,58 +204,6 @@ pub(crate) fn split_run(
     }
 }
 
-/// Largest distance of the points of `a` and `b` to the reference line of their
-/// union (chord from the first point of `a` to the last of `b`, or TLS fit).
-fn union_spread(scan: &Scan, a: &[usize], b: &[usize], reference: Reference) -> f64 {
-    let (x, y) = (scan.x(), scan.y());
-    let line = match reference {
-        Reference::Chord => Line::through_points(scan.point(a[0]), scan.point(b[b.len() - 1]))
-            .ok()
-            .map(|l| Nf::of(&l)),
-        Reference::Fit => {
-            let mut m = Acc::of(scan, a);
-            for &i in b {
-                m.add(x[i], y[i]);
-            }
-            m.nf()
-        }
-    };
-    let Some(line) = line else {
-        return f64::INFINITY;
-    };
-    a.iter()
-        .chain(b)
-        .map(|&i| line.dist(x[i], y[i]))
-        .fold(0.0, f64::max)
-}
-
-/// The merge step of split-and-merge: neighbouring pieces that share their split
-/// point are joined again while their union passes the split test. (A split at a
-/// point in the middle of a wall, farthest from a long chord across other walls,
-/// is undone here.)
-pub(crate) fn merge_pieces(scan: &Scan, cands: &mut Cands, t: f64, reference: Reference) {
-    let sets = cands.sets_mut();
-    let mut w = 0;
-    for r in 0..sets.len() {
-        if w > 0 {
-            let (prev, cur) = (&sets[w - 1], &sets[r]);
-            if !prev.is_empty()
-                && prev.last() == cur.first()
-                && union_spread(scan, prev, &cur[1..], reference) <= t
-            {
-                let (left, right) = sets.split_at_mut(r);
-                left[w - 1].extend_from_slice(&right[0][1..]);
-                continue;
-            }
-        }
-        sets.swap(w, r);
-        w += 1;
-    }
-    for set in &mut sets[w..] {
-        set.clear();
-    }
-}
-
 /// Step 1 (clusters): cuts `valid` at gaps wider than `max_gap`, sets aside runs
 /// of fewer than `min_cluster` points and joins consecutive surviving runs whose
 /// facing ends are within `max_gap` or only `1..=max_skipped` readings apart (the
@@ -330,33 +279,41 @@ pub(crate) fn merge_similar(
     let dist = |i: usize, j: usize| crate::post::dist(x[j] - x[i], y[j] - y[i]);
     let sets = cands.sets_mut();
     let mut w = 0;
-    // The line of the last kept segment, refitted only when it changes.
-    let mut prev_line: Option<Nf> = None;
+    // Sums of the last kept segment, updated as pieces join it.
+    let mut prev_acc = Acc::default();
     for r in 0..sets.len() {
-        let cur_line = Acc::of(scan, &sets[r]).nf();
+        let cur_acc = Acc::of(scan, &sets[r]);
         if w > 0 {
             let (prev, cur) = (&sets[w - 1], &sets[r]);
             let (l, f) = (prev[prev.len() - 1], cur[0]);
             let close = l == f || (l < f && (dist(l, f) <= max_gap || bridged(l, f, max_skipped)));
-            let similar = close
-                && (match (&prev_line, &cur_line) {
+            let cur = &cur[usize::from(l == f)..];
+            let mut union = prev_acc;
+            for &i in cur {
+                union.add(x[i], y[i]);
+            }
+            let merge = close
+                && (match (prev_acc.nf(), cur_acc.nf()) {
                     (Some(a), Some(b)) => similarity.are_similar(&a.line(), &b.line()),
                     _ => false,
                 } || (max_spread.is_finite()
-                    && union_spread(scan, prev, &cur[usize::from(l == f)..], Reference::Fit)
-                        <= max_spread));
-            if similar {
+                    && union.nf().is_some_and(|u| {
+                        cur.iter()
+                            .chain(prev.iter())
+                            .all(|&i| u.dist(x[i], y[i]) <= max_spread)
+                    })));
+            if merge {
                 let (left, right) = sets.split_at_mut(r);
                 let (dst, src) = (&mut left[w - 1], &right[0]);
                 let skip = usize::from(dst.last() == src.first());
                 dst.extend_from_slice(&src[skip..]);
-                prev_line = Acc::of(scan, dst).nf();
+                prev_acc = union;
                 continue;
             }
         }
         sets.swap(w, r);
         w += 1;
-        prev_line = cur_line;
+        prev_acc = cur_acc;
     }
     for set in &mut sets[w..] {
         set.clear();
@@ -414,7 +371,6 @@ pub(crate) fn extract_split(
         for &(a, b) in groups.iter() {
             split_run(scan, &members[a..b], o.t, reference, s);
         }
-        merge_pieces(scan, &mut s.cands, o.t, reference);
         merge_similar(
             scan,
             &mut s.cands,

@@ -48,7 +48,7 @@ fn benchmark_lines_are_real() {
     for (name, real, total) in report {
         // The split-and-merge family sets short returns (case B) aside as tiny
         // clusters before splitting and merges the pieces of a wall again, so it
-        // finds over 4 walls per scan (229, 224 and 221 lines, ≥ 99 % real, when
+        // finds over 4 walls per scan (230, 220 and 221 lines, ≥ 99 % real, when
         // written; LT 244); the others at least 1 per scan.
         let split_merge = matches!(*name, "iepf" | "rlf" | "smsm");
         let min_total = if split_merge { 200 } else { 50 };
