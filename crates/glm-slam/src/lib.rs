@@ -28,17 +28,18 @@
 //! # Metrics
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
-//! # Measured (`glm-eval slam`, wsac-ge GLMs, one core shared with other work)
-//! A pair succeeds when its RPE against the reference is below 0.10 m and 2°; RPE
-//! is the mean over successful pairs.
+//! # Measured
+//! `glm-eval slam --matcher glm,lines+glm,pca-lorentz,lines+pca-lorentz` (wsac-ge
+//! GLMs, one core). A pair succeeds when its RPE against the reference is below
+//! 0.10 m and 2°; RPE is the mean over successful pairs.
 //!
 //! | dataset (guess) | best combination | success | RPE | ms / alignment |
 //! |---|---|---|---|---|
-//! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.9 mm, 0.056° (ATE 9.8 cm) | 0.27 |
-//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.6 % / 89.9 % | 2.7 cm, 0.41° / 2.7 cm, 0.43° | 4.0 / 2.1 |
-//! | aces (no odometry) | `lines+pca-lorentz` / `lines+glm` | 80.9 % / 80.4 % | 3.3 cm, 0.30° / 3.2 cm, 0.32° | 4.0 / 1.8 |
-//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 91.9 % / 89.9 % | 2.6 cm, 0.39° / 2.6 cm, 0.40° | 12.6 / 7.3 |
-//! | freiburg-079 (constant velocity) | `glm` | 98.1 % | 2.4 cm, 0.46° | 0.4 |
+//! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.8 mm, 0.051° (ATE 10.6 cm) | 0.19 |
+//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.6 % / 90.2 % | 2.7 cm, 0.41° / 2.6 cm, 0.42° | 1.73 / 0.91 |
+//! | aces (no odometry) | `lines+glm` / `lines+pca-lorentz` | 77.7 % / 77.4 % | 3.2 cm, 0.31° / 3.3 cm, 0.30° | 0.84 / 1.51 |
+//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.9 % / 89.1 % | 2.6 cm, 0.39° / 2.6 cm, 0.40° | 6.37 / 3.43 |
+//! | freiburg-079 (constant velocity) | `glm` | 98.2 % | 2.4 cm, 0.46° | 0.34 |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
 //! the best pairs sit at about 2 cm / 0.4° from them. Local matchers alone, from a
