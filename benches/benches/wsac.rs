@@ -4,30 +4,11 @@
 //! reused (the extractors keep a thread-local scratch: no allocation once warmed).
 //! Targets (one core): WSAC ≤ 200 µs, WSAC-GE ≤ 1 ms median per scan.
 use criterion::{Criterion, criterion_group, criterion_main};
-use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
+use glm_extract::{LineMap, extractor};
 use std::hint::black_box;
 
-fn scans() -> Vec<Scan> {
-    let b = glm_sim::benchmark();
-    let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, glm_sim::BENCHMARK_SEED)
-        .expect("the embedded benchmark simulates");
-    let g = ScanGeometry {
-        angle_min: b.laser.angle_min,
-        angle_increment: b.laser.resolution,
-        range_min: 0.0,
-        range_max: b.laser.max_range,
-    };
-    let step = (sim.scans.len() / 50).max(1);
-    sim.scans
-        .iter()
-        .step_by(step)
-        .take(50)
-        .map(|s| Scan::new(g, s.ranges.clone()).expect("valid geometry"))
-        .collect()
-}
-
 fn wsac(c: &mut Criterion) {
-    let scans = scans();
+    let scans = glm_benches::benchmark_scans(50);
     let mut group = c.benchmark_group("wsac");
     for name in [
         "wsac",
