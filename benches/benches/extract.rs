@@ -4,36 +4,23 @@
 //! once warmed). Targets (one core): LT, IEPF, SMSM ≤ 20 µs; RANSAC ≤ 1 ms;
 //! HT ≤ 2 ms; EM ≤ 10 ms.
 use criterion::{Criterion, criterion_group, criterion_main};
-use glm_extract::{LineMap, extractor};
-use std::hint::black_box;
 
 fn extractors(c: &mut Criterion) {
-    let scans = glm_benches::benchmark_scans(50);
-    let mut group = c.benchmark_group("extract");
-    for name in [
-        "lt",
-        "iepf",
-        "rlf",
-        "smsm",
-        "ransac",
-        "ht",
-        "em",
-        "lt+clus",
-        "ransac+clus",
-    ] {
-        let ex = extractor(name).expect("registered");
-        let mut map = LineMap::new();
-        let mut rng = glm_fit::rng_from_seed(1);
-        let mut k = 0;
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                ex.extract_into(black_box(&scans[k]), &mut rng, &mut map);
-                k = (k + 1) % scans.len();
-                black_box(map.len())
-            })
-        });
-    }
-    group.finish();
+    glm_benches::bench_extractors(
+        c,
+        "extract",
+        &[
+            "lt",
+            "iepf",
+            "rlf",
+            "smsm",
+            "ransac",
+            "ht",
+            "em",
+            "lt+clus",
+            "ransac+clus",
+        ],
+    );
 }
 
 criterion_group!(benches, extractors);
