@@ -11,7 +11,7 @@
 //! `P < significance / (m · B)` (Bonferroni over the m trials and B bands: the winner
 //! is the least random of m·B candidates), otherwise the fit fails with
 //! [`FitError::NoConsensus`].
-use crate::estimators::mlesac::bbox_diagonal;
+use crate::estimators::mlesac::outlier_window;
 use crate::estimators::ransac::check_threshold;
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
@@ -149,19 +149,7 @@ impl ConsensusCost for MinipranCost {
                 reason: "must be in (0, 1]",
             });
         }
-        let window = match self.window {
-            Some(v) if v.is_finite() && v > 0.0 => v,
-            Some(_) => {
-                return Err(FitError::InvalidOption {
-                    name: "window",
-                    reason: "must be finite and > 0",
-                });
-            }
-            None => bbox_diagonal(points, weights),
-        };
-        if window.is_nan() || window <= 0.0 {
-            return Err(FitError::Degenerate("all weighted points coincide"));
-        }
+        let window = outlier_window(self.window, points, weights)?;
         let n = weights.map_or(points.len(), |w| w.iter().filter(|a| **a > 0.0).count());
         // The two sample points lie on their hypothesis by construction.
         let n = n.saturating_sub(2);

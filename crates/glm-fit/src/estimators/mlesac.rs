@@ -88,8 +88,31 @@ impl MlesacState {
     }
 }
 
+/// The width ν of the uniform outlier distribution: `window` when given (finite and
+/// positive), else the diagonal of the bounding box of the points of positive weight.
+pub(crate) fn outlier_window(
+    window: Option<f64>,
+    points: &[Point2],
+    weights: Option<&[f64]>,
+) -> Result<f64, FitError> {
+    let window = match window {
+        Some(v) if v.is_finite() && v > 0.0 => v,
+        Some(_) => {
+            return Err(FitError::InvalidOption {
+                name: "window",
+                reason: "must be finite and > 0",
+            });
+        }
+        None => bbox_diagonal(points, weights),
+    };
+    if window.is_nan() || window <= 0.0 {
+        return Err(FitError::Degenerate("all weighted points coincide"));
+    }
+    Ok(window)
+}
+
 /// Diagonal of the bounding box of the points of positive weight.
-pub(crate) fn bbox_diagonal(points: &[Point2], weights: Option<&[f64]>) -> f64 {
+fn bbox_diagonal(points: &[Point2], weights: Option<&[f64]>) -> f64 {
     let (mut x0, mut y0, mut x1, mut y1) = (
         f64::INFINITY,
         f64::INFINITY,
@@ -125,19 +148,7 @@ impl ConsensusCost for MlesacCost {
                 reason: "must be finite and > 0",
             });
         }
-        let window = match self.window {
-            Some(v) if v.is_finite() && v > 0.0 => v,
-            Some(_) => {
-                return Err(FitError::InvalidOption {
-                    name: "window",
-                    reason: "must be finite and > 0",
-                });
-            }
-            None => bbox_diagonal(points, weights),
-        };
-        if window.is_nan() || window <= 0.0 {
-            return Err(FitError::Degenerate("all weighted points coincide"));
-        }
+        let window = outlier_window(self.window, points, weights)?;
         state.window = window;
         Ok(())
     }
