@@ -1,6 +1,6 @@
 //! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
 //! Besl & McKay 1992, Zhang 1994).
-use crate::matcher::{assess, check_inputs, converged};
+use crate::matcher::{assess, check_inputs, converged, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -91,16 +91,12 @@ impl ScanMatcher for Icp {
                     needed: o.min_correspondences,
                 });
             }
-            let keep = ((pairs.len() as f64 * self.options.trim.clamp(0.0, 1.0)).ceil() as usize)
-                .clamp(o.min_correspondences.min(pairs.len()), pairs.len());
-            let limit = if keep < pairs.len() {
-                d2s.clear();
-                d2s.extend(pairs.iter().map(|p| p.2));
-                let (_, t, _) = d2s.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
-                *t
-            } else {
-                f64::INFINITY
-            };
+            let limit = trim_limit(
+                pairs.iter().map(|p| p.2),
+                self.options.trim,
+                o.min_correspondences,
+                &mut d2s,
+            );
             let mut sys = PointToPoint::new();
             let mut sum = 0.0;
             for &(k, j, d2) in &pairs {

@@ -159,6 +159,26 @@ pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
     dt < opts.tolerance_translation && dr < opts.tolerance_rotation
 }
 
+/// The largest error kept when trimming `errors` to the fraction `trim` of them (at
+/// least `min_keep`, at most all); +∞ when nothing is trimmed. `scratch` is reused so
+/// the per-iteration trimming allocates nothing once warmed.
+pub(crate) fn trim_limit(
+    errors: impl Iterator<Item = f64>,
+    trim: f64,
+    min_keep: usize,
+    scratch: &mut Vec<f64>,
+) -> f64 {
+    scratch.clear();
+    scratch.extend(errors);
+    let n = scratch.len();
+    let keep = ((n as f64 * trim.clamp(0.0, 1.0)).ceil() as usize).clamp(min_keep.min(n), n);
+    if keep == 0 || keep >= n {
+        return f64::INFINITY;
+    }
+    let (_, t, _) = scratch.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
+    *t
+}
+
 /// Median of absolute values (scratch is reordered).
 pub(crate) fn median_abs(v: &mut [f64]) -> f64 {
     if v.is_empty() {

@@ -1,5 +1,5 @@
 //! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
-use crate::matcher::{assess, check_inputs, converged};
+use crate::matcher::{assess, check_inputs, converged, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -83,16 +83,12 @@ impl ScanMatcher for Tangent {
                     needed: o.min_correspondences,
                 });
             }
-            let keep = ((pairs.len() as f64 * self.options.trim.clamp(0.0, 1.0)).ceil() as usize)
-                .clamp(o.min_correspondences.min(pairs.len()), pairs.len());
-            let limit = if keep < pairs.len() {
-                abs_e.clear();
-                abs_e.extend(pairs.iter().map(|p| p.4));
-                let (_, t, _) = abs_e.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
-                *t
-            } else {
-                f64::INFINITY
-            };
+            let limit = trim_limit(
+                pairs.iter().map(|p| p.4),
+                self.options.trim,
+                o.min_correspondences,
+                &mut abs_e,
+            );
             let mut sys = PointToLine::new(pose);
             for &(k, nx, ny, d, e) in &pairs {
                 if e <= limit {
