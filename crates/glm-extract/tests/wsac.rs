@@ -5,7 +5,8 @@ use glm_extract::{
     Extractor, GeTestKind, GeTestRecord, Hypotheses, LineMap, Scan, ScanGeometry, Wsac, WsacGe,
     WsacGeOptions, WsacOptions, split_segments,
 };
-use glm_fit::{Line, Pose2, rng_from_seed, tukey_weight};
+use glm_fit::{Line, LineEstimator, Pose2, Tls, rng_from_seed, tukey_weight};
+use std::f64::consts::FRAC_PI_2;
 use wsac_synth::*;
 
 /// Labels of the walls hit by at least `min` case-C beams.
@@ -23,8 +24,20 @@ fn visible(labels: &[Option<usize>], min: usize) -> Vec<usize> {
 
 /// Every visible wall is found once, every line is exact, nothing else.
 fn assert_exact(name: &str, ex: &dyn Extractor, walls: &[Wall], pose: Pose2) {
+    assert_exact_with(name, ex, walls, pose, geometry(), 361);
+}
+
+/// [`assert_exact`] with any scan geometry of `n` beams.
+fn assert_exact_with(
+    name: &str,
+    ex: &dyn Extractor,
+    walls: &[Wall],
+    pose: Pose2,
+    g: ScanGeometry,
+    n: usize,
+) {
     let mut rng = rng_from_seed(11);
-    let (scan, labels) = simulate(walls, &pose, NOISE_FREE, &mut rng);
+    let (scan, labels) = simulate_with(walls, &pose, NOISE_FREE, &mut rng, g, n);
     let truth = walls_in_sensor(walls, &pose);
     let vis = visible(&labels, 5);
     let map = ex.extract(&scan, &mut rng_from_seed(2));
@@ -103,6 +116,28 @@ fn wsac_ge_recovers_noise_free_polygons_exactly() {
     for (name, walls, pose) in worlds() {
         assert_exact(name, &WsacGe::default(), &walls, pose);
         assert_exact(name, &WsacGe::window_ablation(), &walls, pose);
+    }
+}
+
+/// A 360° scan whose seam (beam 0 at −π, the last beam just before it) falls in the
+/// middle of a wall: that wall is one line with one segment, not two.
+#[test]
+fn full_turn_seam_inside_a_wall_gives_one_line() {
+    let (walls, _) = square_room();
+    let exs: Vec<Box<dyn Extractor>> = vec![
+        Box::new(Wsac::default()),
+        Box::new(WsacGe::default()),
+        Box::new(WsacGe::window_ablation()),
+    ];
+    // Facing +x from inside the room: the seam points at the wall x = 0; then
+    // turned so that it points at a corner-free stretch of the wall y = 3.
+    for pose in [Pose2::new(1.7, 1.2, 0.0), Pose2::new(2.1, 1.1, -FRAC_PI_2)] {
+        for n in [720, 1440] {
+            for ex in &exs {
+                let name = format!("{} 360° n={n} at {pose:?}", ex.name());
+                assert_exact_with(&name, ex.as_ref(), &walls, pose, full_turn(n), n);
+            }
+        }
     }
 }
 
@@ -399,39 +434,21 @@ fn incremental_score_matches_from_scratch_at_every_step() {
 /// SPEC §4 on 50 scans of the glm-sim benchmark with the thesis noise (seed 7, the
 /// benchmark seed; defaults were chosen on other seeds and on the synthetic office).
 #[test]
-fn benchmark_precision_accuracy_and_short_walls() {
-    let scans = benchmark_scans(glm_sim::BENCHMARK_SEED);
+fn benchmark_precision_and_accuracy() {
+    let scans = benchmark_scans(glm_sim::BENCHMARK_SEED, 50);
     let exs: Vec<Box<dyn Extractor>> = vec![
         Box::new(Wsac::default()),
         Box::new(WsacGe::default()),
         glm_extract::extractor("smsm").unwrap(),
     ];
     let mut scores = Vec::new();
-    let (mut short_visible, mut short_found) = (0, 0);
-    let mut seen_labels = std::collections::BTreeSet::new();
-    let mut found_labels = std::collections::BTreeSet::new();
-    for (e, ex) in exs.iter().enumerate() {
+    for ex in &exs {
         let mut s = Score::default();
-        for (k, (scan, truth, labels)) in scans.iter().enumerate() {
-            let m = ex.extract(scan, &mut rng_from_seed(k as u64));
-            s.add(score(&m, truth));
-            if e == 0 {
-                let found: Vec<usize> = correspond(&m, truth)
-                    .into_iter()
-                    .flatten()
-                    .map(|c| c.0)
-                    .collect();
-                for label in visible(labels, 10) {
-                    if glm_sim::SHORT_WALLS.contains(&(label as u32)) {
-                        short_visible += 1;
-                        short_found += found.contains(&label) as usize;
-                        seen_labels.insert(label);
-                        if found.contains(&label) {
-                            found_labels.insert(label);
-                        }
-                    }
-                }
-            }
+        for (k, (scan, truth, _)) in scans.iter().enumerate() {
+            s.add(score(
+                &ex.extract(scan, &mut rng_from_seed(k as u64)),
+                truth,
+            ));
         }
         eprintln!(
             "{}: {} lines, precision {:.3}, mean |Δr| {:.2} mm",
@@ -442,24 +459,69 @@ fn benchmark_precision_accuracy_and_short_walls() {
         );
         scores.push(s);
     }
-    eprintln!(
-        "20 cm walls found by WSAC: {short_found} of {short_visible} (scan, wall) visible; walls seen {seen_labels:?}, found {found_labels:?}"
-    );
     let (w, g, smsm) = (scores[0], scores[1], scores[2]);
     assert!(w.extracted >= 100 && g.extracted >= 100);
     assert!(w.precision() >= 0.97, "WSAC precision {}", w.precision());
     assert!(g.precision() >= 0.93, "WSAC-GE precision {}", g.precision());
     assert!(w.mean_dr() < smsm.mean_dr(), "WSAC |Δr| vs SMSM");
     assert!(g.mean_dr() < smsm.mean_dr(), "WSAC-GE |Δr| vs SMSM");
-    assert!(short_visible > 0);
-    // Not every case: over 20 cm, σ = 2 cm puts the angle of a 10–20 point fit
-    // beyond SPEC §4's 5° gate in a good share of them, and the pillar faces (6, 17)
-    // meet at a corner inside one window. The mullions (2, 13), in line with the
-    // corridor walls, inherit those walls' fit when they are found.
-    assert!(!found_labels.is_empty(), "{found_labels:?}");
+}
+
+/// The 20 cm walls (2, 6, 13, 17) over the whole benchmark trajectory (seed 7).
+///
+/// A wall is *visible* in a scan when ≥ 10 case-C readings hit it. Over 20 cm, the
+/// 2 cm range noise leaves even the best possible fit of those readings — TLS on
+/// exactly the wall's own case-C points, which no extractor can beat on average —
+/// beyond SPEC §4's 5° gate in about a third of the visible cases, so "found in every
+/// visible scan" is not physically reachable. Checked instead: (1) as thesis table
+/// 5.3 reports them, every 20 cm wall is found in at least one scan (the thesis's WSAC
+/// finds 2, 6 and 13, not 17); (2) WSAC finds at least half of the visible cases in
+/// which the wall's own readings do determine it within SPEC §4's gates.
+#[test]
+fn short_walls_are_found_where_their_readings_determine_them() {
+    let scans = benchmark_scans(glm_sim::BENCHMARK_SEED, usize::MAX);
+    let wsac = Wsac::default();
+    let sim = glm_fit::LineSimilarity::default();
+    let (mut visible_cases, mut determined, mut found_determined) = (0, 0, 0);
+    let mut found_per_wall = [0usize; 4];
+    for (k, (scan, truth, labels)) in scans.iter().enumerate() {
+        let map = wsac.extract(scan, &mut rng_from_seed(k as u64));
+        let found: Vec<usize> = correspond(&map, truth)
+            .into_iter()
+            .flatten()
+            .map(|c| c.0)
+            .collect();
+        for (w, &label) in glm_sim::SHORT_WALLS.iter().enumerate() {
+            let label = label as usize;
+            found_per_wall[w] += found.iter().filter(|&&l| l == label).count();
+            let own: Vec<glm_fit::Point2> = (0..scan.len())
+                .filter(|&i| labels[i] == Some(label))
+                .map(|i| scan.point(i))
+                .collect();
+            if own.len() < 10 {
+                continue;
+            }
+            visible_cases += 1;
+            let wall = &truth.iter().find(|t| t.0 == label).unwrap().1;
+            let best = Tls.fit(&own, None, &mut rng_from_seed(0)).unwrap().line;
+            let d = sim.difference(&best, wall.line());
+            if d.d_alpha.abs() <= 5f64.to_radians() && d.d_r.abs() <= 0.10 {
+                determined += 1;
+                found_determined += found.contains(&label) as usize;
+            }
+        }
+    }
+    eprintln!(
+        "20 cm walls: {visible_cases} visible (scan, wall) cases, {determined} determined \
+         by their own readings, WSAC finds {found_determined} of those; lines per wall \
+         {:?} = {found_per_wall:?}",
+        glm_sim::SHORT_WALLS
+    );
+    assert!(visible_cases >= 20, "{visible_cases}");
+    assert!(found_per_wall.iter().all(|&f| f > 0), "{found_per_wall:?}");
     assert!(
-        5 * short_found >= 2 * short_visible,
-        "{short_found}/{short_visible}"
+        2 * found_determined >= determined,
+        "{found_determined}/{determined}"
     );
 }
 
@@ -468,7 +530,7 @@ fn benchmark_precision_accuracy_and_short_walls() {
 /// largest c_ij, on 50 scans of the benchmark world with a tuning seed.
 #[test]
 fn ge_reassociation_passes_improve_accuracy() {
-    let scans = benchmark_scans(12345);
+    let scans = benchmark_scans(12345, 50);
     let run = |o: WsacGeOptions| {
         let ex = WsacGe::new(o).unwrap();
         let mut s = Score::default();
@@ -545,13 +607,17 @@ fn env(name: &str, default: f64) -> f64 {
         .unwrap_or(default)
 }
 
-/// 50 scans of the glm-sim benchmark (thesis noise), as Scans with their sensor-frame
-/// truth (label, segment) and per-beam labels of case-C hits.
+/// `count` scans evenly spread over the benchmark trajectory (all of them when
+/// `count` ≥ their number), with the walls in the sensor frame and, per beam, the
+/// label of the wall a case-C reading hit.
 #[allow(clippy::type_complexity)]
-fn benchmark_scans(seed: u64) -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>, Vec<Option<usize>>)> {
+fn benchmark_scans(
+    seed: u64,
+    count: usize,
+) -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>, Vec<Option<usize>>)> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, seed).unwrap();
-    let step = sim.scans.len() / 50;
+    let step = (sim.scans.len() / count.max(1)).max(1);
     let g = ScanGeometry {
         angle_min: b.laser.angle_min,
         angle_increment: b.laser.resolution,
@@ -561,7 +627,7 @@ fn benchmark_scans(seed: u64) -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>, Vec<
     sim.scans
         .iter()
         .step_by(step)
-        .take(50)
+        .take(count)
         .map(|s| {
             let sensor_from_world = s.pose.inverse();
             let truth = b
@@ -626,7 +692,7 @@ fn tune_benchmark() {
         glm_extract::extractor("wsac-ge/no-penalty").unwrap(),
         glm_extract::extractor("wsac-ge/no-similar").unwrap(),
     ];
-    let scans = benchmark_scans(seed);
+    let scans = benchmark_scans(seed, 50);
     let repeats = env("REPEATS", 1.0) as usize;
     for ex in &exs {
         let mut s = Score::default();

@@ -20,7 +20,7 @@
 use super::refine::{Refined, refine_tukey};
 use super::{
     Hyp, RefineOptions, WsacOptionsError, check, cut_see_through, cut_segments, dist, precise,
-    tukey_unit,
+    push_pieces, tukey_unit,
 };
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -108,10 +108,12 @@ pub struct WsacGeOptions {
     /// SLD parameters of the segment penalty and of `split_segments`.
     /// Default [`SldOptions::default`].
     pub sld: SldOptions,
-    /// λ (rad): consecutive members of a row segment are also cut when farther
-    /// apart than a surface at incidence ≤ 90° − λ allows (as
+    /// λ (rad), the worst incidence the sensor still reads is 90° − λ: consecutive
+    /// members of a row segment are also cut when farther apart than a surface at
+    /// incidence ≤ 90° − λ allows, and two-point hypotheses the sensor would see
+    /// beyond that incidence are drawn again (as
     /// [`WsacOptions::min_grazing_angle`](crate::WsacOptions::min_grazing_angle)). 0
-    /// disables. Default 10° (SPEC §2.2's λ for ABD).
+    /// disables both. Default 10° (SPEC §2.2's λ for ABD).
     pub min_grazing_angle: f64,
     /// Beyond the thesis: final lines with a larger α standard deviation (rad) are
     /// not reported. Default ∞.
@@ -756,21 +758,33 @@ impl WsacGe {
     fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<Hyp> {
         let n = sc.px.len();
         let (px, py) = (&sc.px, &sc.py);
+        let sin2_lambda = self.options.min_grazing_angle.max(0.0).sin().powi(2);
+        let grazing = |h: &Hyp, a: usize, b: usize| {
+            h.grazing(0.5 * (px[a] + px[b]), 0.5 * (py[a] + py[b]), sin2_lambda)
+        };
         match self.options.hypotheses {
             Hypotheses::Points { sigma_k } => {
-                let k1 = rng.random_range(0..n);
-                let mut k2 = k1;
-                for _ in 0..8 {
-                    let z: f64 = rng.sample(StandardNormal);
-                    k2 = (k1 as f64 + sigma_k * z).round().clamp(0.0, (n - 1) as f64) as usize;
-                    if k2 != k1 {
-                        break;
+                // A pair the sensor would see at grazing incidence is drawn again
+                // (a few times): it is not a hypothesis of a readable surface.
+                for _ in 0..4 {
+                    let k1 = rng.random_range(0..n);
+                    let mut k2 = k1;
+                    for _ in 0..8 {
+                        let z: f64 = rng.sample(StandardNormal);
+                        k2 = (k1 as f64 + sigma_k * z).round().clamp(0.0, (n - 1) as f64) as usize;
+                        if k2 != k1 {
+                            break;
+                        }
+                    }
+                    if k2 == k1 {
+                        k2 = if k1 + 1 < n { k1 + 1 } else { k1 - 1 };
+                    }
+                    let h = Hyp::through(px[k1], py[k1], px[k2], py[k2])?;
+                    if !grazing(&h, k1, k2) {
+                        return Some(h);
                     }
                 }
-                if k2 == k1 {
-                    k2 = if k1 + 1 < n { k1 + 1 } else { k1 - 1 };
-                }
-                Hyp::through(px[k1], py[k1], px[k2], py[k2])
+                None
             }
             Hypotheses::Window {
                 window,
@@ -791,6 +805,9 @@ impl WsacGe {
                     let Some(h) = Hyp::through(px[a], py[a], px[b], py[b]) else {
                         continue;
                     };
+                    if grazing(&h, a, b) {
+                        continue;
+                    }
                     let cost: f64 = (start..start + w)
                         .map(|i| h.e(px[i], py[i]).powi(2).min(t2))
                         .sum();
@@ -1181,14 +1198,21 @@ impl WsacGe {
                     // Every segment carries the parameters of the whole line; stray
                     // pieces smaller than a penalty segment are left unassociated.
                     let min = o.min_points.max(o.min_segment_points).max(2);
-                    for seg in &sc.segs {
-                        let (a, b) = (sc.bucket[seg.start], sc.bucket[seg.end - 1]);
-                        let len = dist(x[b] - x[a], y[b] - y[a]);
-                        if seg.len() >= min && len >= o.min_segment_length {
-                            let pts = sc.bucket[seg.clone()].iter().copied();
-                            let _ = out.push(scan, r.line, r.covariance, pts);
-                        }
-                    }
+                    let bucket = &sc.bucket;
+                    push_pieces(
+                        scan,
+                        out,
+                        r.line,
+                        r.covariance,
+                        bucket,
+                        &sc.segs,
+                        &o.sld,
+                        |seg| {
+                            let (a, b) = (bucket[seg.start], bucket[seg.end - 1]);
+                            seg.len() >= min
+                                && dist(x[b] - x[a], y[b] - y[a]) >= o.min_segment_length
+                        },
+                    );
                     continue;
                 }
             }

@@ -137,6 +137,53 @@ fn cut_see_through(
     }
 }
 
+/// Pushes each segment `segs[k]` of `members` (scan order) that passes `keep` as its
+/// own map line carrying `line` and `cov`. On a 360° scan the last kept segment and
+/// the first one are one piece of wall when SLD (SPEC §2.3) would not break between
+/// them across the seam (at most k_d readings skipped, or closer than t_b): they are
+/// pushed as one line whose segment runs from the later piece's first point to the
+/// earlier piece's last.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn push_pieces(
+    scan: &Scan,
+    out: &mut LineMap,
+    line: glm_fit::Line,
+    cov: glm_fit::Matrix2,
+    members: &[usize],
+    segs: &[Range<usize>],
+    sld: &SldOptions,
+    keep: impl Fn(&Range<usize>) -> bool,
+) {
+    let first = segs.iter().position(&keep);
+    let last = segs.iter().rposition(&keep);
+    let seam = match (first, last) {
+        (Some(f), Some(l)) if f != l && scan.wraps_around() => {
+            let (i, j) = (members[segs[l].end - 1], members[segs[f].start]);
+            let skipped = (scan.len() - 1 - i) + j;
+            let (x, y) = (scan.x(), scan.y());
+            (skipped <= sld.max_skipped || dist(x[i] - x[j], y[i] - y[j]) <= sld.max_gap)
+                .then_some((f, l))
+        }
+        _ => None,
+    };
+    for (k, seg) in segs.iter().enumerate() {
+        if !keep(seg) || seam.is_some_and(|(f, l)| k == f || k == l) {
+            continue;
+        }
+        let _ = out.push(scan, line, cov, members[seg.clone()].iter().copied());
+    }
+    if let Some((f, l)) = seam {
+        let (later, earlier) = (&members[segs[l].clone()], &members[segs[f].clone()]);
+        let segment = glm_fit::Segment::new(
+            line,
+            scan.point(later[0]),
+            scan.point(earlier[earlier.len() - 1]),
+        );
+        let pts = later.iter().chain(earlier).copied();
+        let _ = out.push_with_segment(scan, line, cov, pts, segment);
+    }
+}
+
 /// Whether the points of one segment run along `line`: the angle between their own
 /// TLS line and `line` is at most `sigmas` standard deviations of that fit's angle
 /// (σ_α from first-order propagation with noise `sigma`), and never less than 2°.
@@ -232,9 +279,12 @@ pub struct WsacOptions {
     /// SLD parameters for cutting the gathered points into segments (SPEC §2.3).
     /// Default [`SldOptions::default`] (k_d = 2 beams, t_b = 0.25 m).
     pub sld: SldOptions,
-    /// λ (rad): beyond the thesis, consecutive members of a segment are also cut
-    /// when farther apart than a surface at incidence ≤ 90° − λ allows (see the
-    /// module docs). 0 disables. Default 10° (SPEC §2.2's λ for ABD).
+    /// λ (rad), the worst incidence the sensor still reads is 90° − λ. Beyond the
+    /// thesis, it is used twice: consecutive members of a segment are also cut when
+    /// farther apart than a surface at incidence ≤ 90° − λ allows (see
+    /// `cut_segments`), and a two-point local hypothesis the sensor would see beyond
+    /// that incidence (a line nearly along the beams) is not tried. 0 disables both.
+    /// Default 10° (SPEC §2.2's λ for ABD).
     pub min_grazing_angle: f64,
     /// Beyond the thesis: lines whose first-order standard deviation of α (rad)
     /// exceeds this are not reported (their points stay associated). Default ∞.
@@ -461,6 +511,17 @@ impl Hyp {
         x * self.c + y * self.s - self.r
     }
 
+    /// Whether the sensor would see this line at (mx, my), a point on it, at an
+    /// incidence beyond 90° − λ (`sin2_lambda` = sin² λ): the beam to (mx, my) meets
+    /// the normal at cos(incidence) = |r| / ‖m‖. Such a surface cannot be read (SPEC
+    /// §2.2, Borges & Aldon), yet two-point lines along the beams fit any compact
+    /// cluster of readings — a short wall, a chair's case-B readings — so they are
+    /// not tried.
+    #[inline]
+    fn grazing(&self, mx: f64, my: f64, sin2_lambda: f64) -> bool {
+        self.r * self.r < (mx * mx + my * my) * sin2_lambda
+    }
+
     fn line(&self) -> glm_fit::Line {
         glm_fit::Line::new(self.s.atan2(self.c), self.r)
     }
@@ -514,6 +575,7 @@ impl Wsac {
         let (x, y) = (scan.x(), scan.y());
         let nf = free.len();
         let inv_reach = 1.0 / (o.sigma * o.tukey_k);
+        let sin2_lambda = o.min_grazing_angle.max(0.0).sin().powi(2);
         let mut best: Option<(Hyp, f64)> = None;
         for _ in 0..o.trials {
             let k = rng.random_range(0..=o.max_slide);
@@ -530,6 +592,9 @@ impl Wsac {
             let Some(h) = Hyp::through(x[ia], y[ia], x[ib], y[ib]) else {
                 continue;
             };
+            if h.grazing(0.5 * (x[ia] + x[ib]), 0.5 * (y[ia] + y[ib]), sin2_lambda) {
+                continue;
+            }
             let consensus: f64 = win
                 .iter()
                 .map(|&i| tukey_unit(h.e(x[i], y[i]) * inv_reach))
@@ -639,14 +704,16 @@ impl Wsac {
         }
         if o.split_segments && kept_segs.len() > 1 {
             // Every segment carries the parameters of the whole line.
-            for seg in kept_segs.iter() {
-                let _ = out.push(
-                    scan,
-                    r.line,
-                    r.covariance,
-                    kept[seg.clone()].iter().copied(),
-                );
-            }
+            push_pieces(
+                scan,
+                out,
+                r.line,
+                r.covariance,
+                kept,
+                kept_segs,
+                &o.sld,
+                |_| true,
+            );
         } else {
             let _ = out.push(scan, r.line, r.covariance, kept.iter().copied());
         }

@@ -68,8 +68,29 @@ pub fn simulate(
     noise: Noise,
     rng: &mut GlmRng,
 ) -> (Scan, Vec<Option<usize>>) {
-    let g = geometry();
-    let n = 361;
+    simulate_with(walls, world_from_sensor, noise, rng, geometry(), 361)
+}
+
+/// A full turn of `n` beams from −π (the seam, between the last beam and the first,
+/// points backwards).
+pub fn full_turn(n: usize) -> ScanGeometry {
+    ScanGeometry {
+        angle_min: -std::f64::consts::PI,
+        angle_increment: std::f64::consts::TAU / n as f64,
+        range_min: 0.0,
+        range_max: 32.0,
+    }
+}
+
+/// [`simulate`] with any geometry of `n` beams.
+pub fn simulate_with(
+    walls: &[Wall],
+    world_from_sensor: &Pose2,
+    noise: Noise,
+    rng: &mut GlmRng,
+    g: ScanGeometry,
+    n: usize,
+) -> (Scan, Vec<Option<usize>>) {
     let mut ranges = Vec::with_capacity(n);
     let mut labels = Vec::with_capacity(n);
     let o = world_from_sensor * &Point2::origin();
