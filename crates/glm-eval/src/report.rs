@@ -499,6 +499,145 @@ pub fn table_3_1(results: &Results) -> Table {
     }
 }
 
+/// The WSAC-GE ablations of issue 5 (thesis §4.5–4.6): each variant that ran, the
+/// switches that differ (read from the extractor's own options), and its scores.
+/// WSAC is listed first for reference when it ran.
+///
+/// ```
+/// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
+/// assert!(glm_eval::report::ablation_table(&r).rows.is_empty());
+/// ```
+pub fn ablation_table(results: &Results) -> Table {
+    use glm_extract::{Hypotheses, WsacGe};
+    let headers = [
+        "variant",
+        "hypotheses",
+        "segment penalty",
+        "similar-line rejection",
+        "lines",
+        "assertiveness",
+        "recall",
+        "F1",
+        "mean abs Δr [mm]",
+        "mean abs Δα [°]",
+        "median time [ms]",
+    ]
+    .map(String::from)
+    .to_vec();
+    let variants = [
+        ("wsac", None),
+        ("wsac-ge", Some(WsacGe::default())),
+        ("wsac-ge/window", Some(WsacGe::window_ablation())),
+        ("wsac-ge/no-penalty", Some(WsacGe::no_penalty_ablation())),
+        ("wsac-ge/no-similar", Some(WsacGe::no_similar_ablation())),
+    ];
+    let on = |b: bool| if b { "on" } else { "off" }.to_string();
+    let mut rows = Vec::new();
+    for (name, ge) in &variants {
+        let Some(m) = results.method(name) else {
+            continue;
+        };
+        let (hyp, penalty, similar) = match ge {
+            None => (
+                "sliding window (alg. 9)".to_string(),
+                "—".into(),
+                "—".into(),
+            ),
+            Some(ge) => {
+                let o = ge.options();
+                let hyp = match o.hypotheses {
+                    Hypotheses::Points { sigma_k } => format!("points, σ_k = {sigma_k}"),
+                    Hypotheses::Window { window, .. } => {
+                        format!("static window, t_l = {window}")
+                    }
+                };
+                (hyp, on(o.penalty), on(o.reject_similar))
+            }
+        };
+        rows.push(vec![
+            display_name(name),
+            hyp,
+            penalty,
+            similar,
+            m.lines_total.to_string(),
+            pct(m.assertiveness),
+            pct(m.recall),
+            format!("{:.3}", m.f1),
+            opt(m.mean_abs_dr_mm, 2),
+            opt(m.mean_abs_da_deg, 3),
+            format!("{:.3}", m.median_ms),
+        ]);
+    }
+    Table {
+        caption: format!(
+            "Ablations of WSAC-GE ({}, {} scans, seed {})",
+            results.world, results.scans, results.seed
+        ),
+        headers,
+        rows,
+    }
+}
+
+/// Why [`replace_marked`] refused a document.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MarkerError {
+    /// A marker line is missing, repeated, or the end comes before the begin.
+    #[error("expected one line `{begin}` followed later by one line `{end}`")]
+    Markers {
+        /// The begin marker looked for.
+        begin: String,
+        /// The end marker looked for.
+        end: String,
+    },
+}
+
+/// Replaces what lies between the lines `<!-- glm-eval:NAME:begin -->` and
+/// `<!-- glm-eval:NAME:end -->` of a Markdown document with `body` (markers kept), so
+/// a hand-written page (e.g. docs/algorithms.md) can hold a generated table.
+///
+/// ```
+/// use glm_eval::report::replace_marked;
+/// let doc = "intro\n<!-- glm-eval:t:begin -->\nold\n<!-- glm-eval:t:end -->\nend\n";
+/// let new = replace_marked(doc, "t", "new\n").unwrap();
+/// assert_eq!(new, "intro\n<!-- glm-eval:t:begin -->\nnew\n<!-- glm-eval:t:end -->\nend\n");
+/// assert!(replace_marked("no markers", "t", "x").is_err());
+/// ```
+pub fn replace_marked(doc: &str, name: &str, body: &str) -> Result<String, MarkerError> {
+    let begin = format!("<!-- glm-eval:{name}:begin -->");
+    let end = format!("<!-- glm-eval:{name}:end -->");
+    let err = || MarkerError::Markers {
+        begin: begin.clone(),
+        end: end.clone(),
+    };
+    let find_line = |m: &str| -> Result<(usize, usize), MarkerError> {
+        let mut found = None;
+        let mut at = 0;
+        for line in doc.split_inclusive('\n') {
+            if line.trim_end() == m {
+                if found.is_some() {
+                    return Err(err());
+                }
+                found = Some((at, at + line.len()));
+            }
+            at += line.len();
+        }
+        found.ok_or_else(err)
+    };
+    let (_, b_end) = find_line(&begin)?;
+    let (e_start, _) = find_line(&end)?;
+    if e_start < b_end {
+        return Err(err());
+    }
+    let mut out = String::with_capacity(doc.len() + body.len());
+    out.push_str(&doc[..b_end]);
+    out.push_str(body);
+    if !body.is_empty() && !body.ends_with('\n') {
+        out.push('\n');
+    }
+    out.push_str(&doc[e_start..]);
+    Ok(out)
+}
+
 /// Thesis table 3.1 as published (adapted from Nguyen et al. 2005; their data).
 ///
 /// ```
@@ -721,6 +860,11 @@ pub fn report_markdown(
     s += &table_3_1(results).to_markdown();
     s += "\n";
     s += &thesis_table_3_1().to_markdown();
+    let ab = ablation_table(results);
+    if ab.rows.len() > 1 {
+        s += "\n## Ablations of WSAC-GE\n\n";
+        s += &ab.to_markdown();
+    }
     s += "\n## Table 5.3 — per wall\n\n";
     s += &table_5_3(results).to_markdown();
     s += "\n";
@@ -784,6 +928,11 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
     s += "<h2>Table 3.1 — every method</h2>\n";
     s += &table_3_1(results).to_html();
     s += &thesis_table_3_1().to_html();
+    let ab = ablation_table(results);
+    if ab.rows.len() > 1 {
+        s += "<h2>Ablations of WSAC-GE</h2>\n";
+        s += &ab.to_html();
+    }
     s += "<h2>Table 5.3 — per wall</h2>\n";
     s += &table_5_3(results).to_html();
     s += &thesis_table_5_3().to_html();
