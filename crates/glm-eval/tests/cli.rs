@@ -237,7 +237,15 @@ fn algorithms_md_gets_the_ablation_table_between_its_markers_only() {
     std::fs::write(&page, before).unwrap();
     let run = |methods: &str| {
         bin()
-            .args(["--scans", "3", "--threads", "1", "--methods", methods, "--out"])
+            .args([
+                "--scans",
+                "3",
+                "--threads",
+                "1",
+                "--methods",
+                methods,
+                "--out",
+            ])
             .arg(out.join("run"))
             .arg("--algorithms-md")
             .arg(&page)
