@@ -136,8 +136,82 @@ fn full_turn_seam_inside_a_wall_gives_one_line() {
             for ex in &exs {
                 let name = format!("{} 360° n={n} at {pose:?}", ex.name());
                 assert_exact_with(&name, ex.as_ref(), &walls, pose, full_turn(n), n);
+                // From inside a convex room every wall is seen whole: each line's
+                // segment spans its wall (the seam wall's too, across the seam).
+                let mut rng = rng_from_seed(3);
+                let (scan, _) = simulate_with(&walls, &pose, NOISE_FREE, &mut rng, full_turn(n), n);
+                let truth = walls_in_sensor(&walls, &pose);
+                let map = ex.extract(&scan, &mut rng_from_seed(2));
+                for (l, c) in map.lines().iter().zip(correspond(&map, &truth)) {
+                    let wall = &truth[c.unwrap().0].1;
+                    assert!(
+                        l.segment.length() >= 0.9 * wall.length(),
+                        "{name}: segment {:.3} m of a {:.3} m wall",
+                        l.segment.length(),
+                        wall.length()
+                    );
+                }
             }
         }
+    }
+}
+
+/// A short wall right behind the sensor of a 360° scan: its readings sit at both ends
+/// of the scan, close enough (≤ t_b) for SLD to keep them as one piece. The segment
+/// must span the wall, not the two readings either side of the seam, and the size
+/// and density gates must see the whole piece. WSAC: a 20 cm wall, default options;
+/// WSAC-GE (which leaves 20 cm walls out, as in the thesis): a 0.6 m wall with
+/// t_b = 1 m (one piece) and with the default t_b (two pieces joined at the seam).
+#[test]
+fn full_turn_short_wall_across_the_seam_spans_its_length() {
+    let n = 720;
+    let pose = Pose2::new(1.7, 1.2, 0.0);
+    let stub_lengths = |half: f64, ex: &dyn Extractor, seed: u64| -> Vec<f64> {
+        let (mut walls, _) = square_room();
+        walls.push(wall(4, 0.7, 1.2 - half, 0.7, 1.2 + half));
+        let mut rng = rng_from_seed(3);
+        let (scan, labels) = simulate_with(&walls, &pose, NOISE_FREE, &mut rng, full_turn(n), n);
+        assert!(labels[0] == Some(4) && labels[n - 1] == Some(4));
+        let truth = walls_in_sensor(&walls, &pose);
+        let map = ex.extract(&scan, &mut rng_from_seed(seed));
+        map.lines()
+            .iter()
+            .zip(correspond(&map, &truth))
+            .filter(|(_, c)| c.is_some_and(|c| c.0 == 4))
+            .map(|(l, _)| l.segment.length())
+            .collect()
+    };
+    let got = stub_lengths(0.1, &Wsac::default(), 2);
+    assert!(
+        got.len() == 1 && got[0] > 0.17 && got[0] <= 0.2 + 1e-9,
+        "wsac: {got:?}"
+    );
+    let wide = WsacGeOptions {
+        sld: glm_extract::SldOptions {
+            max_gap: 1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    for ge in [WsacGe::new(wide).unwrap(), WsacGe::default()] {
+        let mut found = 0;
+        for seed in 0..10 {
+            let got = stub_lengths(0.3, &ge, seed);
+            assert!(got.len() <= 1, "{:?}: {got:?}", ge.options().sld);
+            if let Some(&len) = got.first() {
+                assert!(
+                    len > 0.55 && len <= 0.6 + 1e-9,
+                    "{:?}: {len}",
+                    ge.options().sld
+                );
+                found += 1;
+            }
+        }
+        assert!(
+            found >= 8,
+            "{:?}: found in {found} of 10 seeds",
+            ge.options().sld
+        );
     }
 }
 

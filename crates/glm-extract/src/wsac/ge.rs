@@ -19,8 +19,8 @@
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::{Refined, refine_tukey};
 use super::{
-    Hyp, RefineOptions, WsacOptionsError, check, cut_see_through, cut_segments, dist, precise,
-    push_pieces, tukey_unit,
+    Hyp, RefineOptions, WsacOptionsError, check, cut_see_through, cut_segments, dist, piece_ends,
+    precise, push_piece, push_pieces, tukey_unit,
 };
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -386,6 +386,8 @@ struct GeScratch {
     px: Vec<f64>,
     py: Vec<f64>,
     sidx: Vec<usize>,
+    // The scan is a full turn (its last reading neighbours its first).
+    wraps: bool,
     // W, point-major: wd[i * MAX_LINES + j].
     wd: Vec<f64>,
     mask: Vec<u64>,
@@ -443,6 +445,7 @@ impl GeScratch {
         self.px.clear();
         self.py.clear();
         self.sidx.clear();
+        self.wraps = scan.wraps_around();
         for &i in scan.valid_indices() {
             self.px.push(scan.x()[i]);
             self.py.push(scan.y()[i]);
@@ -771,7 +774,14 @@ impl WsacGe {
                     let mut k2 = k1;
                     for _ in 0..8 {
                         let z: f64 = rng.sample(StandardNormal);
-                        k2 = (k1 as f64 + sigma_k * z).round().clamp(0.0, (n - 1) as f64) as usize;
+                        let k = (k1 as f64 + sigma_k * z).round();
+                        // On a 360° scan the first readings' neighbours include the
+                        // last ones: k₂ wraps around instead of being clamped.
+                        k2 = if sc.wraps {
+                            k.rem_euclid(n as f64) as usize
+                        } else {
+                            k.clamp(0.0, (n - 1) as f64) as usize
+                        };
                         if k2 != k1 {
                             break;
                         }
@@ -852,8 +862,12 @@ impl WsacGe {
             &mut sc.tmp,
         );
         for seg in &sc.segs {
-            let (a, b) = (sc.q_idx[seg.start] as usize, sc.q_idx[seg.end - 1] as usize);
-            let beams = (sc.sidx[b] - sc.sidx[a] + 1) as f64;
+            let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
+            let (a, b) = (
+                sc.q_idx[seg.start + ka] as usize,
+                sc.q_idx[seg.start + kb] as usize,
+            );
+            let beams = beams as f64;
             let factor = if seg.len() < o.penalty_min_points
                 || (seg.len() as f64) < o.penalty_min_density * beams
             {
@@ -1115,9 +1129,11 @@ impl WsacGe {
                     sc.kept.clear();
                     let min = o.min_points.max(o.min_segment_points).max(2);
                     for seg in &sc.segs {
-                        let (a, b) = (sc.bucket[seg.start], sc.bucket[seg.end - 1]);
+                        let piece = &sc.bucket[seg.clone()];
+                        let (ka, kb, beams) = piece_ends(scan, piece);
+                        let (a, b) = (piece[ka], piece[kb]);
                         let len = dist(x[b] - x[a], y[b] - y[a]);
-                        let density = seg.len() as f64 / (b - a + 1) as f64;
+                        let density = seg.len() as f64 / beams as f64;
                         if seg.len() >= min
                             && len >= o.min_segment_length
                             && density >= o.penalty_min_density
@@ -1208,7 +1224,9 @@ impl WsacGe {
                         &sc.segs,
                         &o.sld,
                         |seg| {
-                            let (a, b) = (bucket[seg.start], bucket[seg.end - 1]);
+                            let piece = &bucket[seg.clone()];
+                            let (ka, kb, _) = piece_ends(scan, piece);
+                            let (a, b) = (piece[ka], piece[kb]);
                             seg.len() >= min
                                 && dist(x[b] - x[a], y[b] - y[a]) >= o.min_segment_length
                         },
@@ -1216,7 +1234,7 @@ impl WsacGe {
                     continue;
                 }
             }
-            let _ = out.push(scan, r.line, r.covariance, sc.bucket.iter().copied());
+            push_piece(scan, out, r.line, r.covariance, &sc.bucket);
         }
     }
 }

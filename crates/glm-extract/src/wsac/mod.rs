@@ -126,9 +126,15 @@ fn cut_see_through(
     tmp.append(segs);
     for seg in tmp.drain(..) {
         let mut start = seg.start;
+        // A piece crossing the seam of a 360° scan has its outside between two of its
+        // members: that gap is not an opening.
+        let (outside, _, _) = piece_ends(scan, &members[seg.clone()]);
         for k in seg.start + 1..seg.end {
             let (i, j) = (members[k - 1], members[k]);
-            if j > i + 1 && (i + 1..j).any(|b| valid[b] && sign * line.e(x[b], y[b]) > margin) {
+            if k - seg.start != outside
+                && j > i + 1
+                && (i + 1..j).any(|b| valid[b] && sign * line.e(x[b], y[b]) > margin)
+            {
                 segs.push(start..k);
                 start = k;
             }
@@ -170,7 +176,7 @@ pub(crate) fn push_pieces(
         if !keep(seg) || seam.is_some_and(|(f, l)| k == f || k == l) {
             continue;
         }
-        let _ = out.push(scan, line, cov, members[seg.clone()].iter().copied());
+        push_piece(scan, out, line, cov, &members[seg.clone()]);
     }
     if let Some((f, l)) = seam {
         let (later, earlier) = (&members[segs[l].clone()], &members[segs[f].clone()]);
@@ -182,6 +188,48 @@ pub(crate) fn push_pieces(
         let pts = later.iter().chain(earlier).copied();
         let _ = out.push_with_segment(scan, line, cov, pts, segment);
     }
+}
+
+/// The ends of a piece of a line — positions (ka, kb) in `piece`, scan indices in
+/// scan order, at least one — and the beams it spans. On a 360° scan a piece that
+/// holds both the first and the last readings crosses the seam (SLD, SPEC §2.3, keeps
+/// the two sides together when they are within t_b): its ends are then the members on
+/// either side of the widest gap between consecutive members, seam included — a
+/// straight wall subtends less than 180°, so that gap is its outside.
+#[inline]
+pub(crate) fn piece_ends(scan: &Scan, piece: &[usize]) -> (usize, usize, usize) {
+    let m = piece.len();
+    let (first, last) = (piece[0], piece[m - 1]);
+    if !scan.wraps_around() || m < 2 {
+        return (0, m - 1, last - first + 1);
+    }
+    let mut widest = scan.len() - 1 - last + first;
+    let (mut ka, mut kb) = (0, m - 1);
+    for k in 1..m {
+        let gap = piece[k] - piece[k - 1] - 1;
+        if gap > widest {
+            (widest, ka, kb) = (gap, k, k - 1);
+        }
+    }
+    (ka, kb, scan.len() - widest)
+}
+
+/// Pushes `members` (scan order, ≥ 2 of them) as one map line carrying `line` and
+/// `cov`, its segment between the piece's ends ([`piece_ends`]: across the seam of a
+/// 360° scan when the piece crosses it).
+pub(crate) fn push_piece(
+    scan: &Scan,
+    out: &mut LineMap,
+    line: glm_fit::Line,
+    cov: glm_fit::Matrix2,
+    members: &[usize],
+) {
+    if members.is_empty() {
+        return;
+    }
+    let (ka, kb, _) = piece_ends(scan, members);
+    let segment = glm_fit::Segment::new(line, scan.point(members[ka]), scan.point(members[kb]));
+    let _ = out.push_with_segment(scan, line, cov, members.iter().copied(), segment);
 }
 
 /// Whether the points of one segment run along `line`: the angle between their own
@@ -652,9 +700,11 @@ impl Wsac {
             kept.clear();
             kept_segs.clear();
             for seg in segs.iter() {
-                let (first, last) = (members[seg.start], members[seg.end - 1]);
+                let piece = &members[seg.clone()];
+                let (ka, kb, beams) = piece_ends(scan, piece);
+                let (first, last) = (piece[ka], piece[kb]);
                 let len = dist(x[last] - x[first], y[last] - y[first]);
-                let density = seg.len() as f64 / (last - first + 1) as f64;
+                let density = seg.len() as f64 / beams as f64;
                 if seg.len() >= o.min_segment_points.max(2)
                     && len >= o.min_segment_length
                     && density >= o.min_segment_density
@@ -715,7 +765,7 @@ impl Wsac {
                 |_| true,
             );
         } else {
-            let _ = out.push(scan, r.line, r.covariance, kept.iter().copied());
+            push_piece(scan, out, r.line, r.covariance, kept);
         }
         true
     }
