@@ -19,8 +19,8 @@
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::{Refined, refine_tukey};
 use super::{
-    Hyp, RefineOptions, WsacOptionsError, check, cut_see_through, cut_segments, dist, piece_ends,
-    precise, push_piece, push_pieces, tukey_unit,
+    Hyp, RefineOptions, SharedOptions, WsacOptionsError, check, cut_see_through, cut_segments,
+    dist, piece_ends, precise, push_piece, push_pieces, tukey_unit,
 };
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -231,8 +231,19 @@ impl WsacGeOptions {
     /// ```
     pub fn validate(&self) -> Result<(), WsacOptionsError> {
         let pos = |v: f64| v.is_finite() && v > 0.0;
-        check(pos(self.sigma), "sigma", "finite and positive")?;
-        check(pos(self.tukey_k), "tukey_k", "finite and positive")?;
+        SharedOptions {
+            sigma: self.sigma,
+            tukey_k: self.tukey_k,
+            min_segment_length: self.min_segment_length,
+            min_grazing_angle: self.min_grazing_angle,
+            max_alpha_std: self.max_alpha_std,
+            max_r_std: self.max_r_std,
+            passes: self.passes,
+            see_through_margin: self.see_through_margin,
+            refine: &self.refine,
+            sld: &self.sld,
+        }
+        .validate()?;
         check(
             self.t_c.is_finite() && self.t_c >= 0.0,
             "t_c",
@@ -250,37 +261,9 @@ impl WsacGeOptions {
             "in [0, 1]",
         )?;
         check(
-            self.refine.tolerance.is_finite() && self.refine.tolerance >= 0.0,
-            "refine.tolerance",
-            "finite and non-negative",
-        )?;
-        check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")?;
-        check(self.passes >= 1, "passes", "at least 1")?;
-        check(
-            self.see_through_margin > 0.0,
-            "see_through_margin",
-            "positive (∞ disables)",
-        )?;
-        check(
             self.regather_band.is_finite() && self.regather_band > 0.0,
             "regather_band",
             "finite and positive",
-        )?;
-        check(
-            self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
-            "min_segment_length",
-            "finite and non-negative",
-        )?;
-        check(
-            self.min_grazing_angle.is_finite()
-                && self.min_grazing_angle < std::f64::consts::FRAC_PI_2,
-            "min_grazing_angle",
-            "finite and below 90°",
-        )?;
-        check(
-            self.max_alpha_std >= 0.0 && self.max_r_std >= 0.0,
-            "max_alpha_std/max_r_std",
-            "non-negative",
         )?;
         check(
             self.penalty_min_density.is_finite() && (0.0..=1.0).contains(&self.penalty_min_density),
@@ -757,6 +740,44 @@ impl WsacGe {
         out.finish(scan);
     }
 
+    /// Cuts `sc.bucket` (the points of line `j`, scan order) into `sc.segs`: SLD
+    /// with the incidence bound, then the see-through cut against the refined line.
+    fn cut_bucket(&self, scan: &Scan, sc: &mut GeScratch, j: usize) {
+        let o = &self.options;
+        cut_segments(
+            scan,
+            &sc.bucket,
+            &o.sld,
+            o.min_grazing_angle,
+            o.sigma,
+            &mut sc.segs,
+            &mut sc.tmp,
+        );
+        cut_see_through(
+            scan,
+            &sc.bucket,
+            &sc.fit_h[j],
+            o.see_through_margin,
+            &mut sc.segs,
+            &mut sc.tmp,
+        );
+    }
+
+    /// Whether a piece of a line (scan indices, scan order) is large enough to
+    /// report: `min_points` and `min_segment_points` points, `min_segment_length`
+    /// long and, with `dense`, filling `penalty_min_density` of the beams it spans.
+    fn reportable(&self, scan: &Scan, piece: &[usize], dense: bool) -> bool {
+        let o = &self.options;
+        if piece.len() < o.min_points.max(o.min_segment_points).max(2) {
+            return false;
+        }
+        let (ka, kb, beams) = piece_ends(scan, piece);
+        let (a, b) = (piece[ka], piece[kb]);
+        let (x, y) = (scan.x(), scan.y());
+        dist(x[b] - x[a], y[b] - y[a]) >= o.min_segment_length
+            && (!dense || piece.len() as f64 / beams as f64 >= o.penalty_min_density)
+    }
+
     /// A hypothesis (algorithm 12 or the static window).
     fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<Hyp> {
         let n = sc.px.len();
@@ -1109,36 +1130,12 @@ impl WsacGe {
                     sc.lines[j]
                 } else {
                     // Fit only the points of segments that can be reported.
-                    cut_segments(
-                        scan,
-                        &sc.bucket,
-                        &o.sld,
-                        o.min_grazing_angle,
-                        o.sigma,
-                        &mut sc.segs,
-                        &mut sc.tmp,
-                    );
-                    cut_see_through(
-                        scan,
-                        &sc.bucket,
-                        &sc.fit_h[j],
-                        o.see_through_margin,
-                        &mut sc.segs,
-                        &mut sc.tmp,
-                    );
+                    self.cut_bucket(scan, sc, j);
                     sc.kept.clear();
-                    let min = o.min_points.max(o.min_segment_points).max(2);
                     for seg in &sc.segs {
                         let piece = &sc.bucket[seg.clone()];
-                        let (ka, kb, beams) = piece_ends(scan, piece);
-                        let (a, b) = (piece[ka], piece[kb]);
-                        let len = dist(x[b] - x[a], y[b] - y[a]);
-                        let density = seg.len() as f64 / beams as f64;
-                        if seg.len() >= min
-                            && len >= o.min_segment_length
-                            && density >= o.penalty_min_density
-                        {
-                            sc.kept.extend_from_slice(&sc.bucket[seg.clone()]);
+                        if self.reportable(scan, piece, true) {
+                            sc.kept.extend_from_slice(piece);
                         }
                     }
                     if sc.kept.len() < min_points {
@@ -1193,27 +1190,10 @@ impl WsacGe {
                 continue;
             }
             if o.split_segments {
-                cut_segments(
-                    scan,
-                    &sc.bucket,
-                    &o.sld,
-                    o.min_grazing_angle,
-                    o.sigma,
-                    &mut sc.segs,
-                    &mut sc.tmp,
-                );
-                cut_see_through(
-                    scan,
-                    &sc.bucket,
-                    &sc.fit_h[j],
-                    o.see_through_margin,
-                    &mut sc.segs,
-                    &mut sc.tmp,
-                );
+                self.cut_bucket(scan, sc, j);
                 if sc.segs.len() > 1 {
                     // Every segment carries the parameters of the whole line; stray
                     // pieces smaller than a penalty segment are left unassociated.
-                    let min = o.min_points.max(o.min_segment_points).max(2);
                     let bucket = &sc.bucket;
                     push_pieces(
                         scan,
@@ -1223,13 +1203,7 @@ impl WsacGe {
                         bucket,
                         &sc.segs,
                         &o.sld,
-                        |seg| {
-                            let piece = &bucket[seg.clone()];
-                            let (ka, kb, _) = piece_ends(scan, piece);
-                            let (a, b) = (piece[ka], piece[kb]);
-                            seg.len() >= min
-                                && dist(x[b] - x[a], y[b] - y[a]) >= o.min_segment_length
-                        },
+                        |seg| self.reportable(scan, &bucket[seg.clone()], false),
                     );
                     continue;
                 }
