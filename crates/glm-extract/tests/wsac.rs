@@ -6,6 +6,7 @@ use glm_extract::{
     WsacGeOptions, WsacOptions, split_segments,
 };
 use glm_fit::{Line, LineEstimator, Pose2, Tls, rng_from_seed, tukey_weight};
+use rand::RngExt;
 use std::f64::consts::FRAC_PI_2;
 use wsac_synth::*;
 
@@ -820,4 +821,48 @@ fn wsac_cuts_where_beams_see_through_the_line() {
     for l in cut.lines() {
         assert!((l.line.r() - 1.0).abs() < 1e-9);
     }
+}
+
+/// A door recessed 4 cm into a wall 2 m ahead (SPEC §3's "two very close parallel
+/// lines"), thesis noise: with the step test WSAC reports the door as its own line in
+/// most scans; without it (`step_window = 0`) the band takes the door into the wall's
+/// line and one segment spans wall, door and wall.
+#[test]
+fn wsac_takes_a_recessed_door_off_its_wall() {
+    let walls = vec![
+        wall(0, -3.0, 2.0, -0.8, 2.0),
+        wall(1, -0.8, 2.04, 0.8, 2.04),
+        wall(2, 0.8, 2.0, 3.0, 2.0),
+    ];
+    let no_step = Wsac::new(WsacOptions {
+        step_window: 0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut rng = rng_from_seed(8);
+    let (mut with, mut without, mut false_lines) = (0, 0, 0);
+    let trials = 40usize;
+    for k in 0..trials as u64 {
+        let pose = Pose2::new(
+            rng.random_range(-0.5..0.5),
+            rng.random_range(-0.3..0.3),
+            FRAC_PI_2,
+        );
+        let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
+        let truth = walls_in_sensor(&walls, &pose);
+        let door = |m: &LineMap| correspond(m, &truth).iter().flatten().any(|c| c.0 == 1);
+        let m = Wsac::default().extract(&scan, &mut rng_from_seed(k));
+        with += door(&m) as usize;
+        false_lines += correspond(&m, &truth)
+            .iter()
+            .filter(|c| c.is_none())
+            .count();
+        without += door(&no_step.extract(&scan, &mut rng_from_seed(k))) as usize;
+    }
+    eprintln!(
+        "door found in {with}/{trials} scans with the step test, {without} without; {false_lines} false lines"
+    );
+    assert!(with * 10 >= trials * 8, "{with}/{trials}");
+    assert!(with >= without + trials / 4, "{with} vs {without}");
+    assert!(false_lines * 10 <= trials, "{false_lines}");
 }

@@ -421,6 +421,18 @@ pub struct WsacOptions {
     /// sides). Readings in front (occlusions) never cut. ∞ disables. Default 0.12 m
     /// (6σ: a wall reading beyond the line by 6σ is practically impossible).
     pub see_through_margin: f64,
+    /// Beyond the thesis, with `step_sigmas`: after the final refinement, every run
+    /// of this many consecutive members (points, within one segment) whose mean
+    /// residual exceeds `step_sigmas · σ / √step_window` in magnitude is taken off the
+    /// line — a surface a few cm in front of or behind it, such as a recessed door,
+    /// that the band t lets in and that would make one segment of three walls. The
+    /// points stay unassociated (free for their own line) and the line is cut and
+    /// refined again without them. Fewer than 2 disables. Default 12.
+    pub step_window: usize,
+    /// The z-score of the window mean that marks a run as off the line (see
+    /// `step_window`); ∞ disables. Default 4 (about 6·10⁻⁵ of the windows of a
+    /// straight wall with Gaussian noise σ; 2.3 cm with σ = 2 cm and 12 points).
+    pub step_sigmas: f64,
     /// IRLS refinement options.
     pub refine: RefineOptions,
     /// Beyond the thesis: report each surviving SLD segment of a line as its own map
@@ -450,6 +462,14 @@ impl Default for WsacOptions {
             min_segment_density: 0.3,
             passes: 3,
             see_through_margin: 0.12,
+            step_window: std::env::var("STEPW")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(12),
+            step_sigmas: std::env::var("STEPZ")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(4.0),
             refine: RefineOptions::default(),
             split_segments: true,
         }
@@ -499,6 +519,11 @@ impl WsacOptions {
         check(
             self.max_misalignment > 0.0,
             "max_misalignment",
+            "positive (∞ disables)",
+        )?;
+        check(
+            self.step_sigmas > 0.0,
+            "step_sigmas",
             "positive (∞ disables)",
         )
     }
@@ -680,6 +705,54 @@ impl Wsac {
         best
     }
 
+    /// Cuts `members` (scan order, near `h`) into segments and keeps in `kept` (with
+    /// their ranges in `kept_segs`) those large and dense enough and, when
+    /// `check_aligned`, running along `line`.
+    #[allow(clippy::too_many_arguments)]
+    fn select(
+        &self,
+        scan: &Scan,
+        members: &[usize],
+        h: &Hyp,
+        line: &glm_fit::Line,
+        check_aligned: bool,
+        segs: &mut Vec<Range<usize>>,
+        tmp: &mut Vec<Range<usize>>,
+        kept: &mut Vec<usize>,
+        kept_segs: &mut Vec<Range<usize>>,
+    ) {
+        let o = &self.options;
+        let (x, y) = (scan.x(), scan.y());
+        cut_segments(
+            scan,
+            members,
+            &o.sld,
+            o.min_grazing_angle,
+            o.sigma,
+            segs,
+            tmp,
+        );
+        cut_see_through(scan, members, h, o.see_through_margin, segs, tmp);
+        kept.clear();
+        kept_segs.clear();
+        for seg in segs.iter() {
+            let piece = &members[seg.clone()];
+            let (ka, kb, beams) = piece_ends(scan, piece);
+            let (first, last) = (piece[ka], piece[kb]);
+            let len = dist(x[last] - x[first], y[last] - y[first]);
+            let density = seg.len() as f64 / beams as f64;
+            if seg.len() >= o.min_segment_points.max(2)
+                && len >= o.min_segment_length
+                && density >= o.min_segment_density
+                && (!check_aligned || aligned(x, y, piece, line, o.sigma, o.max_misalignment))
+            {
+                let st = kept.len();
+                kept.extend_from_slice(piece);
+                kept_segs.push(st..kept.len());
+            }
+        }
+    }
+
     /// Algorithm 10 step 3: gather, prune, refine (repeated `passes` times), then
     /// associate and add to the map. False when fewer than two points survive.
     fn global(&self, scan: &Scan, hyp: Hyp, sc: &mut WsacScratch, out: &mut LineMap) -> bool {
@@ -713,42 +786,17 @@ impl Wsac {
                     .copied()
                     .filter(|&i| h.e(x[i], y[i]).abs() < o.band),
             );
-            cut_segments(
+            self.select(
                 scan,
                 members,
-                &o.sld,
-                o.min_grazing_angle,
-                o.sigma,
+                &h,
+                &line,
+                pass > 0,
                 segs,
                 tmp,
+                kept,
+                kept_segs,
             );
-            cut_see_through(scan, members, &h, o.see_through_margin, segs, tmp);
-            kept.clear();
-            kept_segs.clear();
-            for seg in segs.iter() {
-                let piece = &members[seg.clone()];
-                let (ka, kb, beams) = piece_ends(scan, piece);
-                let (first, last) = (piece[ka], piece[kb]);
-                let len = dist(x[last] - x[first], y[last] - y[first]);
-                let density = seg.len() as f64 / beams as f64;
-                if seg.len() >= o.min_segment_points.max(2)
-                    && len >= o.min_segment_length
-                    && density >= o.min_segment_density
-                    && (pass == 0
-                        || aligned(
-                            x,
-                            y,
-                            &members[seg.clone()],
-                            &line,
-                            o.sigma,
-                            o.max_misalignment,
-                        ))
-                {
-                    let st = kept.len();
-                    kept.extend_from_slice(&members[seg.clone()]);
-                    kept_segs.push(st..kept.len());
-                }
-            }
             if kept.len() < 2 {
                 return false;
             }
@@ -769,9 +817,63 @@ impl Wsac {
             return false;
         }
         // The support is settled: refine to convergence.
-        let Some(r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &o.refine, resid) else {
+        let Some(mut r) = refine_tukey(x, y, kept, line, o.sigma, o.tukey_k, &o.refine, resid)
+        else {
             return false;
         };
+        if o.step_window >= 2 && o.step_sigmas.is_finite() {
+            // Beyond the thesis: drop the runs of points that sit off the refined line
+            // as a group (a door recessed a few cm in its wall, SPEC §3): they stay
+            // unassociated, free to make their own line, and the line is refined on
+            // the rest.
+            let w = o.step_window;
+            let (sn, cs) = r.line.alpha().sin_cos();
+            let hr = Hyp {
+                c: cs,
+                s: sn,
+                r: r.line.r(),
+            };
+            let limit = o.step_sigmas * o.sigma / (w as f64).sqrt();
+            prev.clear();
+            prev.resize(kept.len(), 0);
+            let mut off = 0usize;
+            for seg in kept_segs.iter().filter(|seg| seg.len() >= w) {
+                let e = |k: usize| hr.e(x[kept[k]], y[kept[k]]);
+                let mut sum: f64 = (seg.start..seg.start + w).map(e).sum();
+                for k in seg.start..=seg.end - w {
+                    if k > seg.start {
+                        sum += e(k + w - 1) - e(k - 1);
+                    }
+                    // The window's mean residual against its z-score limit.
+                    if sum.abs() > limit * w as f64 {
+                        for f in &mut prev[k..k + w] {
+                            off += (*f == 0) as usize;
+                            *f = 1;
+                        }
+                    }
+                }
+            }
+            if off > 0 {
+                members.clear();
+                members.extend(
+                    kept.iter()
+                        .zip(prev.iter())
+                        .filter(|p| *p.1 == 0)
+                        .map(|p| *p.0),
+                );
+                let line0 = r.line;
+                self.select(scan, members, &hr, &line0, true, segs, tmp, kept, kept_segs);
+                if kept.len() < 2 {
+                    return false;
+                }
+                let Some(again) =
+                    refine_tukey(x, y, kept, line0, o.sigma, o.tukey_k, &o.refine, resid)
+                else {
+                    return false;
+                };
+                r = again;
+            }
+        }
         for &i in kept.iter() {
             assoc[i] = true;
         }
