@@ -866,3 +866,51 @@ fn wsac_takes_a_recessed_door_off_its_wall() {
     assert!(with >= without + trials / 4, "{with} vs {without}");
     assert!(false_lines * 10 <= trials, "{false_lines}");
 }
+
+/// The same door for WSAC-GE: its similar-line rejection keeps the door (4 cm from
+/// the wall's line) out of the map, but with the step test the door's points leave
+/// the wall's line, so both walls beside it are reported as themselves instead of
+/// one segment spanning wall, door and wall that matches none.
+#[test]
+fn wsac_ge_takes_a_recessed_door_off_its_wall() {
+    let walls = vec![
+        wall(0, -3.0, 2.0, -0.8, 2.0),
+        wall(1, -0.8, 2.04, 0.8, 2.04),
+        wall(2, 0.8, 2.0, 3.0, 2.0),
+    ];
+    let no_step = WsacGe::new(WsacGeOptions {
+        step_window: 0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut rng = rng_from_seed(8);
+    let trials = 40usize;
+    let (mut with, mut without) = ((0, 0), (0, 0));
+    for k in 0..trials as u64 {
+        let pose = Pose2::new(
+            rng.random_range(-0.5..0.5),
+            rng.random_range(-0.3..0.3),
+            FRAC_PI_2,
+        );
+        let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
+        let truth = walls_in_sensor(&walls, &pose);
+        let count = |m: &LineMap| {
+            let c = correspond(m, &truth);
+            let sides = [0, 2]
+                .iter()
+                .filter(|&&w| c.iter().flatten().any(|c| c.0 == w))
+                .count();
+            (sides, c.iter().filter(|c| c.is_none()).count())
+        };
+        let a = count(&WsacGe::default().extract(&scan, &mut rng_from_seed(k)));
+        let b = count(&no_step.extract(&scan, &mut rng_from_seed(k)));
+        with = (with.0 + a.0, with.1 + a.1);
+        without = (without.0 + b.0, without.1 + b.1);
+    }
+    eprintln!(
+        "(side walls found, false lines) with the step test {with:?}, without {without:?} over {trials} scans"
+    );
+    assert!(with.0 * 10 >= 2 * trials * 9, "{with:?}");
+    assert!(with.1 * 10 <= trials, "{with:?}");
+    assert!(without.1 >= with.1 + trials / 4, "{with:?} vs {without:?}");
+}

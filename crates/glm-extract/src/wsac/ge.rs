@@ -20,7 +20,7 @@
 use super::refine::{Refined, refine_tukey};
 use super::{
     Hyp, RefineOptions, SharedOptions, WsacOptionsError, check, cut_see_through, cut_segments,
-    dist, piece_ends, precise, push_piece, push_pieces, tukey_unit,
+    dist, flag_steps, piece_ends, precise, push_piece, push_pieces, tukey_unit,
 };
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -115,6 +115,14 @@ pub struct WsacGeOptions {
     /// [`WsacOptions::min_grazing_angle`](crate::WsacOptions::min_grazing_angle)). 0
     /// disables both. Default 10° (SPEC §2.2's λ for ABD).
     pub min_grazing_angle: f64,
+    /// Beyond the thesis, as
+    /// [`WsacOptions::step_window`](crate::WsacOptions::step_window): runs of this many
+    /// consecutive points of a final line whose mean residual is off by more than
+    /// `step_sigmas · σ / √step_window` leave the line (unassociated) before it is
+    /// refined and reported. Fewer than 2 disables. Default 12.
+    pub step_window: usize,
+    /// z-score of the step test; ∞ disables. Default 4.
+    pub step_sigmas: f64,
     /// Beyond the thesis: final lines with a larger α standard deviation (rad) are
     /// not reported. Default ∞.
     pub max_alpha_std: f64,
@@ -216,6 +224,14 @@ impl Default for WsacGeOptions {
             regather_band: 0.06,
             merge_similar: true,
             see_through_margin: 0.12,
+            step_window: std::env::var("GSTEPW")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(12),
+            step_sigmas: std::env::var("GSTEPZ")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(4.0),
         }
     }
 }
@@ -244,6 +260,11 @@ impl WsacGeOptions {
             sld: &self.sld,
         }
         .validate()?;
+        check(
+            self.step_sigmas > 0.0,
+            "step_sigmas",
+            "positive (∞ disables)",
+        )?;
         check(
             self.t_c.is_finite() && self.t_c >= 0.0,
             "t_c",
@@ -391,6 +412,7 @@ struct GeScratch {
     assign: Vec<u8>,
     bucket: Vec<usize>,
     kept: Vec<usize>,
+    flags: Vec<usize>,
     resid: Vec<f64>,
     // Refined line of each map row (final stage), as (cos α, sin α, r) too.
     fits: Vec<Option<Refined>>,
@@ -1188,6 +1210,57 @@ impl WsacGe {
             }
             if !precise(&r.covariance, o.max_alpha_std, o.max_r_std) {
                 continue;
+            }
+            let mut r = r;
+            if o.step_window >= 2 && o.step_sigmas.is_finite() {
+                // Beyond the thesis, as WSAC: runs of points off the refined line as a
+                // group (a recessed door) leave it; the line is refined without them.
+                self.cut_bucket(scan, sc, j);
+                let off = flag_steps(
+                    scan,
+                    &sc.bucket,
+                    &sc.segs,
+                    &sc.fit_h[j],
+                    o.step_window,
+                    o.step_sigmas * o.sigma,
+                    &mut sc.flags,
+                );
+                if off > 0 {
+                    sc.kept.clear();
+                    sc.kept.extend(
+                        sc.bucket
+                            .iter()
+                            .zip(&sc.flags)
+                            .filter(|p| *p.1 == 0)
+                            .map(|p| *p.0),
+                    );
+                    std::mem::swap(&mut sc.bucket, &mut sc.kept);
+                    if sc.bucket.len() < min_points {
+                        continue;
+                    }
+                    let Some(again) = refine_tukey(
+                        x,
+                        y,
+                        &sc.bucket,
+                        r.line,
+                        o.sigma,
+                        o.tukey_k,
+                        &o.refine,
+                        &mut sc.resid,
+                    ) else {
+                        continue;
+                    };
+                    if !precise(&again.covariance, o.max_alpha_std, o.max_r_std) {
+                        continue;
+                    }
+                    r = again;
+                    let (s, c) = r.line.alpha().sin_cos();
+                    sc.fit_h[j] = Hyp {
+                        c,
+                        s,
+                        r: r.line.r(),
+                    };
+                }
             }
             if o.split_segments {
                 self.cut_bucket(scan, sc, j);

@@ -283,6 +283,47 @@ pub(crate) fn push_piece(
     let _ = out.push_with_segment(scan, line, cov, members.iter().copied(), segment);
 }
 
+/// The step test (beyond the thesis): marks in `flags` (one per point of `pts`, 1 =
+/// off the line) every run of `window` consecutive points of one segment `segs[k]`
+/// whose mean residual to `line` exceeds `z_sigma / √window` in magnitude — a
+/// surface a few cm in front of or behind the line (a recessed door) that the
+/// gathering band lets in. Returns how many points are marked.
+pub(crate) fn flag_steps(
+    scan: &Scan,
+    pts: &[usize],
+    segs: &[Range<usize>],
+    line: &Hyp,
+    window: usize,
+    z_sigma: f64,
+    flags: &mut Vec<usize>,
+) -> usize {
+    flags.clear();
+    flags.resize(pts.len(), 0);
+    if window < 2 || !z_sigma.is_finite() {
+        return 0;
+    }
+    let (x, y) = (scan.x(), scan.y());
+    let limit = z_sigma * (window as f64).sqrt();
+    let e = |k: usize| line.e(x[pts[k]], y[pts[k]]);
+    let mut off = 0;
+    for seg in segs.iter().filter(|seg| seg.len() >= window) {
+        let mut sum: f64 = (seg.start..seg.start + window).map(e).sum();
+        for k in seg.start..=seg.end - window {
+            if k > seg.start {
+                sum += e(k + window - 1) - e(k - 1);
+            }
+            // |Σ e| > z σ √w  ⇔  |mean e| > z σ / √w.
+            if sum.abs() > limit {
+                for f in &mut flags[k..k + window] {
+                    off += (*f == 0) as usize;
+                    *f = 1;
+                }
+            }
+        }
+    }
+    off
+}
+
 /// Whether the points of one segment run along `line`: the angle between their own
 /// TLS line and `line` is at most `sigmas` standard deviations of that fit's angle
 /// (σ_α from first-order propagation with noise `sigma`), and never less than 2°.
@@ -582,7 +623,7 @@ thread_local! {
 
 /// A line as (cos α, sin α, r) for fast residuals.
 #[derive(Debug, Clone, Copy)]
-struct Hyp {
+pub(crate) struct Hyp {
     c: f64,
     s: f64,
     r: f64,
@@ -826,33 +867,21 @@ impl Wsac {
             // as a group (a door recessed a few cm in its wall, SPEC §3): they stay
             // unassociated, free to make their own line, and the line is refined on
             // the rest.
-            let w = o.step_window;
             let (sn, cs) = r.line.alpha().sin_cos();
             let hr = Hyp {
                 c: cs,
                 s: sn,
                 r: r.line.r(),
             };
-            let limit = o.step_sigmas * o.sigma / (w as f64).sqrt();
-            prev.clear();
-            prev.resize(kept.len(), 0);
-            let mut off = 0usize;
-            for seg in kept_segs.iter().filter(|seg| seg.len() >= w) {
-                let e = |k: usize| hr.e(x[kept[k]], y[kept[k]]);
-                let mut sum: f64 = (seg.start..seg.start + w).map(e).sum();
-                for k in seg.start..=seg.end - w {
-                    if k > seg.start {
-                        sum += e(k + w - 1) - e(k - 1);
-                    }
-                    // The window's mean residual against its z-score limit.
-                    if sum.abs() > limit * w as f64 {
-                        for f in &mut prev[k..k + w] {
-                            off += (*f == 0) as usize;
-                            *f = 1;
-                        }
-                    }
-                }
-            }
+            let off = flag_steps(
+                scan,
+                kept,
+                kept_segs,
+                &hr,
+                o.step_window,
+                o.step_sigmas * o.sigma,
+                prev,
+            );
             if off > 0 {
                 members.clear();
                 members.extend(
