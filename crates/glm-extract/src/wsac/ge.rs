@@ -87,6 +87,7 @@ impl Hypotheses {
 /// ```
 /// let o = glm_extract::WsacGeOptions::default();
 /// assert_eq!((o.t_c, o.penalty_min_length, o.penalty_factor), (1.0, 0.05, 0.5));
+/// assert_eq!((o.step_window, o.step_sigmas), (12, 4.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WsacGeOptions {
@@ -224,14 +225,8 @@ impl Default for WsacGeOptions {
             regather_band: 0.06,
             merge_similar: true,
             see_through_margin: 0.12,
-            step_window: std::env::var("GSTEPW")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(12),
-            step_sigmas: std::env::var("GSTEPZ")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(4.0),
+            step_window: 12,
+            step_sigmas: 4.0,
         }
     }
 }

@@ -392,6 +392,7 @@ pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64
 /// let o = glm_extract::WsacOptions::default();
 /// assert_eq!((o.window, o.max_slide), (10, 2));
 /// assert_eq!(o.sigma, 0.02);
+/// assert_eq!((o.step_window, o.step_sigmas), (12, 4.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WsacOptions {
@@ -503,14 +504,8 @@ impl Default for WsacOptions {
             min_segment_density: 0.3,
             passes: 3,
             see_through_margin: 0.12,
-            step_window: std::env::var("STEPW")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(12),
-            step_sigmas: std::env::var("STEPZ")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(4.0),
+            step_window: 12,
+            step_sigmas: 4.0,
             refine: RefineOptions::default(),
             split_segments: true,
         }
