@@ -6,7 +6,7 @@
 //! `min_reading`/`max_reading` when present; `odometry` and `true_pose` `[x, y, θ]`
 //! (`null` entries = unknown); `timestamp` `[sec, usec]`. `estimate` is ignored.
 use crate::error::{Location, ReadError, ReadErrorKind};
-use crate::log::{LogScan, MAX_BEAMS};
+use crate::log::{LogScan, MAX_BEAMS, ScanCounter};
 use crate::source::open_text;
 use glm_extract::{Scan, ScanGeometry};
 use glm_fit::Pose2;
@@ -46,8 +46,7 @@ type Stream = serde_json::StreamDeserializer<
 pub struct CsmReader {
     path: PathBuf,
     stream: Stream,
-    index: usize,
-    done: bool,
+    counter: ScanCounter,
 }
 
 impl CsmReader {
@@ -57,8 +56,7 @@ impl CsmReader {
         Ok(CsmReader {
             path: path.to_path_buf(),
             stream,
-            index: 0,
-            done: false,
+            counter: ScanCounter::default(),
         })
     }
 }
@@ -151,35 +149,19 @@ impl Iterator for CsmReader {
     type Item = Result<LogScan, ReadError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
+        if self.counter.finished() {
             return None;
         }
         let offset = self.stream.byte_offset() as u64;
-        let item = self.stream.next();
-        let result = match item {
-            None => {
-                self.done = true;
-                if self.index == 0 {
-                    return Some(Err(ReadError::new(
-                        &self.path,
-                        Location::File,
-                        ReadErrorKind::Empty,
-                    )));
-                }
-                return None;
-            }
-            Some(Err(e)) => Err(ReadError::new(
+        let item = self.stream.next().map(|r| match r {
+            Err(e) => Err(ReadError::new(
                 &self.path,
                 Location::Line(e.line() as u64),
                 ReadErrorKind::Syntax(format!("CSM laser_data: {e}")),
             )),
-            Some(Ok(d)) => convert(self.index, d)
+            Ok(d) => convert(self.counter.index, d)
                 .map_err(|k| ReadError::new(&self.path, Location::Byte(offset), k)),
-        };
-        match &result {
-            Ok(_) => self.index += 1,
-            Err(_) => self.done = true,
-        }
-        Some(result)
+        });
+        self.counter.record(&self.path, item)
     }
 }

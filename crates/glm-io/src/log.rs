@@ -141,6 +141,48 @@ impl LogScan {
     }
 }
 
+/// The end-of-stream rule the streaming scan readers share: scans are numbered from 0
+/// in file order, the stream ends after its first error, and a file that ends before
+/// its first scan is [`ReadErrorKind::Empty`].
+#[derive(Debug, Default)]
+pub(crate) struct ScanCounter {
+    /// The index the next scan gets.
+    pub(crate) index: usize,
+    done: bool,
+}
+
+impl ScanCounter {
+    /// Whether the stream has ended (after its last scan or its first error).
+    pub(crate) fn finished(&self) -> bool {
+        self.done
+    }
+
+    /// What the reader yields for `item`, the next scan of `path` (`None`: the file
+    /// has ended): counts a scan, ends the stream on an error, and turns the end of a
+    /// file without scans into [`ReadErrorKind::Empty`].
+    pub(crate) fn record(
+        &mut self,
+        path: &Path,
+        item: Option<Result<LogScan, ReadError>>,
+    ) -> Option<Result<LogScan, ReadError>> {
+        match &item {
+            None => {
+                self.done = true;
+                if self.index == 0 {
+                    return Some(Err(ReadError::new(
+                        path,
+                        Location::File,
+                        ReadErrorKind::Empty,
+                    )));
+                }
+            }
+            Some(Ok(_)) => self.index += 1,
+            Some(Err(_)) => self.done = true,
+        }
+        item
+    }
+}
+
 /// The log formats glm-io reads.
 ///
 /// ```

@@ -12,7 +12,7 @@
 //! The separator is `,`, `;` or tab (from the first line). Empty fields and `nan` are
 //! NaN; `inf`/`-inf` are out of range/too close.
 use crate::error::{Location, ReadError, ReadErrorKind};
-use crate::log::{LogScan, MAX_BEAMS};
+use crate::log::{LogScan, MAX_BEAMS, ScanCounter};
 use crate::source::open_text;
 use glm_extract::{Scan, ScanGeometry};
 use glm_fit::{Point2, Pose2};
@@ -181,8 +181,7 @@ pub struct CsvReader {
     columns: Columns,
     options: CsvOptions,
     pending: Option<(csv::StringRecord, u64)>,
-    index: usize,
-    done: bool,
+    counter: ScanCounter,
 }
 
 fn field(rec: &csv::StringRecord, col: Option<usize>, what: &str) -> Result<Option<f64>, String> {
@@ -246,8 +245,7 @@ impl CsvReader {
             columns,
             options,
             pending,
-            index: 0,
-            done: false,
+            counter: ScanCounter::default(),
         })
     }
 
@@ -359,11 +357,10 @@ impl CsvReader {
                 _ => None,
             })
         };
-        let mut s = LogScan::new(self.index, scan);
+        let mut s = LogScan::new(self.counter.index, scan);
         s.timestamp = get(c.timestamp, "timestamp")?;
         s.pose = pose_of(c.pose)?;
         s.odometry = pose_of(c.odom)?;
-        self.index += 1;
         Ok(Some(s))
     }
 }
@@ -384,27 +381,11 @@ impl Iterator for CsvReader {
     type Item = Result<LogScan, ReadError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
+        if self.counter.finished() {
             return None;
         }
-        match self.read_scan() {
-            Ok(Some(s)) => Some(Ok(s)),
-            Ok(None) => {
-                self.done = true;
-                if self.index == 0 {
-                    return Some(Err(ReadError::new(
-                        &self.path,
-                        Location::File,
-                        ReadErrorKind::Empty,
-                    )));
-                }
-                None
-            }
-            Err(e) => {
-                self.done = true;
-                Some(Err(e))
-            }
-        }
+        let item = self.read_scan().transpose();
+        self.counter.record(&self.path, item)
     }
 }
 

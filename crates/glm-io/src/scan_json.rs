@@ -9,7 +9,7 @@
 //! optional `timestamp` (seconds, overrides the stamp), `pose` and `odometry`
 //! (`[x, y, θ]`, `world_from_sensor` and `odom_from_sensor`).
 use crate::error::{Location, ReadError, ReadErrorKind};
-use crate::log::{LogScan, MAX_BEAMS};
+use crate::log::{LogScan, MAX_BEAMS, ScanCounter};
 use crate::source::{io_err, open_text};
 use glm_extract::{Scan, ScanGeometry};
 use glm_fit::Pose2;
@@ -181,8 +181,7 @@ enum Source {
 pub struct LaserScanJsonReader {
     path: PathBuf,
     source: Source,
-    index: usize,
-    done: bool,
+    counter: ScanCounter,
 }
 
 impl LaserScanJsonReader {
@@ -229,8 +228,7 @@ impl LaserScanJsonReader {
         Ok(LaserScanJsonReader {
             path: path.to_path_buf(),
             source,
-            index: 0,
-            done: false,
+            counter: ScanCounter::default(),
         })
     }
 }
@@ -239,9 +237,10 @@ impl Iterator for LaserScanJsonReader {
     type Item = Result<LogScan, ReadError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        if self.done {
+        if self.counter.finished() {
             return None;
         }
+        let index = self.counter.index;
         let (item, at) = match &mut self.source {
             Source::Stream(s) => {
                 let at = Location::Byte(s.byte_offset() as u64);
@@ -251,34 +250,19 @@ impl Iterator for LaserScanJsonReader {
                     at,
                 )
             }
-            Source::Array(it) => (it.next().map(Ok), Location::Message(self.index as u64)),
+            Source::Array(it) => (it.next().map(Ok), Location::Message(index as u64)),
         };
-        let result = match item {
-            None => {
-                self.done = true;
-                if self.index == 0 {
-                    return Some(Err(ReadError::new(
-                        &self.path,
-                        Location::File,
-                        ReadErrorKind::Empty,
-                    )));
-                }
-                return None;
-            }
-            Some(Err((loc, msg))) => Err(ReadError::new(
+        let item = item.map(|r| match r {
+            Err((loc, msg)) => Err(ReadError::new(
                 &self.path,
                 loc,
                 ReadErrorKind::Syntax(format!("LaserScan JSON: {msg}")),
             )),
-            Some(Ok(j)) => j
-                .into_log(self.index)
+            Ok(j) => j
+                .into_log(index)
                 .map_err(|k| ReadError::new(&self.path, at, k)),
-        };
-        match &result {
-            Ok(_) => self.index += 1,
-            Err(_) => self.done = true,
-        }
-        Some(result)
+        });
+        self.counter.record(&self.path, item)
     }
 }
 
