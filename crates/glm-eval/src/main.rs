@@ -212,7 +212,9 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty())
             .collect(),
-        None => default_methods(),
+        // Every registered extractor, in the registry's order: the methods of thesis
+        // tables 3.1 and 5.4 (the order of issue 6), then the WSAC-GE ablations.
+        None => glm_extract::names().iter().map(|n| n.to_string()).collect(),
     };
     if names.is_empty() {
         bail!("no method to run");
@@ -385,40 +387,6 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// The methods of thesis tables 3.1 and 5.4, in the order of issue 6.
-const CANONICAL: [&str; 13] = [
-    "lt",
-    "lt+clus",
-    "iepf",
-    "rlf",
-    "smsm",
-    "ht",
-    "ht+clus",
-    "em",
-    "em+clus",
-    "ransac",
-    "ransac+clus",
-    "wsac",
-    "wsac-ge",
-];
-
-/// Every registered extractor: the canonical methods the registry builds (in the
-/// canonical order), then any other name of `glm_extract::names()` (e.g. the WSAC-GE
-/// ablations) in the registry's order.
-fn default_methods() -> Vec<String> {
-    let mut v: Vec<String> = CANONICAL
-        .iter()
-        .filter(|n| glm_extract::names().contains(n) || glm_extract::extractor(n).is_ok())
-        .map(|n| n.to_string())
-        .collect();
-    for n in glm_extract::names() {
-        if !v.iter().any(|x| x == n) {
-            v.push(n.to_string());
-        }
-    }
-    v
 }
 
 /// The fig. 5.3 figures: SMSM, WSAC and WSAC-GE where they ran (else the first three

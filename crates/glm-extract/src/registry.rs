@@ -1,9 +1,9 @@
 //! Extractors by name, for glm-eval and the CLI (SPEC §2.4–2.6, §4).
 //!
-//! Every name maps to one configuration with the documented defaults. The WSAC
-//! engineer owns the block marked `WSAC` below (names and match arms).
+//! Every name maps to one configuration with the documented defaults.
 use crate::{
     Clus, EmExtractor, Extractor, HoughExtractor, Iepf, LineTracking, Rlf, SequentialRansac, Smsm,
+    Wsac, WsacGe,
 };
 use thiserror::Error;
 
@@ -20,28 +20,41 @@ pub struct UnknownExtractor {
     pub name: String,
 }
 
-const NAMES: &[&str] = &[
-    // Baselines (issue 4).
-    "lt",
-    "lt+clus",
-    "iepf",
-    "rlf",
-    "smsm",
-    "ht",
-    "ht+clus",
-    "em",
-    "em+clus",
-    "ransac",
-    "ransac+clus",
-    // WSAC (issue 5): add "wsac", "wsac-ge", "wsac-ge/window", "wsac-ge/no-penalty",
-    // "wsac-ge/no-similar" here.
-    "wsac",
-    "wsac-ge",
-    "wsac-ge/window",
-    "wsac-ge/no-penalty",
-    "wsac-ge/no-similar",
-    // END WSAC
-];
+/// The one list of registered names and what each builds: `NAMES` and the match of
+/// [`extractor`] are generated from it, so they cannot drift apart.
+macro_rules! registry {
+    ($($name:literal => $make:expr,)*) => {
+        const NAMES: &[&str] = &[$($name),*];
+
+        fn build(name: &str) -> Option<Box<dyn Extractor>> {
+            Some(match name {
+                $($name => Box::new($make),)*
+                _ => return None,
+            })
+        }
+    };
+}
+
+registry! {
+    // Baselines (SPEC §2.4), in the order of thesis tables 3.1 and 5.4.
+    "lt" => LineTracking::default(),
+    "lt+clus" => Clus::new(LineTracking::default(), Default::default()),
+    "iepf" => Iepf::default(),
+    "rlf" => Rlf::default(),
+    "smsm" => Smsm::default(),
+    "ht" => HoughExtractor::default(),
+    "ht+clus" => Clus::new(HoughExtractor::default(), Default::default()),
+    "em" => EmExtractor::default(),
+    "em+clus" => Clus::new(EmExtractor::default(), Default::default()),
+    "ransac" => SequentialRansac::default(),
+    "ransac+clus" => Clus::new(SequentialRansac::default(), Default::default()),
+    // The thesis's own (SPEC §2.5–2.6) and the WSAC-GE ablations.
+    "wsac" => Wsac::default(),
+    "wsac-ge" => WsacGe::default(),
+    "wsac-ge/window" => WsacGe::window_ablation(),
+    "wsac-ge/no-penalty" => WsacGe::no_penalty_ablation(),
+    "wsac-ge/no-similar" => WsacGe::no_similar_ablation(),
+}
 
 /// Every registered name, baselines first.
 ///
@@ -59,31 +72,7 @@ pub fn names() -> &'static [&'static str] {
 /// assert_eq!(e.name(), "lt");
 /// ```
 pub fn extractor(name: &str) -> Result<Box<dyn Extractor>, UnknownExtractor> {
-    let e: Box<dyn Extractor> = match name {
-        // Baselines (issue 4).
-        "lt" => Box::new(LineTracking::default()),
-        "iepf" => Box::new(Iepf::default()),
-        "rlf" => Box::new(Rlf::default()),
-        "lt+clus" => Box::new(Clus::new(LineTracking::default(), Default::default())),
-        "smsm" => Box::new(Smsm::default()),
-        "ht" => Box::new(HoughExtractor::default()),
-        "ht+clus" => Box::new(Clus::new(HoughExtractor::default(), Default::default())),
-        "em" => Box::new(EmExtractor::default()),
-        "em+clus" => Box::new(Clus::new(EmExtractor::default(), Default::default())),
-        "ransac" => Box::new(SequentialRansac::default()),
-        "ransac+clus" => Box::new(Clus::new(SequentialRansac::default(), Default::default())),
-        // WSAC (issue 5): match arms for the WSAC names go here.
-        "wsac" => Box::new(crate::Wsac::default()),
-        "wsac-ge" => Box::new(crate::WsacGe::default()),
-        "wsac-ge/window" => Box::new(crate::WsacGe::window_ablation()),
-        "wsac-ge/no-penalty" => Box::new(crate::WsacGe::no_penalty_ablation()),
-        "wsac-ge/no-similar" => Box::new(crate::WsacGe::no_similar_ablation()),
-        // END WSAC
-        _ => {
-            return Err(UnknownExtractor {
-                name: name.to_string(),
-            });
-        }
-    };
-    Ok(e)
+    build(name).ok_or_else(|| UnknownExtractor {
+        name: name.to_string(),
+    })
 }
