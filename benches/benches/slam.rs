@@ -5,7 +5,7 @@
 //!
 //! Run: `cargo bench -p glm-benches --bench slam`.
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
+use glm_extract::{LineMap, Scan, extractor};
 use glm_fit::{Pose2, rng_from_seed};
 use glm_slam::{
     BearingIndex, KdIndex, Keyframe, KeyframeOptions, MATCHER_NAMES, NearestNeighbour, NnKind,
@@ -24,18 +24,12 @@ fn pairs() -> Vec<Pair> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, glm_sim::BENCHMARK_SEED)
         .expect("benchmark simulates");
-    let g = ScanGeometry {
-        angle_min: sim.laser.angle_min,
-        angle_increment: sim.laser.resolution,
-        range_min: 0.0,
-        range_max: sim.laser.max_range,
-    };
     let ex = extractor("wsac-ge")
         .or_else(|_| extractor("iepf"))
         .expect("an extractor");
     let mut rng = rng_from_seed(1);
     let mut prep = |i: usize| {
-        let scan = Scan::new(g, sim.scans[i].ranges.clone()).expect("valid scan");
+        let scan = Scan::from_sim(&sim.scans[i], &sim.laser).expect("valid scan");
         let lines = ex.extract(&scan, &mut rng);
         (scan, lines)
     };

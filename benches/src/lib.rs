@@ -2,7 +2,7 @@
 #![warn(missing_docs)]
 
 use criterion::Criterion;
-use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
+use glm_extract::{LineMap, Scan, extractor};
 use std::hint::black_box;
 
 /// Up to `count` scans spread evenly over the embedded benchmark trajectory (glm-sim,
@@ -17,18 +17,12 @@ pub fn benchmark_scans(count: usize) -> Vec<Scan> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, glm_sim::BENCHMARK_SEED)
         .expect("the embedded benchmark simulates");
-    let g = ScanGeometry {
-        angle_min: b.laser.angle_min,
-        angle_increment: b.laser.resolution,
-        range_min: 0.0,
-        range_max: b.laser.max_range,
-    };
     let step = (sim.scans.len() / count.max(1)).max(1);
     sim.scans
         .iter()
         .step_by(step)
         .take(count)
-        .map(|s| Scan::new(g, s.ranges.clone()).expect("valid geometry"))
+        .map(|s| Scan::from_sim(s, &b.laser).expect("valid geometry"))
         .collect()
 }
 

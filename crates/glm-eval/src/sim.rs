@@ -2,7 +2,7 @@
 use crate::{
     BeamTruth, Dataset, EvalError, LabelledWall, ScanCase, ScoreOptions, VisibilityOptions,
 };
-use glm_extract::{Scan, ScanGeometry};
+use glm_extract::Scan;
 use glm_sim::{Case, Simulation, World};
 
 /// The walls of a glm-sim world as labelled segments (world frame).
@@ -40,12 +40,6 @@ pub fn dataset_from_simulation(
     score: ScoreOptions,
     visibility: VisibilityOptions,
 ) -> Result<Dataset, EvalError> {
-    let geometry = ScanGeometry {
-        angle_min: sim.laser.angle_min,
-        angle_increment: sim.laser.resolution,
-        range_min: 0.0,
-        range_max: sim.laser.max_range,
-    };
     let mut cases = Vec::with_capacity(sim.scans.len());
     for (i, s) in sim.scans.iter().enumerate() {
         if s.cases.len() != s.ranges.len() || s.hits.len() != s.ranges.len() {
@@ -55,7 +49,7 @@ pub fn dataset_from_simulation(
                 readings: s.ranges.len(),
             });
         }
-        let scan = Scan::new(geometry, s.ranges.clone()).map_err(|_| EvalError::BadOption {
+        let scan = Scan::from_sim(s, &sim.laser).map_err(|_| EvalError::BadOption {
             field: "laser",
             reason: "the simulated laser does not make a valid scan geometry",
         })?;
