@@ -5,6 +5,7 @@
 //! trials m ([`Trials`]: fixed, or adaptive by eq. 2.29 [alg. 5]) and the refinement of
 //! the winner on its inliers ([`Refinement`]). RANSAC, MSAC, MLESAC, MINIPRAN and
 //! LMS/LQS are configurations of [`SampleConsensus`] (see their type aliases).
+use crate::estimators::tls::validate_positive;
 use crate::{FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Moments, Point2, ResidualStats};
 use rand::RngExt;
 
@@ -320,26 +321,6 @@ pub struct SampleConsensus<C, S = UniformPairs> {
     pub trials: Trials,
     /// The refinement of the winner.
     pub refinement: Refinement,
-}
-
-/// Validates points and weights and returns the number of points of positive weight.
-pub(crate) fn validate_positive(
-    points: &[Point2],
-    weights: Option<&[f64]>,
-) -> Result<usize, FitError> {
-    crate::estimators::tls::validate(points, weights)?;
-    let used = weights.map_or(points.len(), |w| w.iter().filter(|a| **a > 0.0).count());
-    if used < 2 {
-        return Err(if points.len() >= 2 && used == 0 {
-            FitError::Degenerate("all weights are zero")
-        } else {
-            FitError::TooFewPoints {
-                needed: 2,
-                got: used,
-            }
-        });
-    }
-    Ok(used)
 }
 
 impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {

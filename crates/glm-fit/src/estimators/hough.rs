@@ -6,7 +6,8 @@
 //! and a signed r over the data's extent only: r is measured from the centre of the
 //! points' bounding box, so memory depends on the data's size, not on its distance
 //! from the origin.
-use crate::estimators::consensus::{classify, fit_subset, validate_positive};
+use crate::estimators::consensus::{classify, fit_subset};
+use crate::estimators::tls::validate_positive;
 use crate::{FitError, GlmRng, Line, LineEstimator, LineFit, Point2, ResidualStats};
 use std::f64::consts::PI;
 

@@ -5,7 +5,7 @@
 //! solve WTLS, repeat until Θ changes less than a tolerance or the iteration limit is
 //! reached.
 use crate::estimators::lqs::Lqs;
-use crate::estimators::tls::{MOMENT_LANES, unrolled};
+use crate::estimators::tls::{MOMENT_LANES, require_two, unrolled};
 use crate::{
     FitError, GlmRng, Line, LineDifference, LineEstimator, LineFit, Matrix2, Moments, Point2,
     ResidualStats, RobustLoss, fit_wtls,
@@ -296,16 +296,7 @@ impl Irls {
                 shift.get_or_insert((p.x, p.y));
             }
         }
-        if used < 2 {
-            return Err(if n >= 2 && used == 0 {
-                FitError::Degenerate("all weights are zero")
-            } else {
-                FitError::TooFewPoints {
-                    needed: 2,
-                    got: used,
-                }
-            });
-        }
+        require_two(n, used)?;
         let (sx, sy) = shift.unwrap_or((0.0, 0.0));
         let k = self.loss_k();
         let mut line = initial;

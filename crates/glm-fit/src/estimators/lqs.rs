@@ -6,6 +6,7 @@
 //! Refinement (Rousseeuw & Leroy 1987): the robust scale of the winner is
 //! `s₀ = (1 + 5/(n − 2)) · sqrt(quantile) / Φ⁻¹((1 + q)/2)` (for q = ½ the factor is
 //! 1.4826); points with abs(e) < 2.5 s₀ are the inliers, refitted by TLS.
+use crate::estimators::tls::positive_count;
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
     UniformPairs,
@@ -152,7 +153,7 @@ impl ConsensusCost for LqsCost {
                 reason: "must be finite and > 0 (min_band ≥ 0)",
             });
         }
-        let n = weights.map_or(points.len(), |w| w.iter().filter(|a| **a > 0.0).count());
+        let n = positive_count(points.len(), weights);
         state.rank = ((self.quantile * n as f64).ceil() as usize).clamp(1, n) - 1;
         let finite = if n > 2 {
             1.0 + 5.0 / (n - 2) as f64

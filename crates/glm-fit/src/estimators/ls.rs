@@ -3,7 +3,7 @@
 //! Minimises Σ a_i (y_i − m x_i − b)²: `m = S_xy / S_xx`, `b = ȳ − m x̄`. The model
 //! cannot represent vertical lines, so (near-)vertical data is an error
 //! ([`FitError::VerticalLine`]), never a NaN.
-use crate::estimators::tls::validate;
+use crate::estimators::tls::validate_positive;
 use crate::{FitError, GlmRng, Line, LineEstimator, LineFit, Matrix2, Point2, ResidualStats};
 
 /// Ordinary least squares regression of y on x (vertical errors).
@@ -45,19 +45,8 @@ impl LineEstimator for Ls {
         weights: Option<&[f64]>,
         _rng: &mut GlmRng,
     ) -> Result<LineFit, FitError> {
-        validate(points, weights)?;
+        validate_positive(points, weights)?;
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
-        let used = (0..points.len()).filter(|&i| weight(i) > 0.0).count();
-        if used < 2 {
-            return Err(if points.len() >= 2 && used == 0 {
-                FitError::Degenerate("all weights are zero")
-            } else {
-                FitError::TooFewPoints {
-                    needed: 2,
-                    got: used,
-                }
-            });
-        }
         // Two passes: weighted means, then central moments.
         let (mut sw, mut sx, mut sy, mut sw2) = (0.0, 0.0, 0.0, 0.0);
         for (i, p) in points.iter().enumerate() {

@@ -13,6 +13,7 @@
 //! [`FitError::NoConsensus`].
 use crate::estimators::mlesac::outlier_window;
 use crate::estimators::ransac::check_threshold;
+use crate::estimators::tls::positive_count;
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
     UniformPairs,
@@ -150,7 +151,7 @@ impl ConsensusCost for MinipranCost {
             });
         }
         let window = outlier_window(self.window, points, weights)?;
-        let n = weights.map_or(points.len(), |w| w.iter().filter(|a| **a > 0.0).count());
+        let n = positive_count(points.len(), weights);
         // The two sample points lie on their hypothesis by construction.
         let n = n.saturating_sub(2);
         state.n = n;

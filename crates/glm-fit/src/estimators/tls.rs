@@ -25,6 +25,39 @@ pub(crate) fn validate(points: &[Point2], weights: Option<&[f64]>) -> Result<(),
     Ok(())
 }
 
+/// Number of points of positive weight among `n` (all `n` when unweighted).
+pub(crate) fn positive_count(n: usize, weights: Option<&[f64]>) -> usize {
+    weights.map_or(n, |w| w.iter().filter(|a| **a > 0.0).count())
+}
+
+/// Fails unless `used` of the `n` points have positive weight, `used ≥ 2`: all
+/// weights zero is degenerate, anything else is too few points.
+pub(crate) fn require_two(n: usize, used: usize) -> Result<(), FitError> {
+    if used >= 2 {
+        return Ok(());
+    }
+    Err(if n >= 2 && used == 0 {
+        FitError::Degenerate("all weights are zero")
+    } else {
+        FitError::TooFewPoints {
+            needed: 2,
+            got: used,
+        }
+    })
+}
+
+/// Validates points and weights and returns the number of points of positive
+/// weight (at least two).
+pub(crate) fn validate_positive(
+    points: &[Point2],
+    weights: Option<&[f64]>,
+) -> Result<usize, FitError> {
+    validate(points, weights)?;
+    let used = positive_count(points.len(), weights);
+    require_two(points.len(), used)?;
+    Ok(used)
+}
+
 /// Weighted total least squares of `points` with optional weights `a_i ≥ 0`
 /// (all 1 when `None`). Two passes: the weighted mean first, then the moments about
 /// it, so that far-away lines keep full precision.
@@ -106,16 +139,7 @@ fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
         validate(points, weights)?;
         return Err(FitError::Degenerate("non-finite moments"));
     }
-    if used < 2 {
-        return Err(if n >= 2 && used == 0 {
-            FitError::Degenerate("all weights are zero")
-        } else {
-            FitError::TooFewPoints {
-                needed: 2,
-                got: used,
-            }
-        });
-    }
+    require_two(n, used)?;
     let (mx, my) = (sx / sw, sy / sw);
     // Pass 2: moments about the weighted mean.
     let mut m1 = [[0.0f64; 4]; 5]; // Σa·[u, v, u², v², uv]
