@@ -180,7 +180,11 @@ pub struct CsvReader {
     reader: csv::Reader<Box<dyn BufRead + Send>>,
     columns: Columns,
     options: CsvOptions,
-    pending: Option<(csv::StringRecord, u64)>,
+    /// The row last read; one buffer for every row of the file.
+    row: csv::StringRecord,
+    /// The line of a row left in `row` for the next scan (a header-less first row, or
+    /// the row that started the next scan).
+    pending: Option<u64>,
     counter: ScanCounter,
 }
 
@@ -236,7 +240,7 @@ impl CsvReader {
         } else {
             (
                 Columns::headerless(first.len(), options.columns).map_err(|m| err(line, m))?,
-                Some((first, line)),
+                Some(line),
             )
         };
         Ok(CsvReader {
@@ -244,23 +248,24 @@ impl CsvReader {
             reader,
             columns,
             options,
+            row: first,
             pending,
             counter: ScanCounter::default(),
         })
     }
 
-    fn next_row(&mut self) -> Result<Option<(csv::StringRecord, u64)>, ReadError> {
-        if let Some(p) = self.pending.take() {
-            return Ok(Some(p));
+    /// Reads the next row into `self.row` (or keeps the pending one there); its line,
+    /// `None` at the end of the file.
+    fn next_row(&mut self) -> Result<Option<u64>, ReadError> {
+        if let Some(line) = self.pending.take() {
+            return Ok(Some(line));
         }
-        let mut rec = csv::StringRecord::new();
         if self
             .reader
-            .read_record(&mut rec)
+            .read_record(&mut self.row)
             .map_err(|e| csv_error(&self.path, e))?
         {
-            let line = rec.position().map(|p| p.line()).unwrap_or(0);
-            Ok(Some((rec, line)))
+            Ok(Some(self.row.position().map(|p| p.line()).unwrap_or(0)))
         } else {
             Ok(None)
         }
@@ -274,18 +279,24 @@ impl CsvReader {
         let mut first_line = 0;
         let mut meta: Option<csv::StringRecord> = None;
         let polar = c.angle.is_some() && c.range.is_some();
-        while let Some((rec, line)) = self.next_row()? {
+        let (ca, cb, names) = if polar {
+            (c.angle, c.range, ("angle", "range"))
+        } else {
+            (c.x, c.y, ("x", "y"))
+        };
+        while let Some(line) = self.next_row()? {
+            let rec = &self.row;
             let err = |m: String| {
                 ReadError::new(&self.path, Location::Line(line), ReadErrorKind::Syntax(m))
             };
             if rec.iter().all(|f| f.is_empty()) {
                 continue;
             }
-            let k = field(&rec, c.scan, "scan").map_err(err)?;
+            let k = field(rec, c.scan, "scan").map_err(err)?;
             if let (Some(prev), Some(k)) = (key, k)
                 && prev != k
             {
-                self.pending = Some((rec, line));
+                self.pending = Some(line);
                 break;
             }
             if key.is_none() {
@@ -303,18 +314,8 @@ impl CsvReader {
                     },
                 ));
             }
-            let (ca, cb) = if polar {
-                (c.angle, c.range)
-            } else {
-                (c.x, c.y)
-            };
-            let names = if polar {
-                ("angle", "range")
-            } else {
-                ("x", "y")
-            };
-            a.push(field(&rec, ca, names.0).map_err(err)?.unwrap_or(f64::NAN));
-            b.push(field(&rec, cb, names.1).map_err(err)?.unwrap_or(f64::NAN));
+            a.push(field(rec, ca, names.0).map_err(err)?.unwrap_or(f64::NAN));
+            b.push(field(rec, cb, names.1).map_err(err)?.unwrap_or(f64::NAN));
         }
         let Some(meta) = meta else { return Ok(None) };
         let at = Location::Line(first_line);
