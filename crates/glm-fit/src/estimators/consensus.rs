@@ -434,6 +434,26 @@ pub(crate) fn classify(
     }
 }
 
+/// Bounding box `(x_min, y_min, x_max, y_max)` of the points of positive weight;
+/// `(+∞, +∞, −∞, −∞)` when there is none.
+pub(crate) fn positive_bounds(points: &[Point2], weights: Option<&[f64]>) -> (f64, f64, f64, f64) {
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (i, p) in points.iter().enumerate() {
+        if weights.is_none_or(|w| w[i] > 0.0) {
+            x0 = x0.min(p.x);
+            x1 = x1.max(p.x);
+            y0 = y0.min(p.y);
+            y1 = y1.max(p.y);
+        }
+    }
+    (x0, y0, x1, y1)
+}
+
 /// WTLS on a subset of points (weights indexed like `points`).
 pub(crate) fn fit_subset(
     points: &[Point2],

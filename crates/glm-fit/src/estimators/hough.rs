@@ -6,7 +6,7 @@
 //! and a signed r over the data's extent only: r is measured from the centre of the
 //! points' bounding box, so memory depends on the data's size, not on its distance
 //! from the origin.
-use crate::estimators::consensus::{classify, fit_subset};
+use crate::estimators::consensus::{classify, fit_subset, positive_bounds};
 use crate::estimators::tls::validate_positive;
 use crate::{FitError, GlmRng, Line, LineEstimator, LineFit, Point2, ResidualStats};
 use std::f64::consts::PI;
@@ -86,20 +86,7 @@ impl Hough {
             });
         }
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
-        let (mut x0, mut y0, mut x1, mut y1) = (
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        );
-        for (i, p) in points.iter().enumerate() {
-            if weight(i) > 0.0 {
-                x0 = x0.min(p.x);
-                x1 = x1.max(p.x);
-                y0 = y0.min(p.y);
-                y1 = y1.max(p.y);
-            }
-        }
+        let (x0, y0, x1, y1) = positive_bounds(points, weights);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let half = 0.5 * (x1 - x0).hypot(y1 - y0);
         if half.is_nan() || half <= 0.0 {

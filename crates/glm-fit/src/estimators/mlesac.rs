@@ -3,6 +3,7 @@
 //! each hypothesis is estimated by a few EM steps, and the cost is the negative log
 //! likelihood of the mixture [eq. 2.34]:
 //! `C = −Σ a_i log(γ N(e_i; 0, σ) + (1 − γ)/ν)`.
+use crate::estimators::consensus::positive_bounds;
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
     UniformPairs,
@@ -113,20 +114,7 @@ pub(crate) fn outlier_window(
 
 /// Diagonal of the bounding box of the points of positive weight.
 fn bbox_diagonal(points: &[Point2], weights: Option<&[f64]>) -> f64 {
-    let (mut x0, mut y0, mut x1, mut y1) = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (i, p) in points.iter().enumerate() {
-        if weights.is_none_or(|w| w[i] > 0.0) {
-            x0 = x0.min(p.x);
-            x1 = x1.max(p.x);
-            y0 = y0.min(p.y);
-            y1 = y1.max(p.y);
-        }
-    }
+    let (x0, y0, x1, y1) = positive_bounds(points, weights);
     if x1 < x0 {
         return 0.0;
     }
