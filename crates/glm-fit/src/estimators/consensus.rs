@@ -502,6 +502,8 @@ pub(crate) fn refine(
             })
         }
         Refinement::Tls { max_rounds } => {
+            // Invariant: `inliers` are the inliers of `line`, so they are the ones
+            // reported.
             let mut line = best.line;
             let mut moments = None;
             let mut next = Vec::new();
@@ -512,17 +514,16 @@ pub(crate) fn refine(
                 line = l;
                 moments = Some(m);
                 classify(&line, points, weights, band, &mut next);
-                if next == inliers || next.len() < 2 {
+                let stable = next == inliers;
+                std::mem::swap(&mut next, &mut inliers);
+                if stable || inliers.len() < 2 {
                     break;
                 }
-                std::mem::swap(&mut next, &mut inliers);
             }
             let covariance_unit = match moments {
                 Some(m) => m.covariance_unit(&line),
                 None => crate::Matrix2::from_element(f64::INFINITY),
             };
-            // Report the inliers of the final line.
-            classify(&line, points, weights, band, &mut inliers);
             Ok(LineFit {
                 line,
                 covariance_unit,
