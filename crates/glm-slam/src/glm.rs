@@ -2,7 +2,7 @@
 //! the reference GLM line that its nearest reference point supports, and the robust
 //! point-to-line distances are minimised.
 use crate::keyframe::NO_LINE;
-use crate::matcher::{assess, check_inputs, converged, median_abs};
+use crate::matcher::{assess, check_inputs, converged, median_abs, nearest_pairs};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Pose2, RobustLoss, wrap_angle};
 
@@ -108,28 +108,23 @@ impl ScanMatcher for GlmMatcher {
             if stale {
                 pairs.clear();
                 normals.truncate(n_lines);
-                let (s, c) = pose.theta().sin_cos();
-                for k in 0..current.len() {
-                    let (px, py) = (current.x()[k], current.y()[k]);
-                    let qx = c * px - s * py + pose.x();
-                    let qy = s * px + c * py + pose.y();
-                    if let Some((j, _)) = reference.nearest(qx, qy, o.gate) {
-                        let l = line_of[j];
-                        let id = if l != NO_LINE {
-                            Some(l)
-                        } else if self.options.use_unassociated
-                            && let Some([nx, ny]) = reference.normal(j)
-                        {
-                            normals.push((nx, ny, nx * reference.x()[j] + ny * reference.y()[j]));
-                            Some((normals.len() - 1) as u32)
-                        } else {
-                            None
-                        };
-                        if let Some(l) = id {
-                            let (nx, ny, d) = normals[l as usize];
-                            if probe.residual(px, py, nx, ny, d).abs() < o.gate {
-                                pairs.push((k as u32, l));
-                            }
+                for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {
+                    let l = line_of[j];
+                    let id = if l != NO_LINE {
+                        Some(l)
+                    } else if self.options.use_unassociated
+                        && let Some([nx, ny]) = reference.normal(j)
+                    {
+                        normals.push((nx, ny, nx * reference.x()[j] + ny * reference.y()[j]));
+                        Some((normals.len() - 1) as u32)
+                    } else {
+                        None
+                    };
+                    if let Some(l) = id {
+                        let (nx, ny, d) = normals[l as usize];
+                        let (px, py) = (current.x()[k], current.y()[k]);
+                        if probe.residual(px, py, nx, ny, d).abs() < o.gate {
+                            pairs.push((k as u32, l));
                         }
                     }
                 }

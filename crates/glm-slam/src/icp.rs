@@ -1,6 +1,6 @@
 //! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
 //! Besl & McKay 1992, Zhang 1994).
-use crate::matcher::{assess, check_inputs, converged, trim_limit};
+use crate::matcher::{assess, check_inputs, converged, nearest_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -76,15 +76,10 @@ impl ScanMatcher for Icp {
         for it in 1..=o.max_iterations {
             iterations = it;
             pairs.clear();
-            let (s, c) = pose.theta().sin_cos();
-            for k in 0..current.len() {
-                let (px, py) = (current.x()[k], current.y()[k]);
-                let qx = c * px - s * py + pose.x();
-                let qy = s * px + c * py + pose.y();
-                if let Some((j, d2)) = reference.nearest(qx, qy, o.gate) {
-                    pairs.push((k as u32, j as u32, d2));
-                }
-            }
+            pairs.extend(
+                nearest_pairs(reference, current, &pose, o.gate)
+                    .map(|(k, j, d2)| (k as u32, j as u32, d2)),
+            );
             if pairs.len() < o.min_correspondences {
                 return Err(MatchError::TooFewCorrespondences {
                     got: pairs.len(),

@@ -153,6 +153,30 @@ pub(crate) fn check_inputs(
     Ok(())
 }
 
+/// The association step of every matcher: each current point `k` whose nearest
+/// reference point `j` is within `max_dist` when the current scan is placed at
+/// `reference_from_current`, as `(k, j, squared distance)`, in current-scan order.
+pub(crate) fn nearest_pairs<'a>(
+    reference: &'a Keyframe,
+    current: &'a Keyframe,
+    reference_from_current: &Pose2,
+    max_dist: f64,
+) -> impl Iterator<Item = (usize, usize, f64)> + 'a {
+    let (s, c) = reference_from_current.theta().sin_cos();
+    let (tx, ty) = (reference_from_current.x(), reference_from_current.y());
+    current
+        .x()
+        .iter()
+        .zip(current.y())
+        .enumerate()
+        .filter_map(move |(k, (&px, &py))| {
+            let (qx, qy) = (c * px - s * py + tx, s * px + c * py + ty);
+            reference
+                .nearest(qx, qy, max_dist)
+                .map(|(j, d2)| (k, j, d2))
+        })
+}
+
 pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
     let dt = ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt();
     let dr = glm_fit::wrap_angle(a.theta() - b.theta()).abs();
@@ -204,27 +228,21 @@ pub(crate) fn assess(
     opts: &LocalOptions,
 ) -> Alignment {
     let mut sys = PointToLine::new(pose);
-    let (s, c) = pose.theta().sin_cos();
     let mut inliers = 0usize;
-    for k in 0..current.len() {
-        let (px, py) = (current.x()[k], current.y()[k]);
-        let qx = c * px - s * py + pose.x();
-        let qy = s * px + c * py + pose.y();
-        if let Some((j, _)) = reference.nearest(qx, qy, opts.inlier_distance) {
-            inliers += 1;
-            // The GLM line's normal when the point supports one (well determined),
-            // else the local tangent's.
-            let l = reference.line_of()[j];
-            let normal = if l != crate::NO_LINE {
-                let n = reference.lines()[l as usize].normal();
-                Some([n.x, n.y])
-            } else {
-                reference.normal(j)
-            };
-            if let Some([nx, ny]) = normal {
-                let d = nx * reference.x()[j] + ny * reference.y()[j];
-                sys.add(px, py, nx, ny, d, 1.0);
-            }
+    for (k, j, _) in nearest_pairs(reference, current, &pose, opts.inlier_distance) {
+        inliers += 1;
+        // The GLM line's normal when the point supports one (well determined),
+        // else the local tangent's.
+        let l = reference.line_of()[j];
+        let normal = if l != crate::NO_LINE {
+            let n = reference.lines()[l as usize].normal();
+            Some([n.x, n.y])
+        } else {
+            reference.normal(j)
+        };
+        if let Some([nx, ny]) = normal {
+            let d = nx * reference.x()[j] + ny * reference.y()[j];
+            sys.add(current.x()[k], current.y()[k], nx, ny, d, 1.0);
         }
     }
     let inlier_ratio = inliers as f64 / current.len().max(1) as f64;

@@ -1,7 +1,7 @@
 //! `pca-lorentz`: point-to-tangent ICP with a PCA tangent from the k nearest
 //! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
 //! Arellano 2005).
-use crate::matcher::{assess, check_inputs, converged, median_abs};
+use crate::matcher::{assess, check_inputs, converged, median_abs, nearest_pairs};
 use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Moments, Pose2, RobustLoss};
 
@@ -108,16 +108,10 @@ impl ScanMatcher for PcaLorentz {
             iterations = it;
             pairs.clear();
             let probe = PointToLine::new(pose);
-            let (s, c) = pose.theta().sin_cos();
-            for k in 0..current.len() {
-                let (px, py) = (current.x()[k], current.y()[k]);
-                let qx = c * px - s * py + pose.x();
-                let qy = s * px + c * py + pose.y();
-                if let Some((j, _)) = reference.nearest(qx, qy, o.gate)
-                    && let Some([nx, ny]) = normal_of(j)
-                {
+            for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {
+                if let Some([nx, ny]) = normal_of(j) {
                     let d = nx * reference.x()[j] + ny * reference.y()[j];
-                    let e = probe.residual(px, py, nx, ny, d);
+                    let e = probe.residual(current.x()[k], current.y()[k], nx, ny, d);
                     pairs.push((k as u32, nx, ny, d, e));
                 }
             }

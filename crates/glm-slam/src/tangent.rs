@@ -1,5 +1,5 @@
 //! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
-use crate::matcher::{assess, check_inputs, converged, trim_limit};
+use crate::matcher::{assess, check_inputs, converged, nearest_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -64,16 +64,10 @@ impl ScanMatcher for Tangent {
             iterations = it;
             pairs.clear();
             let probe = PointToLine::new(pose);
-            let (s, c) = pose.theta().sin_cos();
-            for k in 0..current.len() {
-                let (px, py) = (current.x()[k], current.y()[k]);
-                let qx = c * px - s * py + pose.x();
-                let qy = s * px + c * py + pose.y();
-                if let Some((j, _)) = reference.nearest(qx, qy, o.gate)
-                    && let Some([nx, ny]) = reference.normal(j)
-                {
+            for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {
+                if let Some([nx, ny]) = reference.normal(j) {
                     let d = nx * reference.x()[j] + ny * reference.y()[j];
-                    let e = probe.residual(px, py, nx, ny, d);
+                    let e = probe.residual(current.x()[k], current.y()[k], nx, ny, d);
                     pairs.push((k as u32, nx, ny, d, e.abs()));
                 }
             }
