@@ -147,10 +147,16 @@ pub enum CarmenRecord {
 /// ```
 pub struct CarmenReader {
     lines: Lines,
+    parser: Parser,
+    failed: bool,
+}
+
+/// What the reader remembers between lines: its options, the last
+/// `robot_front_laser_max`, and the scans read so far.
+struct Parser {
     options: CarmenOptions,
     param_range_max: Option<f64>,
     scans: usize,
-    failed: bool,
 }
 
 impl CarmenReader {
@@ -158,9 +164,11 @@ impl CarmenReader {
     pub fn open(path: &Path, options: CarmenOptions) -> Result<CarmenReader, ReadError> {
         Ok(CarmenReader {
             lines: Lines::open(path)?,
-            options,
-            param_range_max: None,
-            scans: 0,
+            parser: Parser {
+                options,
+                param_range_max: None,
+                scans: 0,
+            },
             failed: false,
         })
     }
@@ -173,7 +181,9 @@ impl CarmenReader {
             Err(e) => Some(Err(e)),
         })
     }
+}
 
+impl Parser {
     fn parse_line(&mut self, line: &str) -> Result<Option<CarmenRecord>, ReadErrorKind> {
         let mut tokens = line.split_ascii_whitespace();
         let Some(kind) = tokens.next() else {
@@ -401,13 +411,13 @@ impl Iterator for CarmenReader {
         }
         loop {
             let line = match self.lines.next_line()? {
-                Ok(l) => l.to_owned(),
+                Ok(l) => l,
                 Err(e) => {
                     self.failed = true;
                     return Some(Err(e));
                 }
             };
-            match self.parse_line(&line) {
+            match self.parser.parse_line(line) {
                 Ok(Some(r)) => return Some(Ok(r)),
                 Ok(None) => continue,
                 Err(kind) => {
