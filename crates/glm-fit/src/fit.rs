@@ -338,38 +338,39 @@ impl Moments {
     /// assert!((c[(0, 0)] - 1.0 / 10.0).abs() < 1e-12); // var α = 1 / Σ t²
     /// ```
     pub fn covariance_unit(&self, line: &Line) -> Matrix2 {
+        let (s, co) = line.alpha().sin_cos();
+        self.covariance_along(s, co, along_line(s, co, &self.w2))
+    }
+
+    /// The first-order (α, r) covariance per unit isotropic noise of the WTLS line
+    /// with normal angle α (`(s, co)` = `(sin α, cos α)`) and fixed weights, from these
+    /// moments and `sa2 = [Σa², Σa² τ, Σa² τ²]`, τ the coordinate along the line's
+    /// direction about the shift (Arras 1997, Pfister 2003). [`Moments::covariance_unit`]
+    /// takes `sa2` from the a² moments; the WTLS fast path, which does not accumulate
+    /// them, sums it along the fitted line.
+    pub(crate) fn covariance_along(&self, s: f64, co: f64, sa2: [f64; 3]) -> Matrix2 {
         let (sx, sy) = self.shift.unwrap_or((0.0, 0.0));
         let c = self.centroid().unwrap_or(Point2::new(sx, sy));
-        let (s, co) = line.alpha().sin_cos();
-        // τ = d·(p − shift), d = (−sin α, cos α).
-        let tau = |m: &[f64; 6]| -s * m[1] + co * m[2];
-        let tau2 = |m: &[f64; 6]| s * s * m[3] - 2.0 * s * co * m[5] + co * co * m[4];
-        covariance_from_sums(
-            line,
-            c,
-            [self.w[0], tau(&self.w), tau2(&self.w)],
-            [self.w2[0], tau(&self.w2), tau2(&self.w2)],
-        )
+        let [sw, sat, satt] = along_line(s, co, &self.w);
+        let [sw2, sa2t_raw, sa2tt] = sa2;
+        let tau_bar = sat / sw;
+        let sat2 = satt - sw * tau_bar * tau_bar; // Σ a t², t = τ − τ̄
+        let sa2t2 = sa2tt - 2.0 * tau_bar * sa2t_raw + tau_bar * tau_bar * sw2;
+        let sa2t = sa2t_raw - tau_bar * sw2;
+        let var_a = sa2t2 / (sat2 * sat2);
+        let var_d = sw2 / (sw * sw);
+        let cov_ad = sa2t / (sat2 * sw);
+        let tc = -s * c.x + co * c.y;
+        let var_r = tc * tc * var_a + 2.0 * tc * cov_ad + var_d;
+        let cov_ar = tc * var_a + cov_ad;
+        Matrix2::new(var_a, cov_ar, cov_ar, var_r)
     }
 }
 
-/// The first-order (α, r) covariance per unit isotropic noise of a WTLS line with fixed
-/// weights, from `sa = [Σa, Σa τ, Σa τ²]` and `sa2` (the same with a²), τ the
-/// coordinate along the line's direction about any origin, and the weighted
-/// centroid `c` (Arras 1997, Pfister 2003).
-pub(crate) fn covariance_from_sums(line: &Line, c: Point2, sa: [f64; 3], sa2: [f64; 3]) -> Matrix2 {
-    let (s, co) = line.alpha().sin_cos();
-    let [sw, sat, satt] = sa;
-    let [sw2, sa2t_raw, sa2tt] = sa2;
-    let tau_bar = sat / sw;
-    let sat2 = satt - sw * tau_bar * tau_bar; // Σ a t², t = τ − τ̄
-    let sa2t2 = sa2tt - 2.0 * tau_bar * sa2t_raw + tau_bar * tau_bar * sw2;
-    let sa2t = sa2t_raw - tau_bar * sw2;
-    let var_a = sa2t2 / (sat2 * sat2);
-    let var_d = sw2 / (sw * sw);
-    let cov_ad = sa2t / (sat2 * sw);
-    let tc = -s * c.x + co * c.y;
-    let var_r = tc * tc * var_a + 2.0 * tc * cov_ad + var_d;
-    let cov_ar = tc * var_a + cov_ad;
-    Matrix2::new(var_a, cov_ar, cov_ar, var_r)
+/// `[Σm, Σm τ, Σm τ²]` from the raw sums `m` = Σm·[1, u, v, u², v², uv], with
+/// τ = d·(u, v) the coordinate along the direction d = (−sin α, cos α).
+fn along_line(s: f64, co: f64, m: &[f64; 6]) -> [f64; 3] {
+    let tau = -s * m[1] + co * m[2];
+    let tau2 = s * s * m[3] - 2.0 * s * co * m[5] + co * co * m[4];
+    [m[0], tau, tau2]
 }

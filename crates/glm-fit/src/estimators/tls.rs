@@ -1,6 +1,5 @@
 //! Total least squares and weighted total least squares (SPEC §1.1, thesis §2.3.2–2.3.3,
 //! app. A): minimise Σ a_i (x_i cos α + y_i sin α − r)², closed form with atan2.
-use crate::fit::covariance_from_sums;
 use crate::{FitError, GlmRng, LineEstimator, LineFit, Moments, Point2, ResidualStats};
 
 /// Checks points (finite) and weights (one per point, finite, ≥ 0).
@@ -187,15 +186,7 @@ fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
         unrolled::<4>(n, &mut body);
     }
     let covariance_unit = if W {
-        let tau = -sn * w[1] + cs * w[2];
-        let tau2 = sn * sn * w[3] - 2.0 * sn * cs * w[5] + cs * cs * w[4];
-        let centroid = Point2::new(mx + w[1] / sw, my + w[2] / sw);
-        covariance_from_sums(
-            &line,
-            centroid,
-            [sw, tau, tau2],
-            [sw2, sum4(s2t), sum4(s2tt)],
-        )
+        m.covariance_along(sn, cs, [sw2, sum4(s2t), sum4(s2tt)])
     } else {
         m.covariance_unit(&line)
     };
