@@ -323,6 +323,19 @@ pub struct SampleConsensus<C, S = UniformPairs> {
     pub refinement: Refinement,
 }
 
+impl<C> SampleConsensus<C, UniformPairs> {
+    /// `cost` with uniform pairs, `trials` fixed trials and the default refinement:
+    /// the defaults of every named configuration, which differ only in these two.
+    pub(crate) fn standard(cost: C, trials: usize) -> Self {
+        SampleConsensus {
+            cost,
+            selector: UniformPairs,
+            trials: Trials::Fixed(trials),
+            refinement: Refinement::default(),
+        }
+    }
+}
+
 impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
     /// Runs the trials and returns the best hypothesis, without refinement.
     ///

@@ -7,10 +7,7 @@
 //! `s₀ = (1 + 5/(n − 2)) · sqrt(quantile) / Φ⁻¹((1 + q)/2)` (for q = ½ the factor is
 //! 1.4826); points with abs(e) < 2.5 s₀ are the inliers, refitted by TLS.
 use crate::estimators::tls::positive_count;
-use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
-    UniformPairs,
-};
+use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
 
 /// The standard normal quantile Φ⁻¹(p) for p ∈ (0, 1) (Acklam's rational
 /// approximation, relative error < 1.2·10⁻⁹).
@@ -218,12 +215,7 @@ pub type Lms = Lqs;
 
 impl Default for Lqs {
     fn default() -> Self {
-        SampleConsensus {
-            cost: LqsCost::default(),
-            selector: UniformPairs,
-            trials: Trials::Fixed(200),
-            refinement: Refinement::default(),
-        }
+        SampleConsensus::standard(LqsCost::default(), 200)
     }
 }
 

@@ -14,10 +14,7 @@
 use crate::estimators::mlesac::outlier_window;
 use crate::estimators::ransac::check_threshold;
 use crate::estimators::tls::positive_count;
-use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
-    UniformPairs,
-};
+use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
 
 /// MINIPRAN's cost: the log binomial probability of randomness.
 ///
@@ -226,11 +223,6 @@ pub type Minipran = SampleConsensus<MinipranCost, UniformPairs>;
 
 impl Default for Minipran {
     fn default() -> Self {
-        SampleConsensus {
-            cost: MinipranCost::default(),
-            selector: UniformPairs,
-            trials: Trials::Fixed(100),
-            refinement: Refinement::default(),
-        }
+        SampleConsensus::standard(MinipranCost::default(), 100)
     }
 }

@@ -4,10 +4,7 @@
 //! likelihood of the mixture [eq. 2.34]:
 //! `C = −Σ a_i log(γ N(e_i; 0, σ) + (1 − γ)/ν)`.
 use crate::estimators::consensus::positive_bounds;
-use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
-    UniformPairs,
-};
+use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
 
 /// Residuals with e²/(2σ²) beyond this contribute a Gaussian density below
 /// e^−40 ≈ 4·10⁻¹⁸ of its peak, which is treated as 0 (pure outlier).
@@ -213,11 +210,6 @@ pub type Mlesac = SampleConsensus<MlesacCost, UniformPairs>;
 
 impl Default for Mlesac {
     fn default() -> Self {
-        SampleConsensus {
-            cost: MlesacCost::default(),
-            selector: UniformPairs,
-            trials: Trials::Fixed(100),
-            refinement: Refinement::default(),
-        }
+        SampleConsensus::standard(MlesacCost::default(), 100)
     }
 }

@@ -2,10 +2,7 @@
 //! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
 use crate::estimators::ransac::check_threshold;
 use crate::estimators::tls::unrolled;
-use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
-    UniformPairs,
-};
+use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
 
 /// MSAC's truncated quadratic cost.
 ///
@@ -93,11 +90,6 @@ pub type Msac = SampleConsensus<MsacCost, UniformPairs>;
 
 impl Default for Msac {
     fn default() -> Self {
-        SampleConsensus {
-            cost: MsacCost::default(),
-            selector: UniformPairs,
-            trials: Trials::Fixed(100),
-            refinement: Refinement::default(),
-        }
+        SampleConsensus::standard(MsacCost::default(), 100)
     }
 }

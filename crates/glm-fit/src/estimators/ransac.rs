@@ -2,8 +2,7 @@
 //! i.e. minimise C = Σ a_i [abs(e_i) ≥ t] [eq. 2.30–2.31], with fixed or adaptive
 //! trials.
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, Refinement, SampleConsensus, Trials,
-    UniformPairs,
+    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, Trials, UniformPairs,
 };
 
 /// RANSAC's cost: the (weighted) number of outliers, points with abs(e) ≥ t.
@@ -101,12 +100,7 @@ pub type Ransac = SampleConsensus<RansacCost, UniformPairs>;
 
 impl Default for Ransac {
     fn default() -> Self {
-        SampleConsensus {
-            cost: RansacCost::default(),
-            selector: UniformPairs,
-            trials: Trials::Fixed(100),
-            refinement: Refinement::default(),
-        }
+        SampleConsensus::standard(RansacCost::default(), 100)
     }
 }
 
