@@ -19,8 +19,8 @@
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::{Refined, refine_tukey};
 use super::{
-    Hyp, RefineOptions, SharedOptions, WsacOptionsError, check, cut_see_through, cut_segments,
-    dist, flag_steps, piece_ends, precise, push_piece, push_pieces, tukey_unit,
+    Hyp, RefineOptions, WsacOptionsError, check, check_shared_options, cut_see_through,
+    cut_segments, dist, flag_steps, piece_ends, precise, push_piece, push_pieces, tukey_unit,
 };
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
@@ -242,24 +242,7 @@ impl WsacGeOptions {
     /// ```
     pub fn validate(&self) -> Result<(), WsacOptionsError> {
         let pos = |v: f64| v.is_finite() && v > 0.0;
-        SharedOptions {
-            sigma: self.sigma,
-            tukey_k: self.tukey_k,
-            min_segment_length: self.min_segment_length,
-            min_grazing_angle: self.min_grazing_angle,
-            max_alpha_std: self.max_alpha_std,
-            max_r_std: self.max_r_std,
-            passes: self.passes,
-            see_through_margin: self.see_through_margin,
-            refine: &self.refine,
-            sld: &self.sld,
-        }
-        .validate()?;
-        check(
-            self.step_sigmas > 0.0,
-            "step_sigmas",
-            "positive (∞ disables)",
-        )?;
+        check_shared_options!(self)?;
         check(
             self.t_c.is_finite() && self.t_c >= 0.0,
             "t_c",
@@ -523,15 +506,7 @@ impl GeScratch {
             d.h_new += q * inv_new;
             let m = self.mask[i];
             if m != 0 {
-                let delta = inv_new - inv_d(s, t_c);
-                let col = &self.wd[i * MAX_LINES..(i + 1) * MAX_LINES];
-                let mut mm = m;
-                while mm != 0 {
-                    let b = mm.trailing_zeros() as usize;
-                    mm &= mm - 1;
-                    d.dh[b] += col[b] * delta;
-                }
-                d.touched |= m;
+                self.spread(&mut d, i, m, inv_new - inv_d(s, t_c));
             }
         }
         d.score = self.score + d.h_new * d.h_new + self.score_change(&d);
@@ -552,19 +527,25 @@ impl GeScratch {
             let m = self.mask[i] & !bit;
             if m != 0 {
                 let s_new = self.column_sum(i, m);
-                let delta = inv_d(s_new, t_c) - inv_d(self.s[i], t_c);
-                let col = &self.wd[i * MAX_LINES..(i + 1) * MAX_LINES];
-                let mut mm = m;
-                while mm != 0 {
-                    let b = mm.trailing_zeros() as usize;
-                    mm &= mm - 1;
-                    d.dh[b] += col[b] * delta;
-                }
-                d.touched |= m;
+                self.spread(&mut d, i, m, inv_d(s_new, t_c) - inv_d(self.s[i], t_c));
             }
         }
         d.score = self.score - self.h[j] * self.h[j] + self.score_change(&d);
         d
+    }
+
+    /// Adds `W_ij · delta` to Δh_j of every line j with weight at point i (mask `m`):
+    /// the change of 1/d(s_i) reaches each of them.
+    #[inline]
+    fn spread(&self, d: &mut Delta, i: usize, m: u64, delta: f64) {
+        let col = &self.wd[i * MAX_LINES..(i + 1) * MAX_LINES];
+        let mut mm = m;
+        while mm != 0 {
+            let b = mm.trailing_zeros() as usize;
+            mm &= mm - 1;
+            d.dh[b] += col[b] * delta;
+        }
+        d.touched |= m;
     }
 
     fn score_change(&self, d: &Delta) -> f64 {

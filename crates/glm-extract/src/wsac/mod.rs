@@ -50,56 +50,50 @@ pub(crate) fn check(
     }
 }
 
-/// The options [`WsacOptions`] and [`WsacGeOptions`] share, by the same field names,
-/// for one set of domain checks.
-pub(crate) struct SharedOptions<'a> {
-    pub sigma: f64,
-    pub tukey_k: f64,
-    pub min_segment_length: f64,
-    pub min_grazing_angle: f64,
-    pub max_alpha_std: f64,
-    pub max_r_std: f64,
-    pub passes: usize,
-    pub see_through_margin: f64,
-    pub refine: &'a RefineOptions,
-    pub sld: &'a SldOptions,
-}
-
-impl SharedOptions<'_> {
-    pub(crate) fn validate(&self) -> Result<(), WsacOptionsError> {
+/// The domain checks of the options [`WsacOptions`] and [`WsacGeOptions`] share by
+/// the same field names; expands to a `Result<(), WsacOptionsError>`.
+macro_rules! check_shared_options {
+    ($o:expr) => {{
+        let o = $o;
         let pos = |v: f64| v.is_finite() && v > 0.0;
-        check(pos(self.sigma), "sigma", "finite and positive")?;
-        check(pos(self.tukey_k), "tukey_k", "finite and positive")?;
-        check(
-            self.min_segment_length.is_finite() && self.min_segment_length >= 0.0,
-            "min_segment_length",
-            "finite and non-negative",
-        )?;
-        check(
-            self.min_grazing_angle.is_finite()
-                && self.min_grazing_angle < std::f64::consts::FRAC_PI_2,
-            "min_grazing_angle",
-            "finite and below 90°",
-        )?;
-        check(
-            self.max_alpha_std >= 0.0 && self.max_r_std >= 0.0,
-            "max_alpha_std/max_r_std",
-            "non-negative",
-        )?;
-        check(self.passes >= 1, "passes", "at least 1")?;
-        check(
-            self.see_through_margin > 0.0,
-            "see_through_margin",
-            "positive (∞ disables)",
-        )?;
-        check(
-            self.refine.tolerance.is_finite() && self.refine.tolerance >= 0.0,
-            "refine.tolerance",
-            "finite and non-negative",
-        )?;
-        check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")
-    }
+        check(pos(o.sigma), "sigma", "finite and positive")
+            .and(check(pos(o.tukey_k), "tukey_k", "finite and positive"))
+            .and(check(
+                o.min_segment_length.is_finite() && o.min_segment_length >= 0.0,
+                "min_segment_length",
+                "finite and non-negative",
+            ))
+            .and(check(
+                o.min_grazing_angle.is_finite()
+                    && o.min_grazing_angle < std::f64::consts::FRAC_PI_2,
+                "min_grazing_angle",
+                "finite and below 90°",
+            ))
+            .and(check(
+                o.max_alpha_std >= 0.0 && o.max_r_std >= 0.0,
+                "max_alpha_std/max_r_std",
+                "non-negative",
+            ))
+            .and(check(o.passes >= 1, "passes", "at least 1"))
+            .and(check(
+                o.see_through_margin > 0.0,
+                "see_through_margin",
+                "positive (∞ disables)",
+            ))
+            .and(check(
+                o.step_sigmas > 0.0,
+                "step_sigmas",
+                "positive (∞ disables)",
+            ))
+            .and(check(
+                o.refine.tolerance.is_finite() && o.refine.tolerance >= 0.0,
+                "refine.tolerance",
+                "finite and non-negative",
+            ))
+            .and(check(!o.sld.max_gap.is_nan(), "sld.max_gap", "not NaN"))
+    }};
 }
+pub(crate) use check_shared_options;
 
 /// SLD (SPEC §2.3) on `members`, then a further cut between consecutive members
 /// farther apart than a surface seen at incidence ≤ 90° − λ can put them (Borges &
@@ -522,19 +516,7 @@ impl WsacOptions {
     /// assert!(o.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), WsacOptionsError> {
-        SharedOptions {
-            sigma: self.sigma,
-            tukey_k: self.tukey_k,
-            min_segment_length: self.min_segment_length,
-            min_grazing_angle: self.min_grazing_angle,
-            max_alpha_std: self.max_alpha_std,
-            max_r_std: self.max_r_std,
-            passes: self.passes,
-            see_through_margin: self.see_through_margin,
-            refine: &self.refine,
-            sld: &self.sld,
-        }
-        .validate()?;
+        check_shared_options!(self)?;
         check(self.window >= 2, "window", "at least 2 points")?;
         check(self.trials >= 1, "trials", "at least 1")?;
         check(
@@ -555,11 +537,6 @@ impl WsacOptions {
         check(
             self.max_misalignment > 0.0,
             "max_misalignment",
-            "positive (∞ disables)",
-        )?;
-        check(
-            self.step_sigmas > 0.0,
-            "step_sigmas",
             "positive (∞ disables)",
         )
     }
