@@ -823,41 +823,49 @@ fn wsac_cuts_where_beams_see_through_the_line() {
     }
 }
 
-/// A door recessed 4 cm into a wall 2 m ahead (SPEC §3's "two very close parallel
-/// lines"), thesis noise: with the step test WSAC reports the door as its own line in
-/// most scans; without it (`step_window = 0`) the band takes the door into the wall's
-/// line and one segment spans wall, door and wall.
-#[test]
-fn wsac_takes_a_recessed_door_off_its_wall() {
+/// 40 scans (thesis noise, seed 8) of a door recessed 4 cm into a wall 2 m ahead —
+/// SPEC §3's "two very close parallel lines": walls 0 and 2 either side of door 1 —
+/// from poses facing it, with the walls in each sensor frame.
+fn recessed_door_scans() -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>)> {
     let walls = vec![
         wall(0, -3.0, 2.0, -0.8, 2.0),
         wall(1, -0.8, 2.04, 0.8, 2.04),
         wall(2, 0.8, 2.0, 3.0, 2.0),
     ];
+    let mut rng = rng_from_seed(8);
+    (0..40)
+        .map(|_| {
+            let pose = Pose2::new(
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.3..0.3),
+                FRAC_PI_2,
+            );
+            let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
+            (scan, walls_in_sensor(&walls, &pose))
+        })
+        .collect()
+}
+
+/// The recessed door: with the step test WSAC reports the door as its own line in
+/// most scans; without it (`step_window = 0`) the band takes the door into the wall's
+/// line and one segment spans wall, door and wall.
+#[test]
+fn wsac_takes_a_recessed_door_off_its_wall() {
     let no_step = Wsac::new(WsacOptions {
         step_window: 0,
         ..Default::default()
     })
     .unwrap();
-    let mut rng = rng_from_seed(8);
+    let scans = recessed_door_scans();
+    let trials = scans.len();
     let (mut with, mut without, mut false_lines) = (0, 0, 0);
-    let trials = 40usize;
-    for k in 0..trials as u64 {
-        let pose = Pose2::new(
-            rng.random_range(-0.5..0.5),
-            rng.random_range(-0.3..0.3),
-            FRAC_PI_2,
-        );
-        let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
-        let truth = walls_in_sensor(&walls, &pose);
-        let door = |m: &LineMap| correspond(m, &truth).iter().flatten().any(|c| c.0 == 1);
-        let m = Wsac::default().extract(&scan, &mut rng_from_seed(k));
+    for (k, (scan, truth)) in scans.iter().enumerate() {
+        let k = k as u64;
+        let door = |m: &LineMap| correspond(m, truth).iter().flatten().any(|c| c.0 == 1);
+        let m = Wsac::default().extract(scan, &mut rng_from_seed(k));
         with += door(&m) as usize;
-        false_lines += correspond(&m, &truth)
-            .iter()
-            .filter(|c| c.is_none())
-            .count();
-        without += door(&no_step.extract(&scan, &mut rng_from_seed(k))) as usize;
+        false_lines += correspond(&m, truth).iter().filter(|c| c.is_none()).count();
+        without += door(&no_step.extract(scan, &mut rng_from_seed(k))) as usize;
     }
     eprintln!(
         "door found in {with}/{trials} scans with the step test, {without} without; {false_lines} false lines"
@@ -873,37 +881,26 @@ fn wsac_takes_a_recessed_door_off_its_wall() {
 /// one segment spanning wall, door and wall that matches none.
 #[test]
 fn wsac_ge_takes_a_recessed_door_off_its_wall() {
-    let walls = vec![
-        wall(0, -3.0, 2.0, -0.8, 2.0),
-        wall(1, -0.8, 2.04, 0.8, 2.04),
-        wall(2, 0.8, 2.0, 3.0, 2.0),
-    ];
     let no_step = WsacGe::new(WsacGeOptions {
         step_window: 0,
         ..Default::default()
     })
     .unwrap();
-    let mut rng = rng_from_seed(8);
-    let trials = 40usize;
+    let scans = recessed_door_scans();
+    let trials = scans.len();
     let (mut with, mut without) = ((0, 0), (0, 0));
-    for k in 0..trials as u64 {
-        let pose = Pose2::new(
-            rng.random_range(-0.5..0.5),
-            rng.random_range(-0.3..0.3),
-            FRAC_PI_2,
-        );
-        let (scan, _) = simulate(&walls, &pose, THESIS, &mut rng);
-        let truth = walls_in_sensor(&walls, &pose);
+    for (k, (scan, truth)) in scans.iter().enumerate() {
+        let k = k as u64;
         let count = |m: &LineMap| {
-            let c = correspond(m, &truth);
+            let c = correspond(m, truth);
             let sides = [0, 2]
                 .iter()
                 .filter(|&&w| c.iter().flatten().any(|c| c.0 == w))
                 .count();
             (sides, c.iter().filter(|c| c.is_none()).count())
         };
-        let a = count(&WsacGe::default().extract(&scan, &mut rng_from_seed(k)));
-        let b = count(&no_step.extract(&scan, &mut rng_from_seed(k)));
+        let a = count(&WsacGe::default().extract(scan, &mut rng_from_seed(k)));
+        let b = count(&no_step.extract(scan, &mut rng_from_seed(k)));
         with = (with.0 + a.0, with.1 + a.1);
         without = (without.0 + b.0, without.1 + b.1);
     }
