@@ -144,7 +144,6 @@ pub struct BagTopic {
 /// ```
 pub struct Ros2BagReader {
     files: VecDeque<PathBuf>,
-    wanted: Option<String>,
     topic: String,
     current: Option<(PathBuf, Connection, i64)>,
     cursor: (i64, i64),
@@ -264,7 +263,6 @@ impl Ros2BagReader {
             choose_topic(lasers, topic).map_err(|k| ReadError::new(&first, Location::File, k))?;
         Ok(Ros2BagReader {
             files: files.into(),
-            wanted: Some(topic.clone()),
             topic,
             current: None,
             cursor: (i64::MIN, i64::MIN),
@@ -287,7 +285,7 @@ impl Ros2BagReader {
         let id: Option<i64> = conn
             .query_row(
                 "SELECT id FROM topics WHERE name = ?1 AND type = ?2",
-                (self.wanted.as_deref().unwrap_or_default(), LASER_SCAN_TYPE),
+                (self.topic.as_str(), LASER_SCAN_TYPE),
                 |r| r.get(0),
             )
             .map(Some)
