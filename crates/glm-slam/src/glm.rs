@@ -2,7 +2,7 @@
 //! the reference GLM line that its nearest reference point supports, and the robust
 //! point-to-line distances are minimised.
 use crate::keyframe::NO_LINE;
-use crate::matcher::{assess, check_inputs, converged, median_abs, nearest_pairs};
+use crate::matcher::{assess, check_inputs, converged, enough_pairs, median_abs, nearest_pairs};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Pose2, RobustLoss, wrap_angle};
 
@@ -130,12 +130,7 @@ impl ScanMatcher for GlmMatcher {
                 }
                 associated_at = Some(pose);
             }
-            if pairs.len() < o.min_correspondences {
-                return Err(MatchError::TooFewCorrespondences {
-                    got: pairs.len(),
-                    needed: o.min_correspondences,
-                });
-            }
+            enough_pairs(pairs.len(), o)?;
             errs.clear();
             errs.extend(pairs.iter().map(|&(k, l)| {
                 let (nx, ny, d) = normals[l as usize];

@@ -1,6 +1,6 @@
 //! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
 //! Besl & McKay 1992, Zhang 1994).
-use crate::matcher::{assess, check_inputs, converged, nearest_pairs, trim_limit};
+use crate::matcher::{assess, check_inputs, converged, enough_pairs, nearest_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -80,12 +80,7 @@ impl ScanMatcher for Icp {
                 nearest_pairs(reference, current, &pose, o.gate)
                     .map(|(k, j, d2)| (k as u32, j as u32, d2)),
             );
-            if pairs.len() < o.min_correspondences {
-                return Err(MatchError::TooFewCorrespondences {
-                    got: pairs.len(),
-                    needed: o.min_correspondences,
-                });
-            }
+            enough_pairs(pairs.len(), o)?;
             let limit = trim_limit(
                 pairs.iter().map(|p| p.2),
                 self.options.trim,

@@ -177,6 +177,58 @@ pub(crate) fn nearest_pairs<'a>(
         })
 }
 
+/// A point-to-tangent pair: current point `k` against the reference line `n · q = d`
+/// through its nearest reference point, and its residual `e` at the pose of the
+/// association.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TangentPair {
+    pub k: u32,
+    pub nx: f64,
+    pub ny: f64,
+    pub d: f64,
+    pub e: f64,
+}
+
+/// The association of the point-to-tangent matchers (`tangent`, `pca-lorentz`):
+/// `pairs` gets every current point whose nearest reference point `j` at `pose` is
+/// within `gate` and has a normal `normal_of(j)`; too few pairs is an error.
+pub(crate) fn tangent_pairs(
+    reference: &Keyframe,
+    current: &Keyframe,
+    pose: &Pose2,
+    opts: &LocalOptions,
+    mut normal_of: impl FnMut(usize) -> Option<[f64; 2]>,
+    pairs: &mut Vec<TangentPair>,
+) -> Result<(), MatchError> {
+    pairs.clear();
+    let probe = PointToLine::new(*pose);
+    for (k, j, _) in nearest_pairs(reference, current, pose, opts.gate) {
+        if let Some([nx, ny]) = normal_of(j) {
+            let d = nx * reference.x()[j] + ny * reference.y()[j];
+            let e = probe.residual(current.x()[k], current.y()[k], nx, ny, d);
+            pairs.push(TangentPair {
+                k: k as u32,
+                nx,
+                ny,
+                d,
+                e,
+            });
+        }
+    }
+    enough_pairs(pairs.len(), opts)
+}
+
+/// Fewer than [`LocalOptions::min_correspondences`] pairs is an error.
+pub(crate) fn enough_pairs(got: usize, opts: &LocalOptions) -> Result<(), MatchError> {
+    if got < opts.min_correspondences {
+        return Err(MatchError::TooFewCorrespondences {
+            got,
+            needed: opts.min_correspondences,
+        });
+    }
+    Ok(())
+}
+
 pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
     let dt = ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt();
     let dr = glm_fit::wrap_angle(a.theta() - b.theta()).abs();

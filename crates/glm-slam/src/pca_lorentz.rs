@@ -1,7 +1,7 @@
 //! `pca-lorentz`: point-to-tangent ICP with a PCA tangent from the k nearest
 //! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
 //! Arellano 2005).
-use crate::matcher::{assess, check_inputs, converged, median_abs, nearest_pairs};
+use crate::matcher::{TangentPair, assess, check_inputs, converged, median_abs, tangent_pairs};
 use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Moments, Pose2, RobustLoss};
 
@@ -100,35 +100,21 @@ impl ScanMatcher for PcaLorentz {
             (state[j] == HAS).then_some(normals[j])
         };
         let mut pose = initial;
-        let mut pairs: Vec<(u32, f64, f64, f64, f64)> = Vec::with_capacity(current.len());
+        let mut pairs: Vec<TangentPair> = Vec::with_capacity(current.len());
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
         let mut iterations = 0;
         let mut residual = f64::NAN;
         for it in 1..=o.max_iterations {
             iterations = it;
-            pairs.clear();
-            let probe = PointToLine::new(pose);
-            for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {
-                if let Some([nx, ny]) = normal_of(j) {
-                    let d = nx * reference.x()[j] + ny * reference.y()[j];
-                    let e = probe.residual(current.x()[k], current.y()[k], nx, ny, d);
-                    pairs.push((k as u32, nx, ny, d, e));
-                }
-            }
-            if pairs.len() < o.min_correspondences {
-                return Err(MatchError::TooFewCorrespondences {
-                    got: pairs.len(),
-                    needed: o.min_correspondences,
-                });
-            }
+            tangent_pairs(reference, current, &pose, o, &mut normal_of, &mut pairs)?;
             scratch.clear();
-            scratch.extend(pairs.iter().map(|p| p.4));
+            scratch.extend(pairs.iter().map(|p| p.e));
             let sigma = (1.4826 * median_abs(&mut scratch)).max(self.options.sigma_floor);
             let mut sys = PointToLine::new(pose);
-            for &(k, nx, ny, d, e) in &pairs {
-                let w = self.options.loss.weight(e / sigma);
-                let k = k as usize;
-                sys.add(current.x()[k], current.y()[k], nx, ny, d, w);
+            for p in &pairs {
+                let w = self.options.loss.weight(p.e / sigma);
+                let k = p.k as usize;
+                sys.add(current.x()[k], current.y()[k], p.nx, p.ny, p.d, w);
             }
             residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
             let next = sys.step().ok_or(MatchError::Diverged)?;

@@ -1,5 +1,5 @@
 //! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
-use crate::matcher::{assess, check_inputs, converged, nearest_pairs, trim_limit};
+use crate::matcher::{TangentPair, assess, check_inputs, converged, tangent_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -55,40 +55,30 @@ impl ScanMatcher for Tangent {
         let o = &self.options.local;
         check_inputs(reference, current, &initial, o)?;
         let mut pose = initial;
-        // (current index, nx, ny, d, |residual|)
-        let mut pairs: Vec<(u32, f64, f64, f64, f64)> = Vec::with_capacity(current.len());
+        let mut pairs: Vec<TangentPair> = Vec::with_capacity(current.len());
         let mut abs_e: Vec<f64> = Vec::with_capacity(current.len());
         let mut iterations = 0;
         let mut residual = f64::NAN;
         for it in 1..=o.max_iterations {
             iterations = it;
-            pairs.clear();
-            let probe = PointToLine::new(pose);
-            for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {
-                if let Some([nx, ny]) = reference.normal(j) {
-                    let d = nx * reference.x()[j] + ny * reference.y()[j];
-                    let e = probe.residual(current.x()[k], current.y()[k], nx, ny, d);
-                    pairs.push((k as u32, nx, ny, d, e.abs()));
-                }
-            }
-            if pairs.len() < o.min_correspondences {
-                return Err(MatchError::TooFewCorrespondences {
-                    got: pairs.len(),
-                    needed: o.min_correspondences,
-                });
-            }
+            tangent_pairs(
+                reference,
+                current,
+                &pose,
+                o,
+                |j| reference.normal(j),
+                &mut pairs,
+            )?;
             let limit = trim_limit(
-                pairs.iter().map(|p| p.4),
+                pairs.iter().map(|p| p.e.abs()),
                 self.options.trim,
                 o.min_correspondences,
                 &mut abs_e,
             );
             let mut sys = PointToLine::new(pose);
-            for &(k, nx, ny, d, e) in &pairs {
-                if e <= limit {
-                    let k = k as usize;
-                    sys.add(current.x()[k], current.y()[k], nx, ny, d, 1.0);
-                }
+            for p in pairs.iter().filter(|p| p.e.abs() <= limit) {
+                let k = p.k as usize;
+                sys.add(current.x()[k], current.y()[k], p.nx, p.ny, p.d, 1.0);
             }
             residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
             let next = sys.step().ok_or(MatchError::Diverged)?;
