@@ -138,12 +138,16 @@ impl SampleSelector for UniformPairs {
     #[inline]
     fn select(&self, n: usize, rng: &mut GlmRng) -> (usize, usize) {
         let i = rng.random_range(0..n);
-        let mut j = rng.random_range(0..n - 1);
-        if j >= i {
-            j += 1;
-        }
-        (i, j)
+        (i, other_index(i, 0, n - 1, rng))
     }
+}
+
+/// An index drawn uniformly from `lo..=hi` without `i` (`lo ≤ i ≤ hi`, `lo < hi`):
+/// uniform in `lo..hi`, shifted up by one from `i` on.
+#[inline]
+fn other_index(i: usize, lo: usize, hi: usize, rng: &mut GlmRng) -> usize {
+    let j = rng.random_range(lo..hi);
+    if j >= i { j + 1 } else { j }
 }
 
 /// The first point uniform, the second at most `max_offset` positions away in scan
@@ -171,13 +175,9 @@ impl Default for NearbyPairs {
 impl SampleSelector for NearbyPairs {
     fn select(&self, n: usize, rng: &mut GlmRng) -> (usize, usize) {
         let i = rng.random_range(0..n);
-        let lo = i.saturating_sub(self.max_offset.max(1));
-        let hi = (i + self.max_offset.max(1)).min(n - 1);
-        let mut j = rng.random_range(lo..hi);
-        if j >= i {
-            j += 1;
-        }
-        (i, j)
+        let d = self.max_offset.max(1);
+        let (lo, hi) = (i.saturating_sub(d), (i + d).min(n - 1));
+        (i, other_index(i, lo, hi, rng))
     }
 }
 
