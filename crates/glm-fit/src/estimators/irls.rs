@@ -194,11 +194,9 @@ impl Irls {
     }
 
     fn check(&self) -> Result<(), FitError> {
-        let k = match self.loss {
-            RobustLoss::LeastSquares => 1.0,
-            RobustLoss::Huber { k } | RobustLoss::Tukey { k } | RobustLoss::Cauchy { k } => k,
-        };
-        if !(k.is_finite() && k > 0.0) {
+        // Least squares has no k (loss_k says +∞); every other loss needs a usable one.
+        let k = self.loss_k();
+        if self.loss != RobustLoss::LeastSquares && !(k.is_finite() && k > 0.0) {
             return Err(FitError::InvalidOption {
                 name: "loss.k",
                 reason: "must be finite and > 0",
@@ -297,7 +295,7 @@ impl Irls {
             }
         }
         require_two(n, used)?;
-        let (sx, sy) = shift.unwrap_or((0.0, 0.0));
+        let shift = shift.unwrap_or((0.0, 0.0));
         let k = self.loss_k();
         let mut line = initial;
         let mut sigma = match self.scale {
@@ -308,7 +306,6 @@ impl Irls {
         };
         let mut iterations = 0;
         let mut converged = false;
-        let shift = (sx, sy);
         let mut last_weights_from = line;
         while iterations < self.max_iterations {
             if iterations > 0 && self.scale == Scale::MadEachIteration {
