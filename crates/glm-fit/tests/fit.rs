@@ -198,11 +198,15 @@ proptest! {
             let (da, dr) = errors(&a.line, &b.line);
             prop_assert!(da < 1e-9 && dr < 1e-9, "{}", name);
         }
+        // LS may refuse (near-)vertical data, but then in either order.
         let a = Ls::default().fit(&pts, None, &mut rng_from_seed(0));
         let b = Ls::default().fit(&shuffled, None, &mut rng_from_seed(0));
-        if let (Ok(a), Ok(b)) = (a, b) {
-            let (da, dr) = errors(&a.line, &b.line);
-            prop_assert!(da < 1e-9 && dr < 1e-9, "ls");
+        match (a, b) {
+            (Ok(a), Ok(b)) => {
+                let (da, dr) = errors(&a.line, &b.line);
+                prop_assert!(da < 1e-9 && dr < 1e-9, "ls");
+            }
+            (a, b) => prop_assert_eq!(a, b, "ls: the result depends on the point order"),
         }
     }
 
@@ -856,11 +860,10 @@ fn hough_peak_is_within_one_cell_and_memory_is_bounded() {
 
 #[test]
 fn sample_consensus_is_pluggable() {
-    // A custom cost through the generic engine: maximise inliers within 1 cm, with
-    // nearby-pair sampling on an ordered scan.
+    // A non-default assembly of the generic engine: the MSAC cost with nearby-pair
+    // sampling on an ordered scan and IRLS refinement.
     let (truth, mut pts) = outlier_scene(12, 200, 0.3);
-    let line = truth;
-    pts.sort_by(|a, b| line.coordinate(a).total_cmp(&line.coordinate(b)));
+    pts.sort_by(|a, b| truth.coordinate(a).total_cmp(&truth.coordinate(b)));
     let engine = SampleConsensus {
         cost: MsacCost { threshold: 0.06 },
         selector: NearbyPairs { max_offset: 5 },
