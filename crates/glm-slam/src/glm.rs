@@ -2,7 +2,9 @@
 //! the reference GLM line that its nearest reference point supports, and the robust
 //! point-to-line distances are minimised.
 use crate::keyframe::NO_LINE;
-use crate::matcher::{assess, check_inputs, converged, enough_pairs, median_abs, nearest_pairs};
+use crate::matcher::{
+    Step, check_inputs, converged, enough_pairs, iterate, median_abs, nearest_pairs,
+};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Pose2, RobustLoss, wrap_angle};
 
@@ -88,15 +90,11 @@ impl ScanMatcher for GlmMatcher {
             .collect();
         let n_lines = normals.len();
         let line_of = reference.line_of();
-        let mut pose = initial;
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(current.len());
         let mut errs: Vec<f64> = Vec::with_capacity(current.len());
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
         let mut associated_at: Option<Pose2> = None;
-        let mut iterations = 0;
-        let mut residual = f64::NAN;
-        for it in 1..=o.max_iterations {
-            iterations = it;
+        iterate(reference, current, initial, o, |pose| {
             let probe = PointToLine::new(pose);
             let stale = associated_at.is_none_or(|a| {
                 let dt = ((a.x() - pose.x()).powi(2) + (a.y() - pose.y()).powi(2)).sqrt();
@@ -147,19 +145,16 @@ impl ScanMatcher for GlmMatcher {
                 let k = k as usize;
                 sys.add(current.x()[k], current.y()[k], nx, ny, d, w);
             }
-            residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
-            let next = sys.step().ok_or(MatchError::Diverged)?;
-            let done = converged(&pose, &next, o);
-            pose = next;
-            if done {
-                if fresh {
-                    break;
-                }
+            let step = Step::point_to_line(&sys)?;
+            if !fresh && converged(&pose, &step.next, o) {
                 // Converged on a reused association: associate once more at the
                 // converged pose before stopping.
                 associated_at = None;
             }
-        }
-        Ok(assess(reference, current, pose, iterations, residual, o))
+            Ok(Step {
+                may_stop: fresh,
+                ..step
+            })
+        })
     }
 }

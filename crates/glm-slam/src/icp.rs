@@ -1,6 +1,6 @@
 //! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
 //! Besl & McKay 1992, Zhang 1994).
-use crate::matcher::{assess, check_inputs, converged, enough_pairs, nearest_pairs, trim_limit};
+use crate::matcher::{Step, check_inputs, enough_pairs, iterate, nearest_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -68,13 +68,9 @@ impl ScanMatcher for Icp {
     ) -> Result<Alignment, MatchError> {
         let o = &self.options.local;
         check_inputs(reference, current, &initial, o)?;
-        let mut pose = initial;
         let mut pairs: Vec<(u32, u32, f64)> = Vec::with_capacity(current.len());
         let mut d2s: Vec<f64> = Vec::with_capacity(current.len());
-        let mut iterations = 0;
-        let mut residual = f64::NAN;
-        for it in 1..=o.max_iterations {
-            iterations = it;
+        iterate(reference, current, initial, o, |pose| {
             pairs.clear();
             pairs.extend(
                 nearest_pairs(reference, current, &pose, o.gate)
@@ -102,14 +98,11 @@ impl ScanMatcher for Icp {
                     sum += d2;
                 }
             }
-            residual = (sum / sys.count().max(1) as f64).sqrt();
-            let next = sys.solve().ok_or(MatchError::Diverged)?;
-            let done = converged(&pose, &next, o);
-            pose = next;
-            if done {
-                break;
-            }
-        }
-        Ok(assess(reference, current, pose, iterations, residual, o))
+            Ok(Step {
+                residual: (sum / sys.count().max(1) as f64).sqrt(),
+                next: sys.solve().ok_or(MatchError::Diverged)?,
+                may_stop: true,
+            })
+        })
     }
 }

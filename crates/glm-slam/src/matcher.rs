@@ -229,6 +229,56 @@ pub(crate) fn enough_pairs(got: usize, opts: &LocalOptions) -> Result<(), MatchE
     Ok(())
 }
 
+/// One iteration's outcome, for [`iterate`].
+pub(crate) struct Step {
+    /// The updated pose.
+    pub next: Pose2,
+    /// RMS of the residuals used ([`Alignment::residual`]).
+    pub residual: f64,
+    /// Whether converging on this step may end the loop (`glm`: not on a reused
+    /// association).
+    pub may_stop: bool,
+}
+
+impl Step {
+    /// The Gauss–Newton step of `sys` and the weighted RMS of its residuals.
+    pub fn point_to_line(sys: &PointToLine) -> Result<Step, MatchError> {
+        let residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
+        let next = sys.step().ok_or(MatchError::Diverged)?;
+        Ok(Step {
+            next,
+            residual,
+            may_stop: true,
+        })
+    }
+}
+
+/// The loop of every local matcher: `step` from the current pose until a step that
+/// may stop changes the pose by less than the tolerances, or
+/// [`LocalOptions::max_iterations`]; then the uniform [`assess`]ment.
+pub(crate) fn iterate(
+    reference: &Keyframe,
+    current: &Keyframe,
+    initial: Pose2,
+    opts: &LocalOptions,
+    mut step: impl FnMut(Pose2) -> Result<Step, MatchError>,
+) -> Result<Alignment, MatchError> {
+    let mut pose = initial;
+    let mut iterations = 0;
+    let mut residual = f64::NAN;
+    for it in 1..=opts.max_iterations {
+        iterations = it;
+        let s = step(pose)?;
+        residual = s.residual;
+        let done = converged(&pose, &s.next, opts);
+        pose = s.next;
+        if done && s.may_stop {
+            break;
+        }
+    }
+    Ok(assess(reference, current, pose, iterations, residual, opts))
+}
+
 pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
     let dt = ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt();
     let dr = glm_fit::wrap_angle(a.theta() - b.theta()).abs();

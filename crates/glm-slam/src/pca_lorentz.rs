@@ -1,7 +1,7 @@
 //! `pca-lorentz`: point-to-tangent ICP with a PCA tangent from the k nearest
 //! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
 //! Arellano 2005).
-use crate::matcher::{TangentPair, assess, check_inputs, converged, median_abs, tangent_pairs};
+use crate::matcher::{Step, TangentPair, check_inputs, iterate, median_abs, tangent_pairs};
 use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Moments, Pose2, RobustLoss};
 
@@ -99,13 +99,9 @@ impl ScanMatcher for PcaLorentz {
             }
             (state[j] == HAS).then_some(normals[j])
         };
-        let mut pose = initial;
         let mut pairs: Vec<TangentPair> = Vec::with_capacity(current.len());
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
-        let mut iterations = 0;
-        let mut residual = f64::NAN;
-        for it in 1..=o.max_iterations {
-            iterations = it;
+        iterate(reference, current, initial, o, |pose| {
             tangent_pairs(reference, current, &pose, o, &mut normal_of, &mut pairs)?;
             scratch.clear();
             scratch.extend(pairs.iter().map(|p| p.e));
@@ -116,14 +112,7 @@ impl ScanMatcher for PcaLorentz {
                 let k = p.k as usize;
                 sys.add(current.x()[k], current.y()[k], p.nx, p.ny, p.d, w);
             }
-            residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
-            let next = sys.step().ok_or(MatchError::Diverged)?;
-            let done = converged(&pose, &next, o);
-            pose = next;
-            if done {
-                break;
-            }
-        }
-        Ok(assess(reference, current, pose, iterations, residual, o))
+            Step::point_to_line(&sys)
+        })
     }
 }

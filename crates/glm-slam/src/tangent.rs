@@ -1,5 +1,5 @@
 //! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
-use crate::matcher::{TangentPair, assess, check_inputs, converged, tangent_pairs, trim_limit};
+use crate::matcher::{Step, TangentPair, check_inputs, iterate, tangent_pairs, trim_limit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -54,13 +54,9 @@ impl ScanMatcher for Tangent {
     ) -> Result<Alignment, MatchError> {
         let o = &self.options.local;
         check_inputs(reference, current, &initial, o)?;
-        let mut pose = initial;
         let mut pairs: Vec<TangentPair> = Vec::with_capacity(current.len());
         let mut abs_e: Vec<f64> = Vec::with_capacity(current.len());
-        let mut iterations = 0;
-        let mut residual = f64::NAN;
-        for it in 1..=o.max_iterations {
-            iterations = it;
+        iterate(reference, current, initial, o, |pose| {
             tangent_pairs(
                 reference,
                 current,
@@ -80,14 +76,7 @@ impl ScanMatcher for Tangent {
                 let k = p.k as usize;
                 sys.add(current.x()[k], current.y()[k], p.nx, p.ny, p.d, 1.0);
             }
-            residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
-            let next = sys.step().ok_or(MatchError::Diverged)?;
-            let done = converged(&pose, &next, o);
-            pose = next;
-            if done {
-                break;
-            }
-        }
-        Ok(assess(reference, current, pose, iterations, residual, o))
+            Step::point_to_line(&sys)
+        })
     }
 }
