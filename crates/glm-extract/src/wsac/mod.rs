@@ -10,7 +10,7 @@ mod refine;
 pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
 pub use refine::{RefineOptions, RefineScale};
 
-use crate::{Extractor, LineMap, Scan, SldOptions, split_segments};
+use crate::{AbdBorges, Extractor, LineMap, Scan, SldOptions, split_segments};
 use glm_fit::{GlmRng, TUKEY_K};
 use rand::RngExt;
 use refine::refine_tukey;
@@ -121,6 +121,10 @@ pub(crate) fn cut_segments(
     let (x, y) = (scan.x(), scan.y());
     let (angles, ranges) = (scan.angles(), scan.ranges());
     let inv_sin_lambda = 1.0 / lambda.sin();
+    let borges = AbdBorges {
+        lambda,
+        sigma_r: sigma,
+    };
     for seg in tmp.drain(..) {
         let mut start = seg.start;
         for k in seg.start + 1..seg.end {
@@ -136,7 +140,7 @@ pub(crate) fn cut_segments(
                 if d2 <= low * low {
                     continue;
                 }
-                let bound = r_min * sin_small(dphi) / sin_small(lambda - dphi) + 3.0 * sigma;
+                let bound = borges.d_max(r_min, dphi);
                 if d2 > bound * bound {
                     segs.push(start..k);
                     start = k;
@@ -364,14 +368,6 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
 #[inline]
 pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
     (dx * dx + dy * dy).sqrt()
-}
-
-/// sin x for 0 ≤ x < π/2 by its Taylor series to x⁹ (relative error < 3e-5 at π/2,
-/// < 1e-12 below 10°): the incidence bound needs it for every pair of members.
-#[inline]
-fn sin_small(x: f64) -> f64 {
-    let x2 = x * x;
-    x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))))
 }
 
 /// Whether a line's standard deviations are within the reporting limits.
