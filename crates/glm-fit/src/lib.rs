@@ -96,8 +96,12 @@ pub type Vector2 = nalgebra::Vector2<f64>;
 /// A 2×2 matrix; covariances of (α, r) are stored in this order.
 ///
 /// ```
-/// let c = glm_fit::Matrix2::new(1.0, 0.5, 0.5, 2.0); // [var α, cov; cov, var r]
+/// use glm_fit::{LineEstimator, Point2, Tls};
+/// let pts: Vec<_> = (0..10).map(|i| Point2::new(1.0, i as f64 * 0.1)).collect();
+/// let fit = Tls.fit(&pts, None, &mut glm_fit::rng_from_seed(0)).unwrap();
+/// let c: glm_fit::Matrix2 = fit.covariance_unit; // [var α, cov; cov, var r]
 /// assert_eq!(c[(0, 1)], c[(1, 0)]);
+/// assert!(c[(0, 0)] > 0.0 && c[(1, 1)] > 0.0);
 /// ```
 pub type Matrix2 = nalgebra::Matrix2<f64>;
 

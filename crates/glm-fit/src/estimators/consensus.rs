@@ -72,7 +72,9 @@ impl Trials {
     /// Adaptive trials with p = 0.99 and bounds 1..=10 000.
     ///
     /// ```
-    /// assert_ne!(glm_fit::Trials::adaptive(), glm_fit::Trials::Fixed(100));
+    /// use glm_fit::Trials;
+    /// let t = Trials::Adaptive { probability: 0.99, min_trials: 1, max_trials: 10_000 };
+    /// assert_eq!(Trials::adaptive(), t);
     /// ```
     pub fn adaptive() -> Trials {
         Trials::Adaptive {
@@ -184,8 +186,12 @@ impl SampleSelector for NearbyPairs {
 /// The evaluation of one hypothesis.
 ///
 /// ```
-/// let e = glm_fit::Evaluation { cost: 3.0, inliers: 7, band: 0.06 };
-/// assert!(e.cost < 4.0);
+/// use glm_fit::{ConsensusCost, Line, MsacCost, Point2};
+/// let pts = [Point2::new(0.0, 0.01), Point2::new(1.0, 0.0), Point2::new(2.0, 1.0)];
+/// let x_axis = Line::new(std::f64::consts::FRAC_PI_2, 0.0);
+/// let e = MsacCost { threshold: 0.06 }.evaluate(&x_axis, &pts, None, &mut ());
+/// assert_eq!((e.inliers, e.band), (2, 0.06)); // the point 1 m off is not an inlier
+/// assert!((e.cost - (0.01f64.powi(2) + 0.06f64.powi(2))).abs() < 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation {
@@ -243,9 +249,13 @@ pub trait ConsensusCost {
 /// How the winning hypothesis is refined (alg. 6, step 5).
 ///
 /// ```
-/// use glm_fit::{Irls, Refinement};
-/// let r = Refinement::Irls(Irls::tukey());
-/// assert_ne!(r, Refinement::None);
+/// use glm_fit::{LineEstimator, Point2, Ransac, Refinement};
+/// assert_eq!(Refinement::default(), Refinement::Tls { max_rounds: 3 });
+/// // Unrefined, the fit is the line through the two points of the winning sample.
+/// let pts = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.01), Point2::new(2.0, 0.0)];
+/// let raw = Ransac { refinement: Refinement::None, ..Ransac::default() };
+/// let fit = raw.fit(&pts, None, &mut glm_fit::rng_from_seed(0)).unwrap();
+/// assert_eq!(pts.iter().filter(|p| fit.line.distance(p) < 1e-12).count(), 2);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Refinement {
@@ -272,13 +282,12 @@ impl Default for Refinement {
 /// The best hypothesis of a search, before refinement.
 ///
 /// ```
-/// use glm_fit::{ConsensusOutcome, Line, Evaluation};
-/// let o = ConsensusOutcome {
-///     line: Line::new(0.0, 1.0),
-///     evaluation: Evaluation { cost: 0.0, inliers: 2, band: 0.1 },
-///     trials: 5, best_trial: 2, finished: true,
-/// };
-/// assert!(o.best_trial <= o.trials);
+/// use glm_fit::{Point2, Ransac};
+/// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64 * 0.1, 1.0)).collect();
+/// let o = Ransac::default().search(&pts, None, &mut glm_fit::rng_from_seed(0), &mut ()).unwrap();
+/// assert_eq!((o.trials, o.evaluation.inliers), (100, 10));
+/// // Every sample gives the same cost: ties keep the earliest hypothesis.
+/// assert!(o.best_trial == 1 && o.finished);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConsensusOutcome {

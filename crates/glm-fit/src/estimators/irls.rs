@@ -22,9 +22,12 @@ pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 /// How IRLS scales the residuals before the loss: e/σ.
 ///
 /// ```
-/// use glm_fit::Scale;
-/// let s = Scale::Known(0.02); // the sensor's σ, metres
-/// assert_ne!(s, Scale::Mad);
+/// use glm_fit::{Irls, Line, Point2, Scale};
+/// assert_eq!(Irls::default().scale, Scale::Mad);
+/// let known = Irls { scale: Scale::Known(0.02), ..Irls::tukey() }; // the sensor's σ, metres
+/// let pts: Vec<_> = (0..10).map(|i| Point2::new(i as f64 * 0.1, 0.0)).collect();
+/// let start = Line::new(std::f64::consts::FRAC_PI_2, 0.01);
+/// assert_eq!(known.refine(&pts, None, None, start, &mut Vec::new()).unwrap().scale, 0.02);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Scale {
@@ -40,9 +43,10 @@ pub enum Scale {
 /// Where IRLS starts.
 ///
 /// ```
-/// use glm_fit::IrlsStart;
-/// let robust = IrlsStart::lms(); // LMS start: survives gross outliers
-/// assert_ne!(robust, IrlsStart::Tls);
+/// use glm_fit::{Irls, IrlsStart};
+/// assert_eq!(Irls::default().start, IrlsStart::Tls);
+/// let robust = Irls { start: IrlsStart::lms(), ..Irls::tukey() }; // survives gross outliers
+/// assert_eq!(robust.start, IrlsStart::Lqs { quantile: 0.5, trials: 200 });
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IrlsStart {
