@@ -3,10 +3,10 @@
 //! point-to-line distances are minimised.
 use crate::keyframe::NO_LINE;
 use crate::matcher::{
-    Step, check_inputs, converged, enough_pairs, iterate, median_abs, nearest_pairs,
+    Step, check_inputs, converged, enough_pairs, iterate, median_abs, nearest_pairs, pose_change,
 };
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
-use glm_fit::{Pose2, RobustLoss, wrap_angle};
+use glm_fit::{Pose2, RobustLoss};
 
 /// Options of [`GlmMatcher`].
 ///
@@ -96,14 +96,11 @@ impl ScanMatcher for GlmMatcher {
         let mut associated_at: Option<Pose2> = None;
         iterate(reference, current, initial, o, |pose| {
             let probe = PointToLine::new(pose);
-            let stale = associated_at.is_none_or(|a| {
-                let dt = ((a.x() - pose.x()).powi(2) + (a.y() - pose.y()).powi(2)).sqrt();
-                dt > self.options.reassociate_translation
-                    || wrap_angle(a.theta() - pose.theta()).abs()
-                        > self.options.reassociate_rotation
+            let fresh = associated_at.is_none_or(|a| {
+                let (dt, dr) = pose_change(&a, &pose);
+                dt > self.options.reassociate_translation || dr > self.options.reassociate_rotation
             });
-            let fresh = stale;
-            if stale {
+            if fresh {
                 pairs.clear();
                 normals.truncate(n_lines);
                 for (k, j, _) in nearest_pairs(reference, current, &pose, o.gate) {

@@ -2,6 +2,7 @@
 //! the rigid transform from pairs of non-parallel line correspondences between two
 //! GLMs, scored by line consensus, then refined by a local matcher (`lines+glm`,
 //! `lines+icp`, …).
+use crate::matcher::pose_change;
 use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
 use glm_fit::{LineSimilarity, Pose2, wrap_angle};
 use std::f64::consts::PI;
@@ -204,8 +205,8 @@ pub fn line_hypotheses(
             break;
         }
         let distinct = out.iter().all(|o| {
-            let d = ((o.pose.x() - h.pose.x()).powi(2) + (o.pose.y() - h.pose.y()).powi(2)).sqrt();
-            d > 0.3 || wrap_angle(o.pose.theta() - h.pose.theta()).abs() > 5f64.to_radians()
+            let (dt, dr) = pose_change(&o.pose, &h.pose);
+            dt > 0.3 || dr > 5f64.to_radians()
         });
         if distinct {
             out.push(h);

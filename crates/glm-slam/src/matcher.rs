@@ -279,9 +279,16 @@ pub(crate) fn iterate(
     Ok(assess(reference, current, pose, iterations, residual, opts))
 }
 
-pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
+/// How far apart two poses are: the distance between their positions (metres) and
+/// the absolute wrapped difference of their headings (radians).
+pub(crate) fn pose_change(a: &Pose2, b: &Pose2) -> (f64, f64) {
     let dt = ((a.x() - b.x()).powi(2) + (a.y() - b.y()).powi(2)).sqrt();
     let dr = glm_fit::wrap_angle(a.theta() - b.theta()).abs();
+    (dt, dr)
+}
+
+pub(crate) fn converged(a: &Pose2, b: &Pose2, opts: &LocalOptions) -> bool {
+    let (dt, dr) = pose_change(a, b);
     dt < opts.tolerance_translation && dr < opts.tolerance_rotation
 }
 
