@@ -117,15 +117,13 @@ impl LogScan {
     /// the last beam).
     pub fn to_laser_scan(&self) -> LaserScanMsg {
         let g = self.scan.geometry();
-        let t = self.timestamp.unwrap_or(0.0);
-        let sec = t.floor();
+        let (sec, nanosec) = self.ros_stamp();
         LaserScanMsg {
             stamp_sec: sec as i32,
-            stamp_nanosec: ((t - sec) * 1e9).round().min(999_999_999.0) as u32,
+            stamp_nanosec: nanosec as u32,
             frame_id: self.frame_id.clone().unwrap_or_default(),
             angle_min: g.angle_min as f32,
-            angle_max: (g.angle_min + g.angle_increment * self.scan.len().saturating_sub(1) as f64)
-                as f32,
+            angle_max: self.ros_angle_max() as f32,
             angle_increment: g.angle_increment as f32,
             time_increment: 0.0,
             scan_time: 0.0,
@@ -138,6 +136,20 @@ impl LogScan {
                 .map(|v| v.iter().map(|&x| x as f32).collect())
                 .unwrap_or_default(),
         }
+    }
+
+    /// The timestamp (0 when unknown) as a ROS header stamp: whole seconds and
+    /// nanoseconds (rounded, at most 999 999 999), for the caller to cast.
+    pub(crate) fn ros_stamp(&self) -> (f64, f64) {
+        let t = self.timestamp.unwrap_or(0.0);
+        let sec = t.floor();
+        (sec, ((t - sec) * 1e9).round().min(999_999_999.0))
+    }
+
+    /// ROS `angle_max`: the angle of the last beam by the scan's geometry.
+    pub(crate) fn ros_angle_max(&self) -> f64 {
+        let g = self.scan.geometry();
+        g.angle_min + g.angle_increment * self.scan.len().saturating_sub(1) as f64
     }
 }
 

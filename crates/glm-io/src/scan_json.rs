@@ -71,19 +71,17 @@ fn finite(v: f64) -> Option<f64> {
 impl LaserScanJson {
     pub(crate) fn from_log(s: &LogScan) -> LaserScanJson {
         let g = s.scan.geometry();
-        let t = s.timestamp.unwrap_or(0.0);
-        let sec = t.floor();
-        let n = s.scan.len();
+        let (sec, nanosec) = s.ros_stamp();
         LaserScanJson {
             header: Header {
                 stamp: Stamp {
                     sec: sec as i64,
-                    nanosec: ((t - sec) * 1e9).round().min(999_999_999.0) as u64,
+                    nanosec: nanosec as u64,
                 },
                 frame_id: s.frame_id.clone().unwrap_or_default(),
             },
             angle_min: g.angle_min,
-            angle_max: Some(g.angle_min + g.angle_increment * n.saturating_sub(1) as f64),
+            angle_max: Some(s.ros_angle_max()),
             angle_increment: Some(g.angle_increment),
             time_increment: 0.0,
             scan_time: 0.0,
