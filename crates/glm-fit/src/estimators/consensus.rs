@@ -373,6 +373,9 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
         let mut best: Option<(Line, Evaluation, usize)> = None;
         let mut trials = 0;
         let mut finished = matches!(self.trials, Trials::Fixed(_));
+        // The adaptive trial count m depends only on the best consensus so far: it is
+        // recomputed when the best hypothesis changes, not at every trial.
+        let mut needed = f64::INFINITY;
         while trials < max_trials {
             trials += 1;
             let (i, j) = self.selector.select(n, rng);
@@ -382,20 +385,17 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
             let ev = self.cost.evaluate(&line, points, weights, state);
             if best.is_none_or(|(_, b, _)| ev.cost < b.cost) {
                 best = Some((line, ev, trials));
-            }
-            if let Trials::Adaptive {
-                probability,
-                min_trials,
-                ..
-            } = self.trials
-                && let Some((_, b, _)) = best
-            {
-                let eps = 1.0 - b.inliers as f64 / used as f64;
-                let m = adaptive_trial_count(probability, eps, LINE_SAMPLE_SIZE).ceil();
-                if trials >= min_trials && (trials as f64) >= m {
-                    finished = true;
-                    break;
+                if let Trials::Adaptive { probability, .. } = self.trials {
+                    let eps = 1.0 - ev.inliers as f64 / used as f64;
+                    needed = adaptive_trial_count(probability, eps, LINE_SAMPLE_SIZE).ceil();
                 }
+            }
+            if let Trials::Adaptive { min_trials, .. } = self.trials
+                && trials >= min_trials
+                && (trials as f64) >= needed
+            {
+                finished = true;
+                break;
             }
         }
         let (line, evaluation, best_trial) =
