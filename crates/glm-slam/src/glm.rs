@@ -3,7 +3,7 @@
 //! point-to-line distances are minimised.
 use crate::keyframe::NO_LINE;
 use crate::matcher::{
-    Step, check_inputs, converged, enough_pairs, iterate, median_abs, nearest_pairs, pose_change,
+    Step, check_inputs, converged, enough_pairs, iterate, nearest_pairs, pose_change, robust_scale,
 };
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Pose2, RobustLoss};
@@ -132,9 +132,7 @@ impl ScanMatcher for GlmMatcher {
                 let k = k as usize;
                 probe.residual(current.x()[k], current.y()[k], nx, ny, d)
             }));
-            scratch.clear();
-            scratch.extend_from_slice(&errs);
-            let sigma = (1.4826 * median_abs(&mut scratch)).max(self.options.sigma_floor);
+            let sigma = robust_scale(errs.iter().copied(), self.options.sigma_floor, &mut scratch);
             let mut sys = PointToLine::new(pose);
             for (&(k, l), &e) in pairs.iter().zip(&errs) {
                 let (nx, ny, d) = normals[l as usize];

@@ -312,8 +312,20 @@ pub(crate) fn trim_limit(
     *t
 }
 
+/// The robust scale of the IRLS matchers (`pca-lorentz`, `glm`): σ = max(1.4826 ·
+/// MAD, `floor`) of the residuals `errors` (median of |e|), `scratch` reused.
+pub(crate) fn robust_scale(
+    errors: impl Iterator<Item = f64>,
+    floor: f64,
+    scratch: &mut Vec<f64>,
+) -> f64 {
+    scratch.clear();
+    scratch.extend(errors);
+    (1.4826 * median_abs(scratch)).max(floor)
+}
+
 /// Median of absolute values (scratch is reordered).
-pub(crate) fn median_abs(v: &mut [f64]) -> f64 {
+fn median_abs(v: &mut [f64]) -> f64 {
     if v.is_empty() {
         return 0.0;
     }

@@ -1,7 +1,7 @@
 //! `pca-lorentz`: point-to-tangent ICP with a PCA tangent from the k nearest
 //! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
 //! Arellano 2005).
-use crate::matcher::{Step, TangentPair, check_inputs, iterate, median_abs, tangent_pairs};
+use crate::matcher::{Step, TangentPair, check_inputs, iterate, robust_scale, tangent_pairs};
 use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Moments, Pose2, RobustLoss};
 
@@ -103,9 +103,11 @@ impl ScanMatcher for PcaLorentz {
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
         iterate(reference, current, initial, o, |pose| {
             tangent_pairs(reference, current, &pose, o, &mut normal_of, &mut pairs)?;
-            scratch.clear();
-            scratch.extend(pairs.iter().map(|p| p.e));
-            let sigma = (1.4826 * median_abs(&mut scratch)).max(self.options.sigma_floor);
+            let sigma = robust_scale(
+                pairs.iter().map(|p| p.e),
+                self.options.sigma_floor,
+                &mut scratch,
+            );
             let mut sys = PointToLine::new(pose);
             for p in &pairs {
                 let w = self.options.loss.weight(p.e / sigma);
