@@ -145,13 +145,15 @@ impl LineEstimator for Hough {
                 reason: "must be finite and > 0",
             });
         }
+        // `classify` keeps abs(e) < band; "within one cell width" includes it.
+        let band = band * (1.0 + 1e-12);
         let (mut line, _) = self.peak(points, weights)?;
+        // Invariant: `inliers` are the points within the band of `line`.
         let mut inliers = Vec::new();
+        classify(&line, points, weights, band, &mut inliers);
         let mut moments = None;
         let mut rounds = 0;
         for _ in 0..self.refine_rounds.max(1) {
-            // `classify` keeps abs(e) < band; "within one cell width" includes it.
-            classify(&line, points, weights, band * (1.0 + 1e-12), &mut inliers);
             if inliers.len() < 2 {
                 break;
             }
@@ -161,13 +163,13 @@ impl LineEstimator for Hough {
             line = l;
             moments = Some(m);
             rounds += 1;
+            classify(&line, points, weights, band, &mut inliers);
         }
         let Some(m) = moments else {
             return Err(FitError::NoConsensus(
                 "fewer than two distinct points within one cell of the Hough peak",
             ));
         };
-        classify(&line, points, weights, band * (1.0 + 1e-12), &mut inliers);
         Ok(LineFit {
             line,
             covariance_unit: m.covariance_unit(&line),
