@@ -1,5 +1,6 @@
-//! A small ray-casting simulator and the SPEC §4 correspondence rule, for the WSAC
-//! tests (independent of glm-sim).
+//! A small ray-casting simulator (independent of glm-sim), the SPEC §4 correspondence
+//! rule, and scans of glm-sim's benchmark with their truth, for the WSAC tests and the
+//! `wsac_sweep` example.
 #![allow(dead_code)]
 use glm_extract::{LineMap, Scan, ScanGeometry};
 use glm_fit::{GlmRng, LineSimilarity, Point2, Pose2, Segment};
@@ -250,4 +251,49 @@ pub fn office_poses(count: usize, rng: &mut GlmRng) -> Vec<Pose2> {
         out.push(Pose2::new(x, y, th));
     }
     out
+}
+
+/// `count` scans evenly spread over the benchmark trajectory (all of them when
+/// `count` ≥ their number), with the walls in the sensor frame and, per beam, the
+/// label of the wall a case-C reading hit.
+#[allow(clippy::type_complexity)]
+pub fn benchmark_scans(
+    seed: u64,
+    count: usize,
+) -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>, Vec<Option<usize>>)> {
+    let b = glm_sim::benchmark();
+    let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, seed).unwrap();
+    let step = (sim.scans.len() / count.max(1)).max(1);
+    let g = ScanGeometry {
+        angle_min: b.laser.angle_min,
+        angle_increment: b.laser.resolution,
+        range_min: 0.0,
+        range_max: b.laser.max_range,
+    };
+    sim.scans
+        .iter()
+        .step_by(step)
+        .take(count)
+        .map(|s| {
+            let sensor_from_world = s.pose.inverse();
+            let truth = b
+                .world
+                .walls()
+                .iter()
+                .filter_map(|w| {
+                    Some((
+                        w.label() as usize,
+                        w.segment()?.transformed(&sensor_from_world),
+                    ))
+                })
+                .collect();
+            let labels = s
+                .hits
+                .iter()
+                .zip(&s.cases)
+                .map(|(h, c)| h.filter(|_| *c == glm_sim::Case::C).map(|l| l as usize))
+                .collect();
+            (Scan::new(g, s.ranges.clone()).unwrap(), truth, labels)
+        })
+        .collect()
 }
