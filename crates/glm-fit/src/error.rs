@@ -79,3 +79,16 @@ pub enum FitError {
     #[error("no acceptable line found: {0}")]
     NoConsensus(&'static str),
 }
+
+/// The option check shared by every estimator: `value` must be finite and > 0,
+/// otherwise [`FitError::InvalidOption`] names the option.
+pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<(), FitError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(FitError::InvalidOption {
+            name,
+            reason: "must be finite and > 0",
+        })
+    }
+}

@@ -58,6 +58,7 @@ pub mod estimators;
 mod fit;
 pub mod geometry;
 
+pub(crate) use error::check_positive;
 pub use error::{FitError, GeometryError};
 pub use estimators::consensus::{
     ConsensusCost, ConsensusOutcome, Evaluation, LINE_SAMPLE_SIZE, NearbyPairs, Refinement,

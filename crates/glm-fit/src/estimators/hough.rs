@@ -8,7 +8,9 @@
 //! from the origin.
 use crate::estimators::consensus::{classify, fit_subset, positive_bounds};
 use crate::estimators::tls::validate_positive;
-use crate::{FitError, GlmRng, Line, LineEstimator, LineFit, Point2, ResidualStats};
+use crate::{
+    FitError, GlmRng, Line, LineEstimator, LineFit, Point2, ResidualStats, check_positive,
+};
 use std::f64::consts::PI;
 
 /// Single-line Hough transform with TLS refinement.
@@ -79,12 +81,7 @@ impl Hough {
                 reason: "must be in (0, π]",
             });
         }
-        if !(dr.is_finite() && dr > 0.0) {
-            return Err(FitError::InvalidOption {
-                name: "distance_resolution",
-                reason: "must be finite and > 0",
-            });
-        }
+        check_positive("distance_resolution", dr)?;
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
         let (x0, y0, x1, y1) = positive_bounds(points, weights);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
@@ -139,12 +136,7 @@ impl LineEstimator for Hough {
         _rng: &mut GlmRng,
     ) -> Result<LineFit, FitError> {
         let band = self.refine_band.unwrap_or(self.distance_resolution);
-        if !(band.is_finite() && band > 0.0) {
-            return Err(FitError::InvalidOption {
-                name: "refine_band",
-                reason: "must be finite and > 0",
-            });
-        }
+        check_positive("refine_band", band)?;
         // `classify` keeps abs(e) < band; "within one cell width" includes it.
         let band = band * (1.0 + 1e-12);
         let (mut line, _) = self.peak(points, weights)?;

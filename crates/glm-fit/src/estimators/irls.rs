@@ -8,7 +8,7 @@ use crate::estimators::lqs::Lqs;
 use crate::estimators::tls::{MOMENT_LANES, require_two, unrolled};
 use crate::{
     FitError, GlmRng, Line, LineDifference, LineEstimator, LineFit, Matrix2, Moments, Point2,
-    ResidualStats, RobustLoss, fit_wtls,
+    ResidualStats, RobustLoss, check_positive, fit_wtls,
 };
 
 /// Consistency factor of the MAD for Gaussian noise: σ ≈ 1.4826 · median(abs(e)).
@@ -198,13 +198,9 @@ impl Irls {
     }
 
     fn check(&self) -> Result<(), FitError> {
-        // Least squares has no k (loss_k says +∞); every other loss needs a usable one.
-        let k = self.loss_k();
-        if self.loss != RobustLoss::LeastSquares && !(k.is_finite() && k > 0.0) {
-            return Err(FitError::InvalidOption {
-                name: "loss.k",
-                reason: "must be finite and > 0",
-            });
+        // Least squares has no k; every other loss needs a usable one.
+        if self.loss != RobustLoss::LeastSquares {
+            check_positive("loss.k", self.loss_k())?;
         }
         if let Scale::Known(s) = self.scale
             && !(s.is_finite() && s > 0.0)

@@ -12,9 +12,11 @@
 //! is the least random of m·B candidates), otherwise the fit fails with
 //! [`FitError::NoConsensus`].
 use crate::estimators::mlesac::outlier_window;
-use crate::estimators::ransac::check_threshold;
 use crate::estimators::tls::positive_count;
-use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
+use crate::{
+    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    check_positive,
+};
 
 /// MINIPRAN's cost: the log binomial probability of randomness.
 ///
@@ -134,7 +136,7 @@ impl ConsensusCost for MinipranCost {
         weights: Option<&[f64]>,
         state: &mut MinipranState,
     ) -> Result<(), FitError> {
-        check_threshold(self.threshold)?;
+        check_positive("threshold", self.threshold)?;
         if self.bands == 0 {
             return Err(FitError::InvalidOption {
                 name: "bands",

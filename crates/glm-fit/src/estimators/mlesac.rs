@@ -4,7 +4,10 @@
 //! likelihood of the mixture [eq. 2.34]:
 //! `C = −Σ a_i log(γ N(e_i; 0, σ) + (1 − γ)/ν)`.
 use crate::estimators::consensus::positive_bounds;
-use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
+use crate::{
+    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    check_positive,
+};
 
 /// Residuals with e²/(2σ²) beyond this contribute a Gaussian density below
 /// e^−40 ≈ 4·10⁻¹⁸ of its peak, which is treated as 0 (pure outlier).
@@ -94,12 +97,9 @@ pub(crate) fn outlier_window(
     weights: Option<&[f64]>,
 ) -> Result<f64, FitError> {
     let window = match window {
-        Some(v) if v.is_finite() && v > 0.0 => v,
-        Some(_) => {
-            return Err(FitError::InvalidOption {
-                name: "window",
-                reason: "must be finite and > 0",
-            });
+        Some(v) => {
+            check_positive("window", v)?;
+            v
         }
         None => bbox_diagonal(points, weights),
     };
@@ -127,12 +127,7 @@ impl ConsensusCost for MlesacCost {
         weights: Option<&[f64]>,
         state: &mut MlesacState,
     ) -> Result<(), FitError> {
-        if !(self.sigma.is_finite() && self.sigma > 0.0) {
-            return Err(FitError::InvalidOption {
-                name: "sigma",
-                reason: "must be finite and > 0",
-            });
-        }
+        check_positive("sigma", self.sigma)?;
         let window = outlier_window(self.window, points, weights)?;
         state.window = window;
         Ok(())

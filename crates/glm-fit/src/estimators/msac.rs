@@ -1,8 +1,10 @@
 //! MSAC (SPEC §1.3, thesis §2.8.3, Torr 1998): C = Σ a_i ρ(e_i²) with the truncated
 //! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
-use crate::estimators::ransac::check_threshold;
 use crate::estimators::tls::unrolled;
-use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
+use crate::{
+    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    check_positive,
+};
 
 /// MSAC's truncated quadratic cost.
 ///
@@ -29,7 +31,7 @@ impl ConsensusCost for MsacCost {
     type State = ();
 
     fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
-        check_threshold(self.threshold)
+        check_positive("threshold", self.threshold)
     }
 
     #[inline]

@@ -3,6 +3,7 @@
 //! trials.
 use crate::{
     ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, Trials, UniformPairs,
+    check_positive,
 };
 
 /// RANSAC's cost: the (weighted) number of outliers, points with abs(e) ≥ t.
@@ -26,22 +27,11 @@ impl Default for RansacCost {
     }
 }
 
-pub(crate) fn check_threshold(t: f64) -> Result<(), FitError> {
-    if t.is_finite() && t > 0.0 {
-        Ok(())
-    } else {
-        Err(FitError::InvalidOption {
-            name: "threshold",
-            reason: "must be finite and > 0",
-        })
-    }
-}
-
 impl ConsensusCost for RansacCost {
     type State = ();
 
     fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
-        check_threshold(self.threshold)
+        check_positive("threshold", self.threshold)
     }
 
     #[inline]
