@@ -29,6 +29,8 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Every registered extractor — baselines, WSAC, WSAC-GE and its ablations — allocates
+/// nothing on a third pass over the scans, and finds lines.
 #[test]
 fn extract_into_does_not_allocate_once_warmed() {
     let b = glm_sim::benchmark();
@@ -39,7 +41,7 @@ fn extract_into_does_not_allocate_once_warmed() {
         .step_by(35)
         .map(|s| from_sim(s, &b.laser))
         .collect();
-    for name in BASELINES {
+    for name in glm_extract::names() {
         let ex = extractor(name).unwrap();
         let mut map = LineMap::new();
         for _ in 0..2 {
@@ -49,11 +51,14 @@ fn extract_into_does_not_allocate_once_warmed() {
             }
         }
         let mut rng = rng_from_seed(4);
+        let mut lines = 0;
         let before = ALLOCS.with(|c| c.get());
         for s in &scans {
             ex.extract_into(s, &mut rng, &mut map);
+            lines += map.len();
         }
         let after = ALLOCS.with(|c| c.get());
+        assert!(lines > 0, "{name} found no line");
         assert_eq!(
             after - before,
             0,
