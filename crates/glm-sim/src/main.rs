@@ -25,19 +25,26 @@ struct Cli {
     command: Cmd,
 }
 
+/// The output options `benchmark` and `run` share.
+#[derive(clap::Args)]
+struct SimOutput {
+    /// Output directory (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Random seed.
+    #[arg(long, default_value_t = BENCHMARK_SEED)]
+    seed: u64,
+    /// Scan drawn in world.svg (default: the middle scan).
+    #[arg(long)]
+    scan: Option<usize>,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// Simulate the embedded benchmark world: writes DIR/scans.dat, DIR/truth.json, DIR/world.svg.
     Benchmark {
-        /// Output directory (created if missing).
-        #[arg(long)]
-        out: PathBuf,
-        /// Random seed.
-        #[arg(long, default_value_t = BENCHMARK_SEED)]
-        seed: u64,
-        /// Scan drawn in world.svg (default: the middle scan).
-        #[arg(long)]
-        scan: Option<usize>,
+        #[command(flatten)]
+        output: SimOutput,
     },
     /// Simulate any world and trajectory: writes DIR/scans.dat, DIR/truth.json, DIR/world.svg.
     Run {
@@ -50,15 +57,8 @@ enum Cmd {
         /// Laser file (JSON: the laser object of truth.json); default: the thesis laser.
         #[arg(long)]
         laser: Option<PathBuf>,
-        /// Output directory (created if missing).
-        #[arg(long)]
-        out: PathBuf,
-        /// Random seed.
-        #[arg(long, default_value_t = BENCHMARK_SEED)]
-        seed: u64,
-        /// Scan drawn in world.svg (default: the middle scan).
-        #[arg(long)]
-        scan: Option<usize>,
+        #[command(flatten)]
+        output: SimOutput,
     },
     /// Render a world (and optionally the trajectory and one scan of a run) as SVG.
     Render {
@@ -101,25 +101,15 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Cmd::Benchmark { out, seed, scan } => {
+        Cmd::Benchmark { output } => {
             let b = glm_sim::benchmark();
-            simulate_to_dir(
-                &b.world,
-                &b.trajectory,
-                &b.laser,
-                seed,
-                &out,
-                scan,
-                "benchmark",
-            )
+            simulate_to_dir(&b.world, &b.trajectory, &b.laser, &output, "benchmark")
         }
         Cmd::Run {
             world,
             trajectory,
             laser,
-            out,
-            seed,
-            scan,
+            output,
         } => {
             let w = read_world(&world)?;
             let text = read_text(&trajectory)?;
@@ -132,7 +122,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 None => Laser::default(),
             };
-            simulate_to_dir(&w, &t, &l, seed, &out, scan, "run")
+            simulate_to_dir(&w, &t, &l, &output, "run")
         }
         Cmd::Render {
             world,
@@ -183,11 +173,10 @@ fn simulate_to_dir(
     world: &World,
     trajectory: &Trajectory,
     laser: &Laser,
-    seed: u64,
-    out: &Path,
-    scan: Option<usize>,
+    output: &SimOutput,
     what: &str,
 ) -> Result<()> {
+    let (out, seed, scan) = (output.out.as_path(), output.seed, output.scan);
     laser.validate()?;
     fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
