@@ -186,6 +186,15 @@ impl Keyframe {
         &self.line_of
     }
 
+    /// The kd-tree over the valid points, when the keyframe was built with one
+    /// ([`NnKind::KdTree`]).
+    pub(crate) fn kd_index(&self) -> Option<&KdIndex> {
+        match &self.index {
+            Index::Kd(k) => Some(k),
+            Index::Bearing(_) => None,
+        }
+    }
+
     /// Nearest valid point to `(x, y)` (sensor frame) within `max_dist` metres:
     /// its index and squared distance.
     ///

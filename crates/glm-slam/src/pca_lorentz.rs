@@ -36,9 +36,11 @@ impl Default for PcaLorentzOptions {
 }
 
 /// PCA-tangent ICP with Lorentzian weights. The tangent at a reference point is the
-/// principal axis of its k nearest neighbours (kd-tree, computed on first use within
-/// each call, as the method prescribes: no line map needed); residuals are weighted by
-/// the Cauchy IRLS weight of `e / σ`, σ from the MAD of the residuals.
+/// principal axis of its k nearest neighbours (the reference keyframe's kd-tree, or
+/// one built for the call when the keyframe uses [`crate::NnKind::Bearing`]; computed
+/// on first use within each call, as the method prescribes: no line map needed);
+/// residuals are weighted by the Cauchy IRLS weight of `e / σ`, σ from the MAD of the
+/// residuals.
 ///
 /// ```
 /// use glm_slam::{PcaLorentz, ScanMatcher};
@@ -49,10 +51,6 @@ pub struct PcaLorentz {
     /// The options.
     pub options: PcaLorentzOptions,
 }
-
-const UNKNOWN: u8 = 0;
-const HAS: u8 = 1;
-const NONE: u8 = 2;
 
 impl ScanMatcher for PcaLorentz {
     fn name(&self) -> &str {
@@ -67,13 +65,21 @@ impl ScanMatcher for PcaLorentz {
     ) -> Result<Alignment, MatchError> {
         let o = &self.options.local;
         check_inputs(reference, current, &initial, o)?;
-        let kd = KdIndex::new(reference.x(), reference.y());
-        let mut state = vec![UNKNOWN; reference.len()];
-        let mut normals = vec![[0.0f64; 2]; reference.len()];
+        // The reference's own kd-tree when it has one (the same tree this would build).
+        let built;
+        let kd = match reference.kd_index() {
+            Some(kd) => kd,
+            None => {
+                built = KdIndex::new(reference.x(), reference.y());
+                &built
+            }
+        };
+        // Per reference point: None until computed, then its normal if it has one.
+        let mut normals: Vec<Option<Option<[f64; 2]>>> = vec![None; reference.len()];
         let mut knn = Vec::with_capacity(self.options.neighbours);
         let mut m = Moments::new();
         let mut normal_of = |j: usize| -> Option<[f64; 2]> {
-            if state[j] == UNKNOWN {
+            *normals[j].get_or_insert_with(|| {
                 kd.k_nearest(
                     reference.x()[j],
                     reference.y()[j],
@@ -88,16 +94,15 @@ impl ScanMatcher for PcaLorentz {
                         1.0,
                     );
                 }
-                state[j] = NONE;
                 if knn.len() >= 3
                     && let Ok(l) = m.line()
                 {
                     let n = l.normal();
-                    normals[j] = [n.x, n.y];
-                    state[j] = HAS;
+                    Some([n.x, n.y])
+                } else {
+                    None
                 }
-            }
-            (state[j] == HAS).then_some(normals[j])
+            })
         };
         let mut pairs: Vec<TangentPair> = Vec::with_capacity(current.len());
         let mut scratch: Vec<f64> = Vec::with_capacity(current.len());
