@@ -133,19 +133,14 @@ pub(crate) fn check_inputs(
     opts: &LocalOptions,
 ) -> Result<(), MatchError> {
     let needed = opts.min_correspondences.max(3);
-    if reference.len() < needed {
-        return Err(MatchError::TooFewPoints {
-            which: "reference",
-            got: reference.len(),
-            needed,
-        });
-    }
-    if current.len() < needed {
-        return Err(MatchError::TooFewPoints {
-            which: "current",
-            got: current.len(),
-            needed,
-        });
+    for (which, kf) in [("reference", reference), ("current", current)] {
+        if kf.len() < needed {
+            return Err(MatchError::TooFewPoints {
+                which,
+                got: kf.len(),
+                needed,
+            });
+        }
     }
     if !initial.is_finite() {
         return Err(MatchError::NonFiniteInitialGuess);
