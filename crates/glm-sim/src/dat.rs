@@ -161,6 +161,15 @@ struct Tokens<R> {
 }
 
 impl<R: BufRead> Tokens<R> {
+    fn new(input: R) -> Tokens<R> {
+        Tokens {
+            input,
+            line: String::new(),
+            line_no: 0,
+            pos: 0,
+        }
+    }
+
     /// The next number and its line; `Ok(None)` at end of input.
     fn next_number(&mut self) -> Result<Option<(f64, usize, &str)>, DatError> {
         loop {
@@ -223,12 +232,7 @@ impl<R: BufRead> DatReader<R> {
             return Err(DatError::ZeroBeams);
         }
         Ok(DatReader {
-            tokens: Tokens {
-                input,
-                line: String::new(),
-                line_no: 0,
-                pos: 0,
-            },
+            tokens: Tokens::new(input),
             beams: beams_per_shot,
             done: false,
         })
@@ -326,12 +330,7 @@ impl<R: BufRead> Iterator for DatReader<R> {
 /// assert_eq!(glm_sim::detect_beams_per_shot(text.as_bytes()), Some(3));
 /// ```
 pub fn detect_beams_per_shot<R: BufRead>(input: R) -> Option<usize> {
-    let mut t = Tokens {
-        input,
-        line: String::new(),
-        line_no: 0,
-        pos: 0,
-    };
+    let mut t = Tokens::new(input);
     let mut next = || t.next_number().ok().flatten().map(|(v, _, _)| v);
     for _ in 0..3 {
         next()?;
