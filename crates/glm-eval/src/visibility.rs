@@ -97,33 +97,11 @@ pub fn visible_walls(
             readings: angles.len(),
         });
     }
-    // (label, count, min coordinate, max coordinate) per wall seen.
-    let mut acc: Vec<(u32, usize, f64, f64)> = Vec::new();
-    for (b, &phi) in beams.iter().zip(angles) {
-        let Some(label) = b.hit else { continue };
-        if !b.case_c {
-            continue;
-        }
-        let Some(w) = walls_in_sensor.iter().find(|w| w.label() == label) else {
-            continue;
-        };
-        let Some(p) = beam_hit_point(w, phi) else {
-            continue;
-        };
-        let t = w.segment().line().coordinate(&p);
-        match acc.iter_mut().find(|a| a.0 == label) {
-            Some(a) => {
-                a.1 += 1;
-                a.2 = a.2.min(t);
-                a.3 = a.3.max(t);
-            }
-            None => acc.push((label, 1, t, t)),
-        }
-    }
+    let acc = hit_extents(walls_in_sensor, angles, beams);
     let mut out: Vec<u32> = acc
         .into_iter()
         .filter(|a| a.1 >= options.min_readings && a.3 - a.2 >= options.min_length)
-        .map(|a| a.0)
+        .map(|a| walls_in_sensor[a.0].label())
         .collect();
     out.sort_unstable();
     Ok(out)
@@ -148,6 +126,27 @@ pub fn seen_parts(
     angles: &[f64],
     beams: &[BeamTruth],
 ) -> Vec<LabelledWall> {
+    let mut acc = hit_extents(walls_in_sensor, angles, beams);
+    acc.sort_unstable_by_key(|a| walls_in_sensor[a.0].label());
+    acc.into_iter()
+        .filter(|a| a.1 >= 2 && a.3 > a.2)
+        .filter_map(|(wi, _, t0, t1)| {
+            let w = &walls_in_sensor[wi];
+            let l = *w.segment().line();
+            let seg = glm_fit::Segment::new(l, l.point_at(t0), l.point_at(t1));
+            LabelledWall::new(w.label(), seg).ok()
+        })
+        .collect()
+}
+
+/// Per wall hit by case-C readings: (index into `walls_in_sensor`, number of those
+/// readings, smallest and largest coordinate of their true hit points along the wall),
+/// in the order the walls are first hit.
+fn hit_extents(
+    walls_in_sensor: &[LabelledWall],
+    angles: &[f64],
+    beams: &[BeamTruth],
+) -> Vec<(usize, usize, f64, f64)> {
     let mut acc: Vec<(usize, usize, f64, f64)> = Vec::new();
     for (b, &phi) in beams.iter().zip(angles) {
         let Some(label) = b.hit else { continue };
@@ -170,14 +169,5 @@ pub fn seen_parts(
             None => acc.push((wi, 1, t, t)),
         }
     }
-    acc.sort_unstable_by_key(|a| walls_in_sensor[a.0].label());
-    acc.into_iter()
-        .filter(|a| a.1 >= 2 && a.3 > a.2)
-        .filter_map(|(wi, _, t0, t1)| {
-            let w = &walls_in_sensor[wi];
-            let l = *w.segment().line();
-            let seg = glm_fit::Segment::new(l, l.point_at(t0), l.point_at(t1));
-            LabelledWall::new(w.label(), seg).ok()
-        })
-        .collect()
+    acc
 }
