@@ -111,15 +111,10 @@ fn run(cli: Cli) -> Result<()> {
             laser,
             output,
         } => {
-            let w = read_world(&world)?;
-            let text = read_text(&trajectory)?;
-            let t = Trajectory::from_json(&text)
-                .with_context(|| format!("{}", trajectory.display()))?;
+            let w = read_json(&world, World::from_json)?;
+            let t = read_json(&trajectory, Trajectory::from_json)?;
             let l = match laser {
-                Some(p) => {
-                    let text = read_text(&p)?;
-                    Laser::from_json(&text).with_context(|| format!("{}", p.display()))?
-                }
+                Some(p) => read_json(&p, Laser::from_json)?,
                 None => Laser::default(),
             };
             simulate_to_dir(&w, &t, &l, &output, "run")
@@ -137,9 +132,13 @@ fn read_text(path: &Path) -> Result<String> {
     fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
 }
 
-fn read_world(path: &Path) -> Result<World> {
+/// Reads `path` and parses it with `parse` (a `from_json`); errors name the file.
+fn read_json<T, E>(path: &Path, parse: impl FnOnce(&str) -> Result<T, E>) -> Result<T>
+where
+    E: std::error::Error + Send + Sync + 'static,
+{
     let text = read_text(path)?;
-    World::from_json(&text).with_context(|| format!("{}", path.display()))
+    parse(&text).with_context(|| format!("{}", path.display()))
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, then
@@ -243,13 +242,12 @@ fn scan_points(pose: &glm_fit::Pose2, angles: &[f64], ranges: &[f64], max_range:
 }
 
 fn render(world: &Path, truth: Option<&Path>, scan: Option<usize>, out: &Path) -> Result<()> {
-    let w = read_world(world)?;
+    let w = read_json(world, World::from_json)?;
     let mut path = Vec::new();
     let mut svg_scan = None;
     let mut title = format!("{}", world.display());
     if let Some(tp) = truth {
-        let text = read_text(tp)?;
-        let t = Truth::from_json(&text).with_context(|| format!("{}", tp.display()))?;
+        let t = read_json(tp, Truth::from_json)?;
         t.laser
             .validate()
             .with_context(|| format!("{}", tp.display()))?;
