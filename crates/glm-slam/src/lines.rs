@@ -4,7 +4,7 @@
 //! `lines+icp`, …).
 use crate::matcher::pose_change;
 use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
-use glm_fit::{LineSimilarity, Pose2, wrap_angle};
+use glm_fit::{Line, LineSimilarity, Pose2, wrap_angle};
 use std::f64::consts::PI;
 
 /// Options of [`line_hypotheses`] and [`LinesThen`].
@@ -71,11 +71,12 @@ pub struct LineHypothesis {
     pub score: f64,
 }
 
+/// A reference line with its unit normal and its extent `[t0, t1]` along it, kept
+/// for the hypothesis and consensus loops.
 struct RefLine {
+    line: Line,
     nx: f64,
     ny: f64,
-    r: f64,
-    alpha: f64,
     t0: f64,
     t1: f64,
 }
@@ -129,13 +130,13 @@ pub fn line_hypotheses(
         .segments()
         .iter()
         .map(|s| {
-            let l = s.line();
+            let l = *s.line();
             let (t0, t1) = (l.coordinate(&s.start()), l.coordinate(&s.end()));
+            let n = l.normal();
             RefLine {
-                nx: l.normal().x,
-                ny: l.normal().y,
-                r: l.r(),
-                alpha: l.alpha(),
+                line: l,
+                nx: n.x,
+                ny: n.y,
                 t0: t0.min(t1),
                 t1: t0.max(t1),
             }
@@ -162,10 +163,12 @@ pub fn line_hypotheses(
                     for (flip_a, flip_b) in
                         [(false, false), (false, true), (true, false), (true, true)]
                     {
-                        let ta =
-                            wrap_angle(rk.alpha - cl[i].alpha() + if flip_a { PI } else { 0.0 });
-                        let tb =
-                            wrap_angle(rl.alpha - cl[j].alpha() + if flip_b { PI } else { 0.0 });
+                        let ta = wrap_angle(
+                            rk.line.alpha() - cl[i].alpha() + if flip_a { PI } else { 0.0 },
+                        );
+                        let tb = wrap_angle(
+                            rl.line.alpha() - cl[j].alpha() + if flip_b { PI } else { 0.0 },
+                        );
                         let dt = wrap_angle(tb - ta);
                         if dt.abs() > opts.angle_tolerance {
                             continue;
@@ -175,14 +178,14 @@ pub fn line_hypotheses(
                             continue;
                         }
                         let ba = if flip_a {
-                            rk.r + cl[i].r()
+                            rk.line.r() + cl[i].r()
                         } else {
-                            rk.r - cl[i].r()
+                            rk.line.r() - cl[i].r()
                         };
                         let bb = if flip_b {
-                            rl.r + cl[j].r()
+                            rl.line.r() + cl[j].r()
                         } else {
-                            rl.r - cl[j].r()
+                            rl.line.r() - cl[j].r()
                         };
                         // [n_k; n_l] t = [ba; bb]
                         let tx = (ba * rl.ny - bb * rk.ny) / det;
@@ -224,8 +227,7 @@ fn consensus(refs: &[RefLine], current: &Keyframe, pose: &Pose2, opts: &LineInit
         let line = *s.line();
         let mut best = 0.0f64;
         for r in refs {
-            let rl = glm_fit::Line::new(r.alpha, r.r);
-            let d = sim.difference(&line, &rl);
+            let d = sim.difference(&line, &r.line);
             if d.d_alpha.abs() > opts.angle_tolerance || d.d_r.abs() > opts.distance_tolerance {
                 continue;
             }
