@@ -475,62 +475,40 @@ fn cli_errors_exit_with_code_2() {
         std::fs::write(&p, text).unwrap();
         p.to_str().unwrap().to_string()
     };
+    // `run` on the office trajectory with the world `w`.
+    let expect_world_error = |w: &str, needle: &str| {
+        expect_error(
+            &["run", "--world", w, "--trajectory", traj, "--out", out],
+            needle,
+        )
+    };
     let missing = dir.join("missing.json");
     let missing = missing.to_str().unwrap();
-    expect_error(
-        &[
-            "run",
-            "--world",
-            missing,
-            "--trajectory",
-            traj,
-            "--out",
-            out,
-        ],
-        "cannot read",
-    );
+    expect_world_error(missing, "cannot read");
     let bad = write("bad.json", "{\"walls\": [");
-    expect_error(
-        &["run", "--world", &bad, "--trajectory", traj, "--out", out],
-        "bad world JSON",
-    );
+    expect_world_error(&bad, "bad world JSON");
     let nan = write(
         "nan.json",
         r#"{"walls": [{"label": 0, "x0": NaN, "y0": 0, "x1": 1, "y1": 0}]}"#,
     );
-    expect_error(
-        &["run", "--world", &nan, "--trajectory", traj, "--out", out],
-        "bad world JSON",
-    );
+    expect_world_error(&nan, "bad world JSON");
     let huge = write(
         "huge.json",
         r#"{"walls": [{"label": 0, "x0": 1e999, "y0": 0, "x1": 1, "y1": 0}]}"#,
     );
-    expect_error(
-        &["run", "--world", &huge, "--trajectory", traj, "--out", out],
-        "huge.json",
-    );
+    expect_world_error(&huge, "huge.json");
     let zero = write(
         "zero.json",
         r#"{"walls": [{"label": 4, "x0": 1, "y0": 2, "x1": 1, "y1": 2}]}"#,
     );
-    expect_error(
-        &["run", "--world", &zero, "--trajectory", traj, "--out", out],
-        "zero length",
-    );
+    expect_world_error(&zero, "zero length");
     let empty = write("empty.json", r#"{"walls": []}"#);
-    expect_error(
-        &["run", "--world", &empty, "--trajectory", traj, "--out", out],
-        "no walls",
-    );
+    expect_world_error(&empty, "no walls");
     let dup = write(
         "dup.json",
         r#"{"walls": [{"label": 1, "x0": 0, "y0": 0, "x1": 1, "y1": 0}, {"label": 1, "x0": 0, "y0": 1, "x1": 1, "y1": 1}]}"#,
     );
-    expect_error(
-        &["run", "--world", &dup, "--trajectory", traj, "--out", out],
-        "duplicate",
-    );
+    expect_world_error(&dup, "duplicate");
     let action = write(
         "action.json",
         r#"{"start": {"x": 1, "y": 1, "theta": 0}, "macro": {"step": 0.1, "turn": 0.1, "actions": ["fire", "teleport"]}}"#,
