@@ -14,6 +14,18 @@ use std::time::Instant;
 
 mod tune;
 
+/// The worker pool of a run: `threads` workers (default: every core), at least one.
+fn thread_pool(threads: Option<usize>) -> Result<(usize, rayon::ThreadPool)> {
+    let threads = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    Ok((threads, pool))
+}
+
 #[derive(Parser, Debug)]
 #[command(
     name = "glm-eval",
@@ -232,14 +244,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
             }
         }
     }
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("building the thread pool")?;
+    let (threads, pool) = thread_pool(a.threads)?;
     say(&format!(
         "glm-eval: world {world_name}, {} scans, seed {}, {} method(s), {threads} thread(s)",
         data.cases().len(),

@@ -275,13 +275,7 @@ pub fn run(args: &TuneArgs) -> Result<String> {
     if let Some(n) = args.scans {
         data.truncate(n);
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()?;
+    let (_, pool) = crate::thread_pool(args.threads)?;
     let all = knobs();
     let selected: Vec<&Knob> = match &args.methods {
         Some(m) => m
