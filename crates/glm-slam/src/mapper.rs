@@ -123,6 +123,8 @@ pub struct Mapper {
     cells: HashSet<(i64, i64)>,
     lines: Vec<GlobalLine>,
     failures: usize,
+    /// Scratch: the world-frame support points of one scan line.
+    line_points: Vec<Point2>,
 }
 
 impl Mapper {
@@ -139,6 +141,7 @@ impl Mapper {
             cells: HashSet::new(),
             lines: Vec::new(),
             failures: 0,
+            line_points: Vec::new(),
         }
     }
 
@@ -208,17 +211,20 @@ impl Mapper {
             }
             self.points.push(w);
         }
+        let pts = &mut self.line_points;
         for (k, ml) in lines.lines().iter().enumerate() {
             let seg = ml.segment.transformed(world_from_scan);
             let line = *seg.line();
             if !line.is_finite() {
                 continue;
             }
-            let pts: Vec<Point2> = lines
-                .support(k)
-                .iter()
-                .map(|&i| world_from_scan * &scan.point(i))
-                .collect();
+            pts.clear();
+            pts.extend(
+                lines
+                    .support(k)
+                    .iter()
+                    .map(|&i| world_from_scan * &scan.point(i)),
+            );
             let best = self
                 .lines
                 .iter()
@@ -235,12 +241,12 @@ impl Mapper {
             match best {
                 Some(i) => {
                     let g = &mut self.lines[i];
-                    for p in &pts {
+                    for p in pts.iter() {
                         g.moments.add(p.x, p.y, 1.0);
                     }
                     if let Ok(nl) = g.moments.line() {
                         let ends = [g.segment.start(), g.segment.end(), seg.start(), seg.end()];
-                        let ts: Vec<f64> = ends.iter().map(|p| nl.coordinate(p)).collect();
+                        let ts = ends.map(|p| nl.coordinate(&p));
                         let lo = ts.iter().cloned().fold(f64::INFINITY, f64::min);
                         let hi = ts.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
                         g.line = nl;
@@ -252,7 +258,7 @@ impl Mapper {
                 None => {
                     let Some(first) = pts.first() else { continue };
                     let mut m = Moments::with_shift(first.x, first.y);
-                    for p in &pts {
+                    for p in pts.iter() {
                         m.add(p.x, p.y, 1.0);
                     }
                     self.lines.push(GlobalLine {
