@@ -142,26 +142,20 @@ fn extract_finds_the_walls_of_the_box_room() {
 fn extract_all_is_deterministic_and_agrees_with_single_scans() {
     let t = Tmp::new("all");
     let (a, b, one) = (t.path("a.json"), t.path("b.json"), t.path("one.json"));
-    ok(&glm(&[
-        "extract",
-        &fixture("room.log"),
-        "--all",
-        "--seed",
-        "7",
-        "--out",
-        &a,
-        "-q",
-    ]));
-    ok(&glm(&[
-        "extract",
-        &fixture("room.log"),
-        "--all",
-        "--seed",
-        "7",
-        "--out",
-        &b,
-        "-q",
-    ]));
+    let extract_all = |out: &str| {
+        ok(&glm(&[
+            "extract",
+            &fixture("room.log"),
+            "--all",
+            "--seed",
+            "7",
+            "--out",
+            out,
+            "-q",
+        ]))
+    };
+    extract_all(&a);
+    extract_all(&b);
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     ok(&glm(&[
         "extract",
@@ -179,16 +173,7 @@ fn extract_all_is_deterministic_and_agrees_with_single_scans() {
     assert_eq!(all["scans"][2]["lines"], one["scans"][0]["lines"]);
     // CSV: a header and one row per line.
     let csv = t.path("lines.csv");
-    ok(&glm(&[
-        "extract",
-        &fixture("room.log"),
-        "--all",
-        "--seed",
-        "7",
-        "--out",
-        &csv,
-        "-q",
-    ]));
+    extract_all(&csv);
     let text = std::fs::read_to_string(&csv).unwrap();
     let total: usize = all["scans"]
         .as_array()
