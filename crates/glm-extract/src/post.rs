@@ -386,9 +386,7 @@ pub(crate) fn finalize(scan: &Scan, cands: &mut Cands, opts: &PostOptions, out: 
             .unwrap_or(0);
         if first != last {
             let (i, j) = (sets[last][sets[last].len() - 1], sets[first][0]);
-            let skipped = (scan.len() - 1 - i) + j;
-            let d = dist(scan.x()[i] - scan.x()[j], scan.y()[i] - scan.y()[j]);
-            let close = skipped <= opts.sld.max_skipped || d <= opts.sld.max_gap;
+            let close = crate::sld::joined(scan, i, j, (scan.len() - 1 - i) + j, &opts.sld);
             let (mf, ml) = (
                 moments_of(scan, &sets[first]),
                 moments_of(scan, &sets[last]),

@@ -57,19 +57,29 @@ pub fn split_segments(
     if members.is_empty() {
         return;
     }
-    let (x, y) = (scan.x(), scan.y());
     let mut start = 0;
     for k in 1..members.len() {
         let (i, j) = (members[k - 1], members[k]);
-        let skipped = j.saturating_sub(i + 1);
-        if skipped > options.max_skipped {
-            let d = crate::post::dist(x[j] - x[i], y[j] - y[i]);
-            // A NaN distance (an invalid member) is a breakpoint too.
-            if d.is_nan() || d > options.max_gap {
-                out.push(start..k);
-                start = k;
-            }
+        if !joined(scan, i, j, j.saturating_sub(i + 1), options) {
+            out.push(start..k);
+            start = k;
         }
     }
     out.push(start..members.len());
+}
+
+/// SLD's rule (SPEC §2.3) between consecutive members i and j with `skipped` readings
+/// between them: no breakpoint when `skipped ≤ k_d` or `d(p_i, p_j) ≤ t_b`. A NaN
+/// distance (an invalid member) is a breakpoint. Also used across the seam of 360°
+/// scans, where `skipped` counts around the end of the scan.
+#[inline]
+pub(crate) fn joined(
+    scan: &Scan,
+    i: usize,
+    j: usize,
+    skipped: usize,
+    options: &SldOptions,
+) -> bool {
+    let (x, y) = (scan.x(), scan.y());
+    skipped <= options.max_skipped || crate::post::dist(x[j] - x[i], y[j] - y[i]) <= options.max_gap
 }

@@ -10,6 +10,7 @@ mod refine;
 pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
 pub use refine::{RefineOptions, RefineScale};
 
+use crate::post::dist;
 use crate::{AbdBorges, Extractor, LineMap, Scan, SldOptions, split_segments};
 use glm_fit::{GlmRng, TUKEY_K};
 use rand::RngExt;
@@ -214,10 +215,7 @@ pub(crate) fn push_pieces(
     let seam = match (first, last) {
         (Some(f), Some(l)) if f != l && scan.wraps_around() => {
             let (i, j) = (members[segs[l].end - 1], members[segs[f].start]);
-            let skipped = (scan.len() - 1 - i) + j;
-            let (x, y) = (scan.x(), scan.y());
-            (skipped <= sld.max_skipped || dist(x[i] - x[j], y[i] - y[j]) <= sld.max_gap)
-                .then_some((f, l))
+            crate::sld::joined(scan, i, j, (scan.len() - 1 - i) + j, sld).then_some((f, l))
         }
         _ => None,
     };
@@ -361,13 +359,6 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
     } else {
         0.0
     }
-}
-
-/// Length of (dx, dy) (no overflow care needed for scan coordinates; faster than
-/// `hypot`).
-#[inline]
-pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
-    (dx * dx + dy * dy).sqrt()
 }
 
 /// Whether a line's standard deviations are within the reporting limits.
