@@ -247,13 +247,10 @@ fn bad_inputs_exit_2_with_one_line() {
     std::fs::write(&gz, &enc).unwrap();
     // A truncated gzip stream (stored blocks, so the cut is mid-data).
     bad(&glm(&["info", &gz]));
-    assert!(!Path::new(&t.path("x.json")).exists());
-    bad(&glm(&[
-        "extract",
-        &fixture("room.log"),
-        "--out",
-        &t.path("x.txt"),
-    ]));
+    // An output format glm cannot write: refused, and nothing is written.
+    let txt = t.path("x.txt");
+    bad(&glm(&["extract", &fixture("room.log"), "--out", &txt]));
+    assert!(!Path::new(&txt).exists());
     // Usage errors are exit code 2 as well (clap).
     assert_eq!(glm(&["extract"]).status.code(), Some(2));
 }
