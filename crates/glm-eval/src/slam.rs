@@ -199,6 +199,11 @@ fn carmen(path: &Path, step: FlaserStep, name: &str, args: &SlamArgs) -> Result<
     prepare(name, scans, truth, None, &args.extractor)
 }
 
+/// A pair *succeeds* when its RPE is below 0.10 m and 2° (the module docs).
+fn succeeded(e: &PoseError) -> bool {
+    e.translation < 0.10 && e.rotation < 2f64.to_radians()
+}
+
 /// Runs one matcher over a prepared dataset; returns the row and the mapper.
 fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
     let m = matcher(matcher_name)?;
@@ -228,16 +233,13 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
         let est = relative(&traj[i - 1], &traj[i]);
         let tru = relative(&d.truth[i - 1], &d.truth[i]);
         let e = PoseError::between(&est, &tru);
-        if e.translation < 0.10 && e.rotation < 2f64.to_radians() {
+        if succeeded(&e) {
             sxy += est.theta() * tru.theta();
             sxx += tru.theta() * tru.theta();
         }
         errors.push(e);
     }
-    let ok: Vec<&PoseError> = errors
-        .iter()
-        .filter(|e| e.translation < 0.10 && e.rotation < 2f64.to_radians())
-        .collect();
+    let ok: Vec<&PoseError> = errors.iter().filter(|e| succeeded(e)).collect();
     let (tm, ts) = mean_std(ok.iter().map(|e| e.translation));
     let (rm, rs) = mean_std(ok.iter().map(|e| e.rotation.to_degrees()));
     let (atm, _) = mean_std(errors.iter().map(|e| e.translation));
