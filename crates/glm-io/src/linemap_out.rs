@@ -7,6 +7,7 @@
 //! files are in (r, α) order: `[σ_rr, σ_rα, σ_αr, σ_αα]`.
 use crate::atomic::AtomicFile;
 use crate::error::WriteError;
+use crate::scan_csv::{csv_opt, csv_pose};
 use glm_extract::LineMap;
 use glm_fit::Pose2;
 use serde::Serialize;
@@ -220,18 +221,14 @@ impl LineMapWriter {
     }
 
     fn write_csv(&mut self, s: &ScanLines<'_>) -> std::io::Result<()> {
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-        let pose = match s.pose {
-            Some(p) => format!("{},{},{}", p.x(), p.y(), p.theta()),
-            None => ",,".into(),
-        };
+        let (timestamp, pose) = (csv_opt(s.timestamp), csv_pose(s.pose));
         for (k, l) in json_lines(s.map).iter().enumerate() {
             let c = l.covariance;
             writeln!(
                 self.file,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 s.index,
-                opt(s.timestamp),
+                timestamp,
                 pose,
                 k,
                 l.radius,

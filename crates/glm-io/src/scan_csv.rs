@@ -393,19 +393,24 @@ impl Iterator for CsvReader {
 /// The header of the CSV glm writes for scans.
 pub(crate) const SCAN_CSV_HEADER: &str = "scan,timestamp,angle_rad,range_m,intensity,range_min,range_max,pose_x,pose_y,pose_theta,odom_x,odom_y,odom_theta";
 
-fn opt(v: Option<f64>) -> String {
+/// An optional number as a CSV field (empty when unknown).
+pub(crate) fn csv_opt(v: Option<f64>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+/// An optional pose as the three CSV fields `x,y,theta` (empty when unknown).
+pub(crate) fn csv_pose(p: Option<Pose2>) -> String {
+    match p {
+        Some(p) => format!("{},{},{}", p.x(), p.y(), p.theta()),
+        None => ",,".to_string(),
+    }
 }
 
 /// Writes one record's rows.
 pub(crate) fn write_csv_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> std::io::Result<()> {
     let g = s.scan.geometry();
-    let p = |p: Option<Pose2>| match p {
-        Some(p) => format!("{},{},{}", p.x(), p.y(), p.theta()),
-        None => ",,".to_string(),
-    };
-    let (pose, odom) = (p(s.pose), p(s.odometry));
-    let ts = opt(s.timestamp);
+    let (pose, odom) = (csv_pose(s.pose), csv_pose(s.odometry));
+    let ts = csv_opt(s.timestamp);
     for i in 0..s.scan.len() {
         let intensity = s
             .scan
