@@ -225,6 +225,36 @@ pub(crate) struct Nf {
 }
 
 impl Nf {
+    /// The line through two points; `None` when they coincide or are not finite.
+    #[inline]
+    pub(crate) fn through(x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Nf> {
+        let (dx, dy) = (x2 - x1, y2 - y1);
+        let len = (dx * dx + dy * dy).sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        let (c, s) = (-dy / len, dx / len);
+        Some(Nf {
+            c,
+            s,
+            r: c * x1 + s * y1,
+        })
+    }
+
+    /// Whether the sensor would see this line at (mx, my), a point on it, at an
+    /// incidence beyond 90° − λ (`sin2_lambda` = sin² λ): the beam to (mx, my) meets
+    /// the normal at cos(incidence) = |r| / ‖m‖ (SPEC §2.2, Borges & Aldon).
+    #[inline]
+    pub(crate) fn grazing(&self, mx: f64, my: f64, sin2_lambda: f64) -> bool {
+        self.r * self.r < (mx * mx + my * my) * sin2_lambda
+    }
+
+    /// Distance of the line from the sensor (r ≥ 0 for lines from [`Nf::of`]).
+    #[inline]
+    pub(crate) fn r(&self) -> f64 {
+        self.r
+    }
+
     #[inline]
     pub(crate) fn of(line: &Line) -> Nf {
         let (s, c) = line.alpha().sin_cos();

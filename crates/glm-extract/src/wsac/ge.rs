@@ -19,9 +19,10 @@
 //! change, so they do not drift; `h_j` are updated by the exact increments.
 use super::refine::{Refined, refine_tukey};
 use super::{
-    Hyp, RefineOptions, WsacOptionsError, check, check_shared_options, cut_see_through,
-    cut_segments, dist, flag_steps, piece_ends, precise, push_piece, push_pieces, tukey_unit,
+    RefineOptions, WsacOptionsError, check, check_shared_options, cut_see_through, cut_segments,
+    dist, flag_steps, piece_ends, precise, push_piece, push_pieces, tukey_unit,
 };
+use crate::post::Nf;
 use crate::{Extractor, LineMap, Scan, SldOptions};
 use glm_fit::{GlmRng, Line, LineSimilarity, TUKEY_K};
 use rand::RngExt;
@@ -375,7 +376,7 @@ struct GeScratch {
     mask: Vec<u64>,
     s: Vec<f64>,
     rows: Vec<Vec<u32>>,
-    hyps: Vec<Hyp>,
+    hyps: Vec<Nf>,
     lines: Vec<Line>,
     h: Vec<f64>,
     active: u64,
@@ -394,7 +395,7 @@ struct GeScratch {
     resid: Vec<f64>,
     // Refined line of each map row (final stage), as (cos α, sin α, r) too.
     fits: Vec<Option<Refined>>,
-    fit_h: Vec<Hyp>,
+    fit_h: Vec<Nf>,
 }
 
 thread_local! {
@@ -448,14 +449,7 @@ impl GeScratch {
             self.rows.resize_with(MAX_LINES, Vec::new);
         }
         self.hyps.clear();
-        self.hyps.resize(
-            MAX_LINES,
-            Hyp {
-                c: 1.0,
-                s: 0.0,
-                r: 0.0,
-            },
-        );
+        self.hyps.resize(MAX_LINES, Nf::of(&Line::new(0.0, 0.0)));
         self.lines.clear();
         self.lines.resize(MAX_LINES, Line::new(0.0, 0.0));
         self.h.clear();
@@ -579,7 +573,7 @@ impl GeScratch {
         self.score = h2;
     }
 
-    fn commit_add(&mut self, j: usize, hyp: Hyp, line: Line, d: &Delta) {
+    fn commit_add(&mut self, j: usize, hyp: Nf, line: Line, d: &Delta) {
         let bit = 1u64 << j;
         for k in 0..self.q_idx.len() {
             let i = self.q_idx[k] as usize;
@@ -777,11 +771,11 @@ impl WsacGe {
     }
 
     /// A hypothesis (algorithm 12 or the static window).
-    fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<Hyp> {
+    fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<Nf> {
         let n = sc.px.len();
         let (px, py) = (&sc.px, &sc.py);
         let sin2_lambda = self.options.min_grazing_angle.max(0.0).sin().powi(2);
-        let grazing = |h: &Hyp, a: usize, b: usize| {
+        let grazing = |h: &Nf, a: usize, b: usize| {
             h.grazing(0.5 * (px[a] + px[b]), 0.5 * (py[a] + py[b]), sin2_lambda)
         };
         match self.options.hypotheses {
@@ -808,7 +802,7 @@ impl WsacGe {
                     if k2 == k1 {
                         k2 = if k1 + 1 < n { k1 + 1 } else { k1 - 1 };
                     }
-                    let h = Hyp::through(px[k1], py[k1], px[k2], py[k2])?;
+                    let h = Nf::through(px[k1], py[k1], px[k2], py[k2])?;
                     if !grazing(&h, k1, k2) {
                         return Some(h);
                     }
@@ -823,7 +817,7 @@ impl WsacGe {
                 let w = window.min(n);
                 let start = rng.random_range(0..=n - w);
                 let t2 = threshold * threshold;
-                let mut best: Option<(Hyp, f64)> = None;
+                let mut best: Option<(Nf, f64)> = None;
                 for _ in 0..trials {
                     let a = rng.random_range(0..w);
                     let mut b = rng.random_range(0..w - 1);
@@ -831,14 +825,14 @@ impl WsacGe {
                         b += 1;
                     }
                     let (a, b) = (start + a, start + b);
-                    let Some(h) = Hyp::through(px[a], py[a], px[b], py[b]) else {
+                    let Some(h) = Nf::through(px[a], py[a], px[b], py[b]) else {
                         continue;
                     };
                     if grazing(&h, a, b) {
                         continue;
                     }
                     let cost: f64 = (start..start + w)
-                        .map(|i| h.e(px[i], py[i]).powi(2).min(t2))
+                        .map(|i| h.signed(px[i], py[i]).powi(2).min(t2))
                         .sum();
                     if best.is_none_or(|(_, c)| cost < c) {
                         best = Some((h, cost));
@@ -850,13 +844,13 @@ impl WsacGe {
     }
 
     /// The row of `hyp` (Tukey weights, then algorithm 13's penalty) into q_idx/q_w.
-    fn build_row(&self, scan: &Scan, hyp: &Hyp, sc: &mut GeScratch) {
+    fn build_row(&self, scan: &Scan, hyp: &Nf, sc: &mut GeScratch) {
         let o = &self.options;
         let inv_reach = 1.0 / (o.tukey_k * o.sigma);
         sc.q_idx.clear();
         sc.q_w.clear();
         for (i, (&x, &y)) in sc.px.iter().zip(&sc.py).enumerate() {
-            let u = hyp.e(x, y) * inv_reach;
+            let u = hyp.signed(x, y) * inv_reach;
             if u * u < 1.0 {
                 let w = tukey_unit(u);
                 if w > 0.0 {
@@ -1049,14 +1043,7 @@ impl WsacGe {
         sc.fits.clear();
         sc.fits.resize(MAX_LINES, None);
         sc.fit_h.clear();
-        sc.fit_h.resize(
-            MAX_LINES,
-            Hyp {
-                c: 1.0,
-                s: 0.0,
-                r: 0.0,
-            },
-        );
+        sc.fit_h.resize(MAX_LINES, Nf::of(&Line::new(0.0, 0.0)));
         let min_points = o.min_points.max(2);
         let mut fitted = 0u64;
         let mut count = [0usize; MAX_LINES];
@@ -1095,7 +1082,7 @@ impl WsacGe {
                     while m != 0 {
                         let j = m.trailing_zeros() as usize;
                         m &= m - 1;
-                        let e = sc.fit_h[j].e(sc.px[i], sc.py[i]).abs();
+                        let e = sc.fit_h[j].signed(sc.px[i], sc.py[i]).abs();
                         if e < best.1 {
                             best = (j as u8, e);
                         }
@@ -1157,12 +1144,7 @@ impl WsacGe {
                 ) else {
                     continue;
                 };
-                let (s, c) = r.line.alpha().sin_cos();
-                sc.fit_h[j] = Hyp {
-                    c,
-                    s,
-                    r: r.line.r(),
-                };
+                sc.fit_h[j] = Nf::of(&r.line);
                 sc.fits[j] = Some(r);
                 count[j] = sc.bucket.len();
                 fitted |= 1 << j;
@@ -1230,12 +1212,7 @@ impl WsacGe {
                         continue;
                     }
                     r = again;
-                    let (s, c) = r.line.alpha().sin_cos();
-                    sc.fit_h[j] = Hyp {
-                        c,
-                        s,
-                        r: r.line.r(),
-                    };
+                    sc.fit_h[j] = Nf::of(&r.line);
                 }
             }
             if o.split_segments {

@@ -10,7 +10,7 @@ mod refine;
 pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
 pub use refine::{RefineOptions, RefineScale};
 
-use crate::post::dist;
+use crate::post::{Nf, dist};
 use crate::{AbdBorges, Extractor, LineMap, Scan, SldOptions, split_segments};
 use glm_fit::{GlmRng, TUKEY_K};
 use rand::RngExt;
@@ -162,15 +162,15 @@ pub(crate) fn cut_segments(
 fn cut_see_through(
     scan: &Scan,
     members: &[usize],
-    line: &Hyp,
+    line: &Nf,
     margin: f64,
     segs: &mut Vec<Range<usize>>,
     tmp: &mut Vec<Range<usize>>,
 ) {
-    if !margin.is_finite() || line.r.abs() <= margin {
+    if !margin.is_finite() || line.r().abs() <= margin {
         return;
     }
-    let sign = line.r.signum();
+    let sign = line.r().signum();
     let (x, y, valid) = (scan.x(), scan.y(), scan.validity());
     tmp.clear();
     tmp.append(segs);
@@ -183,7 +183,7 @@ fn cut_see_through(
             let (i, j) = (members[k - 1], members[k]);
             if k - seg.start != outside
                 && j > i + 1
-                && (i + 1..j).any(|b| valid[b] && sign * line.e(x[b], y[b]) > margin)
+                && (i + 1..j).any(|b| valid[b] && sign * line.signed(x[b], y[b]) > margin)
             {
                 segs.push(start..k);
                 start = k;
@@ -288,7 +288,7 @@ pub(crate) fn flag_steps(
     scan: &Scan,
     pts: &[usize],
     segs: &[Range<usize>],
-    line: &Hyp,
+    line: &Nf,
     window: usize,
     z_sigma: f64,
     flags: &mut Vec<usize>,
@@ -300,7 +300,7 @@ pub(crate) fn flag_steps(
     }
     let (x, y) = (scan.x(), scan.y());
     let limit = z_sigma * (window as f64).sqrt();
-    let e = |k: usize| line.e(x[pts[k]], y[pts[k]]);
+    let e = |k: usize| line.signed(x[pts[k]], y[pts[k]]);
     let mut off = 0;
     for seg in segs.iter().filter(|seg| seg.len() >= window) {
         let mut sum: f64 = (seg.start..seg.start + window).map(e).sum();
@@ -580,52 +580,6 @@ thread_local! {
     static WSAC_SCRATCH: RefCell<WsacScratch> = RefCell::new(WsacScratch::default());
 }
 
-/// A line as (cos α, sin α, r) for fast residuals.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Hyp {
-    c: f64,
-    s: f64,
-    r: f64,
-}
-
-impl Hyp {
-    /// The line through two points; `None` when they coincide or are not finite.
-    #[inline]
-    fn through(x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Hyp> {
-        let (dx, dy) = (x2 - x1, y2 - y1);
-        let len = (dx * dx + dy * dy).sqrt();
-        if !(len > 0.0 && len.is_finite()) {
-            return None;
-        }
-        let (c, s) = (-dy / len, dx / len);
-        Some(Hyp {
-            c,
-            s,
-            r: c * x1 + s * y1,
-        })
-    }
-
-    #[inline]
-    fn e(&self, x: f64, y: f64) -> f64 {
-        x * self.c + y * self.s - self.r
-    }
-
-    /// Whether the sensor would see this line at (mx, my), a point on it, at an
-    /// incidence beyond 90° − λ (`sin2_lambda` = sin² λ): the beam to (mx, my) meets
-    /// the normal at cos(incidence) = |r| / ‖m‖. Such a surface cannot be read (SPEC
-    /// §2.2, Borges & Aldon), yet two-point lines along the beams fit any compact
-    /// cluster of readings — a short wall, a chair's case-B readings — so they are
-    /// not tried.
-    #[inline]
-    fn grazing(&self, mx: f64, my: f64, sin2_lambda: f64) -> bool {
-        self.r * self.r < (mx * mx + my * my) * sin2_lambda
-    }
-
-    fn line(&self) -> glm_fit::Line {
-        glm_fit::Line::new(self.s.atan2(self.c), self.r)
-    }
-}
-
 impl Wsac {
     /// WSAC with the given options, named `"wsac"`.
     ///
@@ -669,13 +623,13 @@ impl Wsac {
         free: &[usize],
         l: usize,
         rng: &mut GlmRng,
-    ) -> Option<(Hyp, f64)> {
+    ) -> Option<(Nf, f64)> {
         let o = &self.options;
         let (x, y) = (scan.x(), scan.y());
         let nf = free.len();
         let inv_reach = 1.0 / (o.sigma * o.tukey_k);
         let sin2_lambda = o.min_grazing_angle.max(0.0).sin().powi(2);
-        let mut best: Option<(Hyp, f64)> = None;
+        let mut best: Option<(Nf, f64)> = None;
         for _ in 0..o.trials {
             let k = rng.random_range(0..=o.max_slide);
             let start = (l + k).min(nf - 2);
@@ -688,7 +642,7 @@ impl Wsac {
                 b += 1;
             }
             let (ia, ib) = (win[a], win[b]);
-            let Some(h) = Hyp::through(x[ia], y[ia], x[ib], y[ib]) else {
+            let Some(h) = Nf::through(x[ia], y[ia], x[ib], y[ib]) else {
                 continue;
             };
             if h.grazing(0.5 * (x[ia] + x[ib]), 0.5 * (y[ia] + y[ib]), sin2_lambda) {
@@ -696,7 +650,7 @@ impl Wsac {
             }
             let consensus: f64 = win
                 .iter()
-                .map(|&i| tukey_unit(h.e(x[i], y[i]) * inv_reach))
+                .map(|&i| tukey_unit(h.signed(x[i], y[i]) * inv_reach))
                 .sum();
             if consensus > best.map_or(0.0, |b| b.1) {
                 best = Some((h, consensus));
@@ -713,7 +667,7 @@ impl Wsac {
         &self,
         scan: &Scan,
         members: &[usize],
-        h: &Hyp,
+        h: &Nf,
         line: &glm_fit::Line,
         check_aligned: bool,
         segs: &mut Vec<Range<usize>>,
@@ -755,7 +709,7 @@ impl Wsac {
 
     /// Algorithm 10 step 3: gather, prune, refine (repeated `passes` times), then
     /// associate and add to the map. False when fewer than two points survive.
-    fn global(&self, scan: &Scan, hyp: Hyp, sc: &mut WsacScratch, out: &mut LineMap) -> bool {
+    fn global(&self, scan: &Scan, hyp: Nf, sc: &mut WsacScratch, out: &mut LineMap) -> bool {
         let o = &self.options;
         let (x, y) = (scan.x(), scan.y());
         let WsacScratch {
@@ -784,7 +738,7 @@ impl Wsac {
             members.extend(
                 free.iter()
                     .copied()
-                    .filter(|&i| h.e(x[i], y[i]).abs() < o.band),
+                    .filter(|&i| h.signed(x[i], y[i]).abs() < o.band),
             );
             self.select(
                 scan,
@@ -805,8 +759,7 @@ impl Wsac {
             };
             refined = true;
             line = r.line;
-            let (s, c) = line.alpha().sin_cos();
-            h = Hyp { c, s, r: line.r() };
+            h = Nf::of(&line);
             if kept == prev {
                 break;
             }
@@ -826,12 +779,7 @@ impl Wsac {
             // as a group (a door recessed a few cm in its wall, SPEC §3): they stay
             // unassociated, free to make their own line, and the line is refined on
             // the rest.
-            let (sn, cs) = r.line.alpha().sin_cos();
-            let hr = Hyp {
-                c: cs,
-                s: sn,
-                r: r.line.r(),
-            };
+            let hr = Nf::of(&r.line);
             let off = flag_steps(
                 scan,
                 kept,
