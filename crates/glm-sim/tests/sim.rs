@@ -285,15 +285,7 @@ fn cli_benchmark_passes_an_independent_check_and_is_reproducible() {
     let dir = temp_dir("check");
     let (a, b) = (dir.join("a"), dir.join("b"));
     for d in [&a, &b] {
-        let out = bin()
-            .args(["benchmark", "--out", d.to_str().unwrap(), "--seed", "7"])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        expect_success(bin().args(["benchmark", "--out", d.to_str().unwrap(), "--seed", "7"]));
     }
     for f in ["scans.dat", "truth.json", "world.svg"] {
         let x = std::fs::read(a.join(f)).unwrap();
@@ -402,41 +394,31 @@ fn cli_run_and_render() {
         ..glm_sim::Laser::default()
     };
     std::fs::write(&laser, l.to_json()).unwrap();
-    let out = bin()
-        .args(["run", "--world"])
-        .arg(root.join("fixtures/worlds/office.json"))
-        .arg("--trajectory")
-        .arg(root.join("fixtures/trajectories/office.json"))
-        .arg("--laser")
-        .arg(&laser)
-        .arg("--out")
-        .arg(dir.join("r"))
-        .args(["--seed", "3"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    expect_success(
+        bin()
+            .args(["run", "--world"])
+            .arg(root.join("fixtures/worlds/office.json"))
+            .arg("--trajectory")
+            .arg(root.join("fixtures/trajectories/office.json"))
+            .arg("--laser")
+            .arg(&laser)
+            .arg("--out")
+            .arg(dir.join("r"))
+            .args(["--seed", "3"]),
     );
     let truth =
         Truth::from_json(&std::fs::read_to_string(dir.join("r/truth.json")).unwrap()).unwrap();
     assert_eq!(truth.seed, 3);
     assert_eq!(truth.scans[0].hit.len(), 181);
     let svg = dir.join("fig.svg");
-    let out = bin()
-        .args(["render", "--world"])
-        .arg(root.join("fixtures/worlds/office.json"))
-        .arg("--truth")
-        .arg(dir.join("r/truth.json"))
-        .args(["--scan", "20", "--out"])
-        .arg(&svg)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    expect_success(
+        bin()
+            .args(["render", "--world"])
+            .arg(root.join("fixtures/worlds/office.json"))
+            .arg("--truth")
+            .arg(dir.join("r/truth.json"))
+            .args(["--scan", "20", "--out"])
+            .arg(&svg),
     );
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
@@ -449,6 +431,16 @@ fn cli_run_and_render() {
         .collect();
     assert!(leftovers.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Runs the CLI and expects success (its stderr is the failure message).
+fn expect_success(cmd: &mut Command) {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// Runs the CLI, expects exit code 2 and a one-line error mentioning `needle`.
