@@ -17,7 +17,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
+use glm_io::{AtomicFile, CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
 use glm_slam::{
     MATCHER_NAMES, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative,
 };
@@ -275,19 +275,14 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
     Ok((row, mapper))
 }
 
+/// Writes `text` to `path` through glm-io's [`AtomicFile`] (temp file in the same
+/// directory, synced, renamed), creating the directory first.
 fn write_atomic(path: &Path, text: &str) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).with_context(|| format!("creating {dir:?}"))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|s| s.to_str()).unwrap_or("out")
-    ));
-    {
-        let mut f = std::fs::File::create(&tmp).with_context(|| format!("creating {tmp:?}"))?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {path:?}"))?;
+    let mut f = AtomicFile::create(path)?;
+    f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
+    f.commit()?;
     Ok(())
 }
 
