@@ -423,9 +423,10 @@ fn cli_run_and_render() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     assert!(text.contains("<polyline") && text.contains("<circle"));
-    // No temporary files are left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
+    // No temporary files are left behind, by render (dir) nor by run (dir/r).
+    let leftovers: Vec<_> = [dir.clone(), dir.join("r")]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(d).unwrap())
         .filter_map(|e| e.ok())
         .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
         .collect();
