@@ -148,11 +148,12 @@ impl Trajectory {
         if !start.is_finite() {
             return bad("start", "not finite");
         }
+        let (Plan::Path { step, .. } | Plan::Macro { step, .. }) = &plan;
+        if !(step.is_finite() && *step > 0.0) {
+            return bad("step", "must be finite and > 0");
+        }
         match &plan {
-            Plan::Path { waypoints, step } => {
-                if !(step.is_finite() && *step > 0.0) {
-                    return bad("step", "must be finite and > 0");
-                }
+            Plan::Path { waypoints, .. } => {
                 if waypoints
                     .iter()
                     .any(|p| !p.x.is_finite() || !p.y.is_finite())
@@ -160,10 +161,7 @@ impl Trajectory {
                     return bad("waypoints", "not finite");
                 }
             }
-            Plan::Macro { step, turn, .. } => {
-                if !(step.is_finite() && *step > 0.0) {
-                    return bad("step", "must be finite and > 0");
-                }
+            Plan::Macro { turn, .. } => {
                 if !(turn.is_finite() && *turn > 0.0) {
                     return bad("turn", "must be finite and > 0");
                 }
