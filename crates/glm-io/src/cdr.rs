@@ -179,11 +179,7 @@ impl Cursor<'_> {
             .take(4, 4, what)?
             .try_into()
             .map_err(|_| what.to_string())?;
-        Ok(if self.little {
-            u32::from_le_bytes(b)
-        } else {
-            u32::from_be_bytes(b)
-        })
+        Ok(word(b, self.little))
     }
 
     fn f32(&mut self, what: &str) -> Result<f32, String> {
@@ -208,15 +204,17 @@ impl Cursor<'_> {
         let bytes = self.take(n * 4, 4, what)?;
         Ok(bytes
             .chunks_exact(4)
-            .map(|c| {
-                let b = [c[0], c[1], c[2], c[3]];
-                f32::from_bits(if little {
-                    u32::from_le_bytes(b)
-                } else {
-                    u32::from_be_bytes(b)
-                })
-            })
+            .map(|c| f32::from_bits(word([c[0], c[1], c[2], c[3]], little)))
             .collect())
+    }
+}
+
+/// Four payload bytes as a `uint32` in the payload's byte order.
+fn word(b: [u8; 4], little: bool) -> u32 {
+    if little {
+        u32::from_le_bytes(b)
+    } else {
+        u32::from_be_bytes(b)
     }
 }
 
