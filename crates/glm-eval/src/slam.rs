@@ -292,9 +292,7 @@ pub fn map_figure(mapper: &Mapper, title: &str) -> String {
     fig.title(title);
     fig.points(mapper.points().iter().copied(), "#9a9a9a");
     let segs: Vec<(Point2, Point2)> = mapper
-        .lines()
-        .iter()
-        .filter(|l| l.scans >= 2)
+        .confirmed_lines()
         .map(|l| (l.segment.start(), l.segment.end()))
         .collect();
     fig.segments(segs, Some("#000000"));

@@ -288,6 +288,30 @@ impl Mapper {
         &self.lines
     }
 
+    /// The global lines merged from at least two scans: seen more than once, so not
+    /// the artefact of a single scan (the lines the map figures of `glm map` and
+    /// `glm-eval slam` draw).
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// use glm_slam::{Mapper, MapperOptions, matcher};
+    /// let pts: Vec<Point2> = (0..50).map(|i| Point2::new(2.0, -1.0 + 0.04 * i as f64))
+    ///     .chain((0..50).map(|i| Point2::new(2.0 - 0.04 * i as f64, 1.0))).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut lines = LineMap::new();
+    /// lines.push_fitted(&scan, 0..50, 0.01).unwrap();
+    /// lines.push_fitted(&scan, 50..100, 0.01).unwrap();
+    /// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default());
+    /// m.add(&scan, &lines, None);
+    /// assert_eq!(m.confirmed_lines().count(), 0);
+    /// m.add(&scan, &lines, None);
+    /// assert_eq!(m.confirmed_lines().count(), 2);
+    /// ```
+    pub fn confirmed_lines(&self) -> impl Iterator<Item = &GlobalLine> {
+        self.lines.iter().filter(|l| l.scans >= 2)
+    }
+
     /// Scans whose alignment failed (the guess was used).
     pub fn failures(&self) -> usize {
         self.failures

@@ -107,9 +107,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         ));
         fig.points(mapper.points().iter().copied(), "#9a9a9a");
         let segs: Vec<(Point2, Point2)> = mapper
-            .lines()
-            .iter()
-            .filter(|l| l.scans >= 2)
+            .confirmed_lines()
             .map(|l| (l.segment.start(), l.segment.end()))
             .collect();
         fig.segments(segs, Some("#000000"));
