@@ -176,11 +176,10 @@ fn empty_tiny_and_bad_inputs_are_errors() {
         ] {
             assert!(m.align(a, b, Pose2::identity()).is_err(), "{name}");
         }
+        let r = m.align(&good, &far, Pose2::identity());
         assert!(
-            matches!(
-                m.align(&good, &far, Pose2::identity()),
-                Err(MatchError::TooFewCorrespondences { .. })
-            ) || name.starts_with("lines+")
+            matches!(r, Err(MatchError::TooFewCorrespondences { .. })),
+            "{name}: far current scan gave {r:?}"
         );
         assert!(
             m.align(&far, &good, Pose2::identity()).is_err(),
