@@ -102,7 +102,9 @@ impl Iterator for McapReader {
             if !is_laser {
                 continue;
             }
-            self.seen_laser_topics.insert(ch.topic.clone());
+            if !self.seen_laser_topics.contains(&ch.topic) {
+                self.seen_laser_topics.insert(ch.topic.clone());
+            }
             match &self.topic {
                 Some(t) if *t != ch.topic => continue,
                 Some(_) => {}
