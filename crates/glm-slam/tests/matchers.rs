@@ -3,7 +3,39 @@ mod common;
 use common::*;
 use glm_extract::Scan;
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_slam::{Keyframe, MATCHER_NAMES, MatchError, matcher};
+use glm_slam::{Alignment, Keyframe, MATCHER_NAMES, MatchError, PoseError, matcher};
+
+/// A reference and a current keyframe ray-cast in `walls` from `world_from_ref` and
+/// `world_from_ref * truth` (`truth` is `reference_from_current`), noise σ metres.
+fn pair(
+    walls: &[Wall],
+    world_from_ref: Pose2,
+    truth: Pose2,
+    sigma: f64,
+    seed: u64,
+) -> (Keyframe, Keyframe) {
+    let mut rng = rng_from_seed(seed);
+    let r = keyframe(&cast(walls, world_from_ref, sigma, &mut rng));
+    let c = keyframe(&cast(walls, world_from_ref * truth, sigma, &mut rng));
+    (r, c)
+}
+
+/// The alignment of `c` to `r` by the matcher `name` from `initial`, and its error
+/// against `truth`.
+fn align(
+    name: &str,
+    r: &Keyframe,
+    c: &Keyframe,
+    initial: Pose2,
+    truth: &Pose2,
+) -> (Alignment, PoseError) {
+    let a = matcher(name)
+        .unwrap()
+        .align(r, c, initial)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let e = PoseError::between(&a.pose, truth);
+    (a, e)
+}
 
 /// Every matcher, from a 20 cm / 5° initial error, on a noise-free pair of real
 /// ray casts (the current scan sampled from its own pose). Point-to-point `icp` is
@@ -13,21 +45,12 @@ use glm_slam::{Keyframe, MATCHER_NAMES, MatchError, matcher};
 /// check is on identically sampled points below.
 #[test]
 fn every_matcher_recovers_a_known_transform() {
-    let walls = room();
-    let world_from_ref = Pose2::new(0.0, 0.0, 0.3);
     let truth = Pose2::new(0.35, -0.12, 4f64.to_radians()); // ref_from_cur
-    let world_from_cur = world_from_ref * truth;
-    let mut rng = rng_from_seed(11);
-    let r = keyframe(&cast(&walls, world_from_ref, 0.0, &mut rng));
-    let c = keyframe(&cast(&walls, world_from_cur, 0.0, &mut rng));
+    let (r, c) = pair(&room(), Pose2::new(0.0, 0.0, 0.3), truth, 0.0, 11);
     // 20 cm / 5° initial error.
     let initial = truth * Pose2::new(0.16, -0.12, -5f64.to_radians());
     for name in MATCHER_NAMES {
-        let m = matcher(name).unwrap();
-        let a = m
-            .align(&r, &c, initial)
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
-        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        let (a, e) = align(name, &r, &c, initial, &truth);
         let (tol_t, tol_r) = if name.ends_with("icp") {
             (1e-2, 0.15)
         } else {
@@ -58,8 +81,7 @@ fn icp_recovers_a_known_transform_of_the_same_points() {
     let c = Keyframe::from_scan(&Scan::from_points(&cur_pts).unwrap());
     let initial = truth * Pose2::new(0.16, -0.12, -5f64.to_radians());
     for name in ["icp", "lines+icp"] {
-        let a = matcher(name).unwrap().align(&r, &c, initial).unwrap();
-        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        let (a, e) = align(name, &r, &c, initial, &truth);
         assert!(
             e.translation < 1e-3 && e.rotation.to_degrees() < 0.05,
             "{name}: {e:?} it {}",
@@ -70,18 +92,10 @@ fn icp_recovers_a_known_transform_of_the_same_points() {
 
 #[test]
 fn noisy_pair_is_recovered_closely() {
-    let walls = room();
-    let world_from_ref = Pose2::new(-1.0, 0.5, -0.2);
     let truth = Pose2::new(0.25, 0.1, -3f64.to_radians());
-    let mut rng = rng_from_seed(5);
-    let r = keyframe(&cast(&walls, world_from_ref, 0.01, &mut rng));
-    let c = keyframe(&cast(&walls, world_from_ref * truth, 0.01, &mut rng));
+    let (r, c) = pair(&room(), Pose2::new(-1.0, 0.5, -0.2), truth, 0.01, 5);
     for name in ["tangent", "pca-lorentz", "glm"] {
-        let a = matcher(name)
-            .unwrap()
-            .align(&r, &c, Pose2::identity())
-            .unwrap();
-        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        let (_, e) = align(name, &r, &c, Pose2::identity(), &truth);
         assert!(
             e.translation < 0.01 && e.rotation.to_degrees() < 0.2,
             "{name}: {e:?}"
@@ -91,23 +105,15 @@ fn noisy_pair_is_recovered_closely() {
 
 #[test]
 fn large_motion_needs_the_line_initialisation() {
-    let walls = room();
-    let world_from_ref = Pose2::new(0.0, -0.5, 0.0);
     let truth = Pose2::new(1.2, 0.4, 35f64.to_radians());
-    let mut rng = rng_from_seed(8);
-    let r = keyframe(&cast(&walls, world_from_ref, 0.01, &mut rng));
-    let c = keyframe(&cast(&walls, world_from_ref * truth, 0.01, &mut rng));
+    let (r, c) = pair(&room(), Pose2::new(0.0, -0.5, 0.0), truth, 0.01, 8);
     for name in [
         "lines+glm",
         "lines+icp",
         "lines+tangent",
         "lines+pca-lorentz",
     ] {
-        let a = matcher(name)
-            .unwrap()
-            .align(&r, &c, Pose2::identity())
-            .unwrap();
-        let e = glm_slam::PoseError::between(&a.pose, &truth);
+        let (_, e) = align(name, &r, &c, Pose2::identity(), &truth);
         assert!(
             e.translation < 0.02 && e.rotation.to_degrees() < 0.3,
             "{name}: {e:?}"
@@ -117,16 +123,10 @@ fn large_motion_needs_the_line_initialisation() {
 
 #[test]
 fn corridor_is_flagged_degenerate_along_its_axis() {
-    let walls = corridor();
-    let mut rng = rng_from_seed(2);
     let truth = Pose2::new(0.4, 0.05, 2f64.to_radians());
-    let r = keyframe(&cast(&walls, Pose2::identity(), 0.005, &mut rng));
-    let c = keyframe(&cast(&walls, truth, 0.005, &mut rng));
+    let (r, c) = pair(&corridor(), Pose2::identity(), truth, 0.005, 2);
     for name in ["icp", "tangent", "pca-lorentz", "glm"] {
-        let a = matcher(name)
-            .unwrap()
-            .align(&r, &c, Pose2::identity())
-            .unwrap();
+        let (a, _) = align(name, &r, &c, Pose2::identity(), &truth);
         let u = a
             .weak_direction
             .unwrap_or_else(|| panic!("{name}: corridor not flagged ({})", a.observability));
