@@ -209,11 +209,11 @@ fn topics_of(db: &Path, conn: &Connection) -> Result<Vec<BagTopic>, ReadError> {
 }
 
 /// Picks the LaserScan topic: `wanted` if given, else the only one, else `/scan`.
-pub(crate) fn choose_topic<'a>(
-    laser_topics: impl Iterator<Item = &'a str> + Clone,
+fn choose_topic<'a>(
+    laser_topics: impl Iterator<Item = &'a str>,
     wanted: Option<&str>,
 ) -> Result<String, ReadErrorKind> {
-    let all: Vec<&str> = laser_topics.clone().collect();
+    let all: Vec<&str> = laser_topics.collect();
     let missing = |w: &str| ReadErrorKind::MissingTopic {
         wanted: w.to_string(),
         available: all.join(", "),
