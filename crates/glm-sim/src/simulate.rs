@@ -222,10 +222,7 @@ pub fn simulate_with_rng(
     let mut sim = Simulator::new(world, *laser)?;
     let mut robot = Robot::new(trajectory.start(), trajectory.odometry());
     let commands = trajectory.commands();
-    let total = commands
-        .iter()
-        .filter(|c| matches!(c, Command::Fire))
-        .count();
+    let total = crate::trajectory::fire_count(&commands);
     let mut scans = Vec::with_capacity(total);
     for c in commands {
         match c {

@@ -303,10 +303,7 @@ impl Trajectory {
     /// assert_eq!(glm_sim::benchmark().trajectory.scan_count(), 350);
     /// ```
     pub fn scan_count(&self) -> usize {
-        self.commands()
-            .iter()
-            .filter(|c| matches!(c, Command::Fire))
-            .count()
+        fire_count(&self.commands())
     }
 
     /// The plan expanded to elementary commands. Path turns are computed from the
@@ -366,6 +363,14 @@ impl Trajectory {
 }
 
 /// Number of equal steps of length ≤ `step` covering `l` (0 when `l` is 0).
+/// The number of [`Command::Fire`] in `commands`: the scans they produce.
+pub(crate) fn fire_count(commands: &[Command]) -> usize {
+    commands
+        .iter()
+        .filter(|c| matches!(c, Command::Fire))
+        .count()
+}
+
 fn path_steps(l: f64, step: f64) -> usize {
     if l <= 1e-12 {
         0
