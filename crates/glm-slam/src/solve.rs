@@ -131,18 +131,28 @@ impl PointToLine {
     /// The residual `n · (R p + t) − d` of current point `p` at the linearisation pose.
     #[inline]
     pub fn residual(&self, px: f64, py: f64, nx: f64, ny: f64, d: f64) -> f64 {
-        let qx = self.c * px - self.s * py + self.pose.x();
-        let qy = self.s * px + self.c * py + self.pose.y();
-        nx * qx + ny * qy - d
+        let (rx, ry) = self.rotated(px, py);
+        self.residual_of_rotated(rx, ry, nx, ny, d)
+    }
+
+    /// `R p` at the linearisation pose.
+    #[inline]
+    fn rotated(&self, px: f64, py: f64) -> (f64, f64) {
+        (self.c * px - self.s * py, self.s * px + self.c * py)
+    }
+
+    /// `n · (R p + t) − d` from `R p`.
+    #[inline]
+    fn residual_of_rotated(&self, rx: f64, ry: f64, nx: f64, ny: f64, d: f64) -> f64 {
+        nx * (rx + self.pose.x()) + ny * (ry + self.pose.y()) - d
     }
 
     /// Adds current point `p` against the reference line `n · q = d` (unit `n`) with
     /// weight `w ≥ 0`.
     #[inline]
     pub fn add(&mut self, px: f64, py: f64, nx: f64, ny: f64, d: f64, w: f64) {
-        let rx = self.c * px - self.s * py;
-        let ry = self.s * px + self.c * py;
-        let e = nx * (rx + self.pose.x()) + ny * (ry + self.pose.y()) - d;
+        let (rx, ry) = self.rotated(px, py);
+        let e = self.residual_of_rotated(rx, ry, nx, ny, d);
         let j = Vector3::new(nx, ny, nx * (-ry) + ny * rx);
         self.h += (w * j) * j.transpose();
         self.g += (w * e) * j;
