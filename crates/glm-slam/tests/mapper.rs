@@ -2,7 +2,7 @@
 mod common;
 use common::*;
 use glm_fit::{Pose2, rng_from_seed};
-use glm_slam::{Mapper, MapperOptions, MotionModel, ate, matcher, rpe};
+use glm_slam::{Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, relative, rpe};
 use rand::RngExt;
 
 /// A loop through the room: true poses and noisy odometry (σ 2 cm and 1° per step,
@@ -67,9 +67,19 @@ fn mapper_without_odometry_uses_constant_velocity() {
         ..MapperOptions::default()
     };
     let mut m = Mapper::new(matcher("glm").unwrap(), opts);
-    for t in &truth {
+    for (i, t) in truth.iter().enumerate() {
         let scan = cast(&walls, *t, 0.01, &mut rng);
-        m.add(&scan, &lines_of(&scan), None);
+        let step = m.add(&scan, &lines_of(&scan), None);
+        // The guess is the previous relative motion (none before the second scan).
+        if i >= 1 {
+            let expected = if i >= 2 {
+                relative(&m.trajectory()[i - 2], &m.trajectory()[i - 1])
+            } else {
+                Pose2::identity()
+            };
+            let d = PoseError::between(&step.guess, &expected);
+            assert!(d.translation < 1e-9 && d.rotation < 1e-9, "scan {i}: {d:?}");
+        }
     }
     let e = ate(m.trajectory(), &truth).unwrap();
     assert!(e < 0.05, "ATE {e}");
