@@ -233,10 +233,7 @@ impl Parser {
             };
             return Err(ReadErrorKind::BeamCount { declared: n, found });
         }
-        let mut ranges = Vec::with_capacity(n);
-        for tok in &t[1..1 + n] {
-            ranges.push(parse_f64(tok, "FLASER range")?);
-        }
+        let ranges = parse_all(&t[1..1 + n], "FLASER range")?;
         let nums = |k: usize, what: &str| parse_f64(t[1 + n + k], what);
         let pose = Pose2::new(
             nums(0, "FLASER x")?,
@@ -289,10 +286,7 @@ impl Parser {
                 found: t.len() - 8,
             });
         }
-        let mut ranges = Vec::with_capacity(n);
-        for tok in &t[8..after_ranges] {
-            ranges.push(parse_f64(tok, "ROBOTLASER1 range")?);
-        }
+        let ranges = parse_all(&t[8..after_ranges], "ROBOTLASER1 range")?;
         let n_rem = declared_beams(Some(t[after_ranges]), "ROBOTLASER1 remissions")?;
         let p = after_ranges + 1 + n_rem; // first pose field
         if t.len() < p + 6 {
@@ -302,10 +296,7 @@ impl Parser {
                 t.len()
             )));
         }
-        let mut intensities = Vec::with_capacity(n_rem);
-        for tok in &t[after_ranges + 1..p] {
-            intensities.push(parse_f64(tok, "ROBOTLASER1 remission")?);
-        }
+        let intensities = parse_all(&t[after_ranges + 1..p], "ROBOTLASER1 remission")?;
         let pose = Pose2::new(
             num(p, "laser_x")?,
             num(p + 1, "laser_y")?,
@@ -375,6 +366,15 @@ fn odom<'a>(tokens: impl Iterator<Item = &'a str>) -> Result<CarmenRecord, ReadE
         odometry,
         timestamp,
     })
+}
+
+/// Parses every token as a number (`what` names the field for the error message).
+fn parse_all(tokens: &[&str], what: &str) -> Result<Vec<f64>, ReadErrorKind> {
+    let mut out = Vec::with_capacity(tokens.len());
+    for tok in tokens {
+        out.push(parse_f64(tok, what)?);
+    }
+    Ok(out)
 }
 
 fn declared_beams(token: Option<&str>, what: &str) -> Result<usize, ReadErrorKind> {
