@@ -83,10 +83,8 @@ impl ScanMatcher for GlmMatcher {
         let mut normals: Vec<(f64, f64, f64)> = reference
             .lines()
             .iter()
-            .map(|l| {
-                let (s, c) = l.alpha().sin_cos();
-                (c, s, l.r())
-            })
+            .zip(reference.line_normals())
+            .map(|(l, &[nx, ny])| (nx, ny, l.r()))
             .collect();
         let n_lines = normals.len();
         let line_of = reference.line_of();

@@ -65,6 +65,8 @@ pub struct Keyframe {
     normals: Vec<[f64; 2]>,
     line_of: Vec<u32>,
     lines: Vec<Line>,
+    /// `lines[i].normal()`, computed once for the matchers.
+    line_normals: Vec<[f64; 2]>,
     segments: Vec<Segment>,
     index: Index,
 }
@@ -118,6 +120,13 @@ impl Keyframe {
                 }
             }
         }
+        let line_normals = kept_lines
+            .iter()
+            .map(|l| {
+                let n = l.normal();
+                [n.x, n.y]
+            })
+            .collect();
         let normals = local_normals(&x, &y, opts.normal_half_window, opts.normal_max_distance);
         let index = match opts.nn {
             NnKind::KdTree => Index::Kd(KdIndex::new(&x, &y)),
@@ -130,6 +139,7 @@ impl Keyframe {
             normals,
             line_of,
             lines: kept_lines,
+            line_normals,
             segments,
             index,
         }
@@ -174,6 +184,11 @@ impl Keyframe {
     /// The lines of the keyframe's GLM (sensor frame).
     pub fn lines(&self) -> &[Line] {
         &self.lines
+    }
+
+    /// The unit normals `(cos α, sin α)` of [`Keyframe::lines`], same order.
+    pub(crate) fn line_normals(&self) -> &[[f64; 2]] {
+        &self.line_normals
     }
 
     /// The segments of the lines (same order as [`Keyframe::lines`]).

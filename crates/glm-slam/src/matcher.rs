@@ -351,8 +351,7 @@ pub(crate) fn assess(
         // else the local tangent's.
         let l = reference.line_of()[j];
         let normal = if l != crate::NO_LINE {
-            let n = reference.lines()[l as usize].normal();
-            Some([n.x, n.y])
+            Some(reference.line_normals()[l as usize])
         } else {
             reference.normal(j)
         };
