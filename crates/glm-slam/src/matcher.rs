@@ -1,5 +1,5 @@
-//! The scan-matcher trait, its result, and the options and final assessment shared by
-//! the local matchers (SPEC §5).
+//! The scan-matcher trait, its result, and what the local matchers share: options,
+//! the association step, the iteration loop and the final assessment (SPEC §5).
 use crate::{Keyframe, MatchError, PointToLine};
 use glm_fit::{Pose2, Vector2};
 use nalgebra::Matrix3;
