@@ -186,7 +186,8 @@ pub(crate) struct TangentPair {
 
 /// The association of the point-to-tangent matchers (`tangent`, `pca-lorentz`):
 /// `pairs` gets every current point whose nearest reference point `j` at `pose` is
-/// within `gate` and has a normal `normal_of(j)`; too few pairs is an error.
+/// within [`LocalOptions::gate`] and has a normal `normal_of(j)`; too few pairs is an
+/// error.
 pub(crate) fn tangent_pairs(
     reference: &Keyframe,
     current: &Keyframe,
