@@ -5,7 +5,7 @@
 //! report.html and SVG figures.
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
-use glm_eval::report::{self, Figure, RunInfo};
+use glm_eval::report::{self, Figure, RunInfo, write_atomic};
 use glm_eval::{Dataset, MethodRun, Results, dataset_from_simulation, extract_case, run_method};
 use glm_extract::Extractor;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -147,22 +147,6 @@ fn init_logs(quiet: bool) {
         )
         .with_target(false)
         .init();
-}
-
-/// Writes `text` to `path` atomically (temp file in the same directory + rename).
-pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
-    if let Some(d) = dir {
-        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
-    }
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-    Ok(())
 }
 
 fn read(path: &Path) -> Result<String> {

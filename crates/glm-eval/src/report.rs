@@ -952,3 +952,25 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
     s += "</body></html>\n";
     s
 }
+
+/// Writes `text` to `path` atomically through glm-io's [`glm_io::AtomicFile`] (a
+/// temporary file in the same directory, synced, then renamed; removed on error),
+/// creating the directory first. Every file glm-eval writes goes through it.
+///
+/// ```
+/// let dir = std::env::temp_dir().join(format!("glm-eval-doc-write-{}", std::process::id()));
+/// let path = dir.join("sub").join("out.md");
+/// glm_eval::report::write_atomic(&path, "# hi\n").unwrap();
+/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "# hi\n");
+/// # std::fs::remove_dir_all(&dir).ok();
+/// ```
+pub fn write_atomic(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use std::io::Write;
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {dir:?}"))?;
+    let mut f = glm_io::AtomicFile::create(path)?;
+    f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
+    f.commit()?;
+    Ok(())
+}

@@ -13,17 +13,17 @@
 //!   bearing, hence every rotation, by n/(n−1)).
 //! - One SVG per dataset and matcher (points grey, lines black, trajectory), and the
 //!   rows appended to `results.json` under `"slam"` (docs/formats.md).
+use crate::report::write_atomic;
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
+use glm_extract::{LineMap, Scan, extractor};
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_io::{AtomicFile, CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
+use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
 use glm_slam::{
     MATCHER_NAMES, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -158,18 +158,12 @@ fn simulated(args: &SlamArgs) -> Result<Prepared> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, args.seed)
         .context("simulating the benchmark")?;
-    let g = ScanGeometry {
-        angle_min: sim.laser.angle_min,
-        angle_increment: sim.laser.resolution,
-        range_min: 0.0,
-        range_max: sim.laser.max_range,
-    };
     let take = args.scans.unwrap_or(usize::MAX);
     let mut scans = Vec::new();
     let mut truth = Vec::new();
     let mut odom = Vec::new();
     for s in sim.scans.iter().take(take) {
-        scans.push(Scan::new(g, s.ranges.clone()).context("simulated scan")?);
+        scans.push(Scan::from_sim(s, &sim.laser).context("simulated scan")?);
         truth.push(s.pose);
         odom.push(s.odometry);
     }
@@ -273,17 +267,6 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
         rotation_slope: if sxx > 0.0 { sxy / sxx } else { f64::NAN },
     };
     Ok((row, mapper))
-}
-
-/// Writes `text` to `path` through glm-io's [`AtomicFile`] (temp file in the same
-/// directory, synced, renamed), creating the directory first.
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {dir:?}"))?;
-    let mut f = AtomicFile::create(path)?;
-    f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
-    f.commit()?;
-    Ok(())
 }
 
 /// The SVG of a map: points grey, lines black, trajectory orange (thesis fig. 5.7/5.8).

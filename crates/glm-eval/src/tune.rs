@@ -3,6 +3,7 @@
 //! seed, optimising F1 (rounded to 3 decimals), then mean |Δr|.
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use glm_eval::report::write_atomic;
 use glm_eval::report::{Table, display_name};
 use glm_eval::{Dataset, MethodResult, dataset_from_simulation, run_method};
 use glm_extract::*;
@@ -362,8 +363,8 @@ pub fn run(args: &TuneArgs) -> Result<String> {
         table.to_markdown()
     );
     std::fs::create_dir_all(&args.out)?;
-    crate::write_atomic(&args.out.join("tune.md"), &md)?;
-    crate::write_atomic(
+    write_atomic(&args.out.join("tune.md"), &md)?;
+    write_atomic(
         &args.out.join("tune.json"),
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
