@@ -551,24 +551,18 @@ fn benchmark_precision_and_accuracy() {
 /// visible scan" is not physically reachable. Checked instead: (1) as thesis table
 /// 5.3 reports them, every 20 cm wall is found in at least one scan (the thesis's WSAC
 /// finds 2, 6 and 13, not 17); (2) WSAC finds at least half of the visible cases in
-/// which the wall's own readings do determine it within SPEC §4's gates.
+/// which the wall's own readings do determine it within SPEC §4's gates; (3) the
+/// price of the rest: without the `max_r_std` reporting gate WSAC finds more of them
+/// but its precision over the whole trajectory drops by more than two points.
 #[test]
 fn short_walls_are_found_where_their_readings_determine_them() {
     let scans = benchmark_scans(glm_sim::BENCHMARK_SEED, usize::MAX);
-    let wsac = Wsac::default();
     let sim = glm_fit::LineSimilarity::default();
-    let (mut visible_cases, mut determined, mut found_determined) = (0, 0, 0);
-    let mut found_per_wall = [0usize; 4];
+    // Per (scan, wall) case: visible, and determined by the wall's own readings.
+    let mut cases: Vec<(usize, usize, bool)> = Vec::new();
     for (k, (scan, truth, labels)) in scans.iter().enumerate() {
-        let map = wsac.extract(scan, &mut rng_from_seed(k as u64));
-        let found: Vec<usize> = correspond(&map, truth)
-            .into_iter()
-            .flatten()
-            .map(|c| c.0)
-            .collect();
-        for (w, &label) in glm_sim::SHORT_WALLS.iter().enumerate() {
+        for &label in glm_sim::SHORT_WALLS.iter() {
             let label = label as usize;
-            found_per_wall[w] += found.iter().filter(|&&l| l == label).count();
             let own: Vec<glm_fit::Point2> = (0..scan.len())
                 .filter(|&i| labels[i] == Some(label))
                 .map(|i| scan.point(i))
@@ -576,27 +570,60 @@ fn short_walls_are_found_where_their_readings_determine_them() {
             if own.len() < 10 {
                 continue;
             }
-            visible_cases += 1;
             let wall = &truth.iter().find(|t| t.0 == label).unwrap().1;
             let best = Tls.fit(&own, None, &mut rng_from_seed(0)).unwrap().line;
             let d = sim.difference(&best, wall.line());
-            if d.d_alpha.abs() <= 5f64.to_radians() && d.d_r.abs() <= 0.10 {
-                determined += 1;
-                found_determined += found.contains(&label) as usize;
-            }
+            let determined = d.d_alpha.abs() <= 5f64.to_radians() && d.d_r.abs() <= 0.10;
+            cases.push((k, label, determined));
         }
     }
+    let determined = cases.iter().filter(|c| c.2).count();
+    let run = |wsac: &Wsac| {
+        let mut s = Score::default();
+        let (mut found_determined, mut per_wall) = (0, [0usize; 4]);
+        for (k, (scan, truth, _)) in scans.iter().enumerate() {
+            let map = wsac.extract(scan, &mut rng_from_seed(k as u64));
+            s.add(score(&map, truth));
+            let found: Vec<usize> = correspond(&map, truth)
+                .into_iter()
+                .flatten()
+                .map(|c| c.0)
+                .collect();
+            for (w, &label) in glm_sim::SHORT_WALLS.iter().enumerate() {
+                per_wall[w] += found.iter().filter(|&&l| l == label as usize).count();
+            }
+            found_determined += cases
+                .iter()
+                .filter(|c| c.0 == k && c.2 && found.contains(&c.1))
+                .count();
+        }
+        (found_determined, per_wall, s)
+    };
+    let (found, per_wall, gated) = run(&Wsac::default());
+    let ungated = Wsac::new(WsacOptions {
+        max_r_std: f64::INFINITY,
+        ..Default::default()
+    })
+    .unwrap();
+    let (found_ungated, _, all) = run(&ungated);
     eprintln!(
-        "20 cm walls: {visible_cases} visible (scan, wall) cases, {determined} determined \
-         by their own readings, WSAC finds {found_determined} of those; lines per wall \
-         {:?} = {found_per_wall:?}",
-        glm_sim::SHORT_WALLS
+        "20 cm walls: {} visible (scan, wall) cases, {determined} determined by their own \
+         readings, WSAC finds {found} of those; lines per wall {:?} = {per_wall:?}; \
+         without the max_r_std gate it finds {found_ungated}, precision {:.4} → {:.4}",
+        cases.len(),
+        glm_sim::SHORT_WALLS,
+        gated.precision(),
+        all.precision()
     );
-    assert!(visible_cases >= 20, "{visible_cases}");
-    assert!(found_per_wall.iter().all(|&f| f > 0), "{found_per_wall:?}");
+    assert!(cases.len() >= 20, "{}", cases.len());
+    assert!(per_wall.iter().all(|&f| f > 0), "{per_wall:?}");
+    assert!(2 * found >= determined, "{found}/{determined}");
+    assert!(found_ungated > found, "{found_ungated} vs {found}");
     assert!(
-        2 * found_determined >= determined,
-        "{found_determined}/{determined}"
+        gated.precision() > all.precision() + 0.02,
+        "{} vs {}",
+        gated.precision(),
+        all.precision()
     );
 }
 
