@@ -120,9 +120,9 @@ fn prepare(
     odometry: Option<Vec<Pose2>>,
     extractor_name: &str,
 ) -> Result<Prepared> {
-    let ex = extractor(extractor_name)
-        .or_else(|_| extractor("iepf"))
-        .context("no line extractor")?;
+    // An unknown name is the user's typo: say so (the error lists the registry)
+    // rather than map with some other extractor.
+    let ex = extractor(extractor_name).context("--extractor")?;
     let pb = bar(scans.len() as u64, &format!("{name}: lines"));
     let mut out = Vec::with_capacity(scans.len());
     let mut total = 0.0;
@@ -338,6 +338,8 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     for m in &matchers {
         matcher(m)?;
     }
+    // Refuse a mistyped extractor before any log is read.
+    extractor(&args.extractor).context("--extractor")?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {:?}", args.out))?;
     let mut logs: Vec<PathBuf> = Vec::new();
     let mut datasets: Vec<Prepared> = Vec::new();

@@ -146,6 +146,17 @@ fn unknown_method_and_missing_file_fail_cleanly() {
     // --world needs --trajectory.
     let o = bin().args(["--world", "x.json"]).output().unwrap();
     assert!(!o.status.success());
+    // `slam` refuses a mistyped extractor up front instead of mapping with another one.
+    let out = tmp("bad-slam");
+    let o = bin()
+        .args(["slam", "--extractor", "wsacge", "--scans", "3", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("wsacge") && err.contains("wsac-ge"), "{err}");
+    assert!(!out.join("results.json").exists());
 }
 
 #[test]

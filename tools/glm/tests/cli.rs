@@ -240,6 +240,9 @@ fn bad_inputs_exit_2_with_one_line() {
     assert!(e.contains("the log has 3 scans"), "{e}");
     let e = bad(&glm(&["extract", &fixture("room.log"), "--method", "nope"]));
     assert!(e.contains("iepf"), "{e}");
+    // `glm map` does not quietly map with another extractor either.
+    let e = bad(&glm(&["map", &fixture("room.log"), "--method", "wsacge"]));
+    assert!(e.contains("wsacge") && e.contains("wsac-ge"), "{e}");
     let gz = t.path("cut.log.gz");
     let full = std::fs::read(fixture("room.log")).unwrap();
     let mut enc = flate2_free_gzip(&full);

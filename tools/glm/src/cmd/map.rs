@@ -64,9 +64,9 @@ struct TrajectoryOut<'a> {
 pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     let matcher = glm_slam::matcher(&args.matcher)?;
     let method = args.method.as_deref().unwrap_or("wsac-ge");
-    let extractor = glm_extract::extractor(method)
-        .or_else(|_| glm_extract::extractor("iepf"))
-        .with_context(|| format!("unknown extractor {method:?}"))?;
+    // No fallback: mapping with another extractor than the one asked for would
+    // hide a typo (the error lists the registry's names).
+    let extractor = glm_extract::extractor(method)?;
     let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
     let opts = MapperOptions {
         motion_model: MotionModel::ConstantVelocity,
