@@ -2,7 +2,7 @@
 //! registration of every scan of a log (glm-slam's `Mapper`, SPEC §5) into a
 //! trajectory, a global point map and a global line map.
 use super::{Ctx, ReadArgs, progress};
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::Args;
 use glm_fit::{Point2, rng_from_seed};
 use glm_io::{AtomicFile, SvgFigure, SvgStyle};
