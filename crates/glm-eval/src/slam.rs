@@ -16,7 +16,7 @@
 use crate::report::write_atomic;
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use glm_extract::{LineMap, Scan, extractor};
+use glm_extract::{Extractor, LineMap, Scan, extractor};
 use glm_fit::{Point2, Pose2, rng_from_seed};
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
 use glm_slam::{
@@ -118,11 +118,8 @@ fn prepare(
     scans: Vec<Scan>,
     truth: Vec<Pose2>,
     odometry: Option<Vec<Pose2>>,
-    extractor_name: &str,
+    ex: &dyn Extractor,
 ) -> Result<Prepared> {
-    // An unknown name is the user's typo: say so (the error lists the registry)
-    // rather than map with some other extractor.
-    let ex = extractor(extractor_name).context("--extractor")?;
     let pb = bar(scans.len() as u64, &format!("{name}: lines"));
     let mut out = Vec::with_capacity(scans.len());
     let mut total = 0.0;
@@ -154,7 +151,7 @@ fn bar(len: u64, msg: &str) -> ProgressBar {
     pb
 }
 
-fn simulated(args: &SlamArgs) -> Result<Prepared> {
+fn simulated(args: &SlamArgs, ex: &dyn Extractor) -> Result<Prepared> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, args.seed)
         .context("simulating the benchmark")?;
@@ -167,10 +164,16 @@ fn simulated(args: &SlamArgs) -> Result<Prepared> {
         truth.push(s.pose);
         odom.push(s.odometry);
     }
-    prepare("benchmark", scans, truth, Some(odom), &args.extractor)
+    prepare("benchmark", scans, truth, Some(odom), ex)
 }
 
-fn carmen(path: &Path, step: FlaserStep, name: &str, args: &SlamArgs) -> Result<Prepared> {
+fn carmen(
+    path: &Path,
+    step: FlaserStep,
+    name: &str,
+    args: &SlamArgs,
+    ex: &dyn Extractor,
+) -> Result<Prepared> {
     let opts = CarmenOptions {
         step,
         ..CarmenOptions::default()
@@ -190,7 +193,7 @@ fn carmen(path: &Path, step: FlaserStep, name: &str, args: &SlamArgs) -> Result<
     if scans.len() < 2 {
         bail!("{path:?}: fewer than two scans");
     }
-    prepare(name, scans, truth, None, &args.extractor)
+    prepare(name, scans, truth, None, ex)
 }
 
 /// A pair *succeeds* when its RPE is below 0.10 m and 2° (the module docs).
@@ -338,15 +341,16 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     for m in &matchers {
         matcher(m)?;
     }
-    // Refuse a mistyped extractor before any log is read.
-    extractor(&args.extractor).context("--extractor")?;
+    // One extractor for every dataset, made before any log is read: a mistyped name
+    // is refused (the error lists the registry) rather than replaced by another.
+    let ex = extractor(&args.extractor).context("--extractor")?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {:?}", args.out))?;
     let mut logs: Vec<PathBuf> = Vec::new();
     let mut datasets: Vec<Prepared> = Vec::new();
     match &args.log {
         Some(p) => logs.push(p.clone()),
         None => {
-            datasets.push(simulated(args)?);
+            datasets.push(simulated(args, ex.as_ref())?);
             let dir = data_dir(args).join("carmen");
             match std::fs::read_dir(&dir) {
                 Ok(rd) => {
@@ -395,7 +399,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     }
     for path in &logs {
         let name = log_name(path);
-        let d = carmen(path, FlaserStep::Auto, &name, args)?;
+        let d = carmen(path, FlaserStep::Auto, &name, args, ex.as_ref())?;
         let beams = d.scans.first().map(|s| s.0.len()).unwrap_or(0);
         for m in &matchers {
             emit(&d, m, &mut rows)?;
@@ -409,6 +413,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
                 FlaserStep::FovOverNMinus1,
                 &format!("{name} step=180/(n-1)"),
                 args,
+                ex.as_ref(),
             )?;
             emit(&alt, &matchers[0], &mut rows)?;
         }
