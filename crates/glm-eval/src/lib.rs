@@ -32,8 +32,9 @@ pub mod slam;
 mod visibility;
 
 pub use error::EvalError;
+pub use glm_fit::{scan_rng, scan_seed};
 pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
-pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method, scan_rng, scan_seed};
+pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
 pub use sim::{dataset_from_simulation, walls_of};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

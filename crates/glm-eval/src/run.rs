@@ -9,7 +9,7 @@ use crate::{
     Scorer, VisibilityOptions, visible_walls,
 };
 use glm_extract::{Extractor, LineMap, Scan};
-use glm_fit::{GlmRng, Pose2, rng_from_seed};
+use glm_fit::{Pose2, scan_rng};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -225,42 +225,6 @@ impl Dataset {
         l.sort_unstable();
         l
     }
-}
-
-/// The seed of scan `index`'s RNG when method `method` runs under run seed `seed`:
-/// FNV-1a of the name mixed with the seed and index by SplitMix64.
-///
-/// ```
-/// use glm_eval::scan_seed;
-/// assert_eq!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac", 3));
-/// assert_ne!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac", 4));
-/// assert_ne!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac-ge", 3));
-/// ```
-pub fn scan_seed(seed: u64, method: &str, index: usize) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in method.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    let mix = |mut z: u64| {
-        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    };
-    mix(mix(mix(seed) ^ h) ^ index as u64)
-}
-
-/// The RNG of scan `index` for `method` (see [`scan_seed`]).
-///
-/// ```
-/// use rand::RngExt;
-/// let mut a = glm_eval::scan_rng(7, "em", 0);
-/// let mut b = glm_eval::scan_rng(7, "em", 0);
-/// assert_eq!(a.random::<u64>(), b.random::<u64>());
-/// ```
-pub fn scan_rng(seed: u64, method: &str, index: usize) -> GlmRng {
-    rng_from_seed(scan_seed(seed, method, index))
 }
 
 /// One method's run: its summary and the score of every scan (scan order).

@@ -49,7 +49,8 @@
 //!   ([`LqsCost`]).
 //!
 //! # Randomness
-//! Random algorithms take an explicit [`GlmRng`]; [`rng_from_seed`] makes one. The
+//! Random algorithms take an explicit [`GlmRng`]; [`rng_from_seed`] makes one, and
+//! [`scan_rng`] ([`scan_seed`]) one per scan of a run. The
 //! same seed gives the same result, bit for bit, on every platform.
 #![warn(missing_docs)]
 
@@ -130,6 +131,44 @@ pub type GlmRng = rand::rngs::Xoshiro256PlusPlus;
 pub fn rng_from_seed(seed: u64) -> GlmRng {
     use rand::SeedableRng;
     GlmRng::seed_from_u64(seed)
+}
+
+/// The seed of item `index`'s RNG in the stream `stream` (a method name, say) of a run
+/// seeded with `seed`: FNV-1a of the name mixed with the seed and index by SplitMix64.
+/// Per-scan RNGs seeded this way make parallel runs deterministic and independent of
+/// the order scans are processed in.
+///
+/// ```
+/// use glm_fit::scan_seed;
+/// assert_eq!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac", 3));
+/// assert_ne!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac", 4));
+/// assert_ne!(scan_seed(1, "wsac", 3), scan_seed(1, "wsac-ge", 3));
+/// ```
+pub fn scan_seed(seed: u64, stream: &str, index: usize) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in stream.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    let mix = |mut z: u64| {
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    mix(mix(mix(seed) ^ h) ^ index as u64)
+}
+
+/// The RNG of item `index` in `stream` (see [`scan_seed`]).
+///
+/// ```
+/// use rand::RngExt;
+/// let mut a = glm_fit::scan_rng(7, "em", 0);
+/// let mut b = glm_fit::scan_rng(7, "em", 0);
+/// assert_eq!(a.random::<u64>(), b.random::<u64>());
+/// ```
+pub fn scan_rng(seed: u64, stream: &str, index: usize) -> GlmRng {
+    rng_from_seed(scan_seed(seed, stream, index))
 }
 
 /// Wraps an angle to (−π, π].

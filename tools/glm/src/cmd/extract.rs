@@ -1,13 +1,14 @@
 //! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv]
 //! [--svg fig.svg] [--seed N]`.
 //!
-//! Scan `k` is extracted with the generator `rng_from_seed(scan_seed(N, k))`, so a
-//! scan gives the same map alone (`--scan k`) or within `--all`, serial or parallel.
+//! Scan `k` is extracted with the generator `glm_fit::scan_rng(N, method, k)` (the one
+//! glm-eval uses), so a scan gives the same map alone (`--scan k`) or within `--all`,
+//! serial or parallel.
 use super::{Ctx, ReadArgs, emit, progress};
 use anyhow::{Context, bail};
 use clap::Args;
 use glm_extract::{Extractor, LineMap};
-use glm_fit::{Point2, Pose2, rng_from_seed};
+use glm_fit::{Point2, Pose2, scan_rng};
 use glm_io::{
     LineMapFormat, LineMapWriter, LogScan, ScanLines, SvgFigure, SvgStyle, map_svg, scan_svg,
 };
@@ -49,15 +50,6 @@ pub struct ExtractArgs {
     pub read: ReadArgs,
 }
 
-/// The per-scan seed: a SplitMix64 mix of the user seed and the scan index.
-pub fn scan_seed(seed: u64, index: usize) -> u64 {
-    let mut z = seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 fn default_method() -> &'static str {
     let names = glm_extract::names();
     names
@@ -68,7 +60,7 @@ fn default_method() -> &'static str {
 }
 
 fn extract_one(e: &dyn Extractor, s: &LogScan, seed: u64) -> LineMap {
-    let mut rng = rng_from_seed(scan_seed(seed, s.index));
+    let mut rng = scan_rng(seed, e.name(), s.index);
     e.extract(&s.scan, &mut rng)
 }
 

@@ -4,7 +4,7 @@
 use super::{Ctx, ReadArgs, progress};
 use anyhow::bail;
 use clap::Args;
-use glm_fit::{Point2, rng_from_seed};
+use glm_fit::Point2;
 use glm_io::{AtomicFile, SvgFigure, SvgStyle};
 use glm_slam::{Mapper, MapperOptions, MotionModel};
 use serde::Serialize;
@@ -78,7 +78,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     let mut align_ms = 0.0;
     for s in reader {
         let s = s?;
-        let mut rng = rng_from_seed(super::extract::scan_seed(args.seed, s.index));
+        let mut rng = glm_fit::scan_rng(args.seed, extractor.name(), s.index);
         let lines = extractor.extract(&s.scan, &mut rng);
         let odom = if args.no_odometry { None } else { s.odometry };
         let step = mapper.add(&s.scan, &lines, odom);
