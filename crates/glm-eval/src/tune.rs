@@ -208,12 +208,15 @@ fn knobs() -> Vec<Knob> {
         Knob {
             method: "wsac-ge",
             parameter: "WsacGeOptions.sigma [m]",
-            default: WsacGeOptions::default().sigma,
+            default: WsacGeOptions::default().common.sigma,
             grid: &[0.01, 0.015, 0.02, 0.025, 0.03],
             build: |t| {
                 Ok(Box::new(
                     WsacGe::new(WsacGeOptions {
-                        sigma: t,
+                        common: glm_extract::WsacCommon {
+                            sigma: t,
+                            ..WsacGeOptions::default().common
+                        },
                         ..Default::default()
                     })
                     .map_err(|e| anyhow::anyhow!("{e}"))?,

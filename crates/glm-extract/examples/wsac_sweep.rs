@@ -8,7 +8,9 @@
 #[path = "../tests/wsac_synth/mod.rs"]
 mod wsac_synth;
 
-use glm_extract::{Extractor, Hypotheses, LineMap, Wsac, WsacGe, WsacGeOptions, WsacOptions};
+use glm_extract::{
+    Extractor, Hypotheses, LineMap, Wsac, WsacCommon, WsacGe, WsacGeOptions, WsacOptions,
+};
 use glm_fit::rng_from_seed;
 use wsac_synth::*;
 
@@ -22,34 +24,42 @@ fn env(name: &str, default: f64) -> f64 {
 fn main() {
     let seed = env("SEED", 12345.0) as u64;
     let d = WsacOptions::default();
+    let dc = d.common;
     let wo = WsacOptions {
         band: env("WS_BAND", d.band),
         min_consensus: env("WS_CMIN", d.min_consensus),
-        max_r_std: env("WS_RSTD", d.max_r_std),
         min_segment_density: env("WS_DENS", d.min_segment_density),
-        min_segment_points: env("WS_MINPTS", d.min_segment_points as f64) as usize,
-        min_segment_length: env("WS_MINLEN", d.min_segment_length),
         trials: env("WS_TRIALS", d.trials as f64) as usize,
         max_misalignment: env("WS_MIS", d.max_misalignment),
-        min_grazing_angle: env("WS_LAMBDA", d.min_grazing_angle),
-        passes: env("WS_PASSES", d.passes as f64) as usize,
-        step_window: env("WS_STEPW", d.step_window as f64) as usize,
-        step_sigmas: env("WS_STEPZ", d.step_sigmas),
+        common: WsacCommon {
+            max_r_std: env("WS_RSTD", dc.max_r_std),
+            min_segment_points: env("WS_MINPTS", dc.min_segment_points as f64) as usize,
+            min_segment_length: env("WS_MINLEN", dc.min_segment_length),
+            min_grazing_angle: env("WS_LAMBDA", dc.min_grazing_angle),
+            passes: env("WS_PASSES", dc.passes as f64) as usize,
+            step_window: env("WS_STEPW", dc.step_window as f64) as usize,
+            step_sigmas: env("WS_STEPZ", dc.step_sigmas),
+            ..dc
+        },
         ..d
     };
     let g = WsacGeOptions::default();
+    let gc = g.common;
     let go = WsacGeOptions {
-        min_segment_points: env("GE_SEGPTS", g.min_segment_points as f64) as usize,
-        min_segment_length: env("GE_SEGLEN", g.min_segment_length),
-        max_r_std: env("GE_RSTD", g.max_r_std),
         penalty_min_density: env("GE_DENS", g.penalty_min_density),
         penalty_min_points: env("GE_NMIN", g.penalty_min_points as f64) as usize,
         max_failures: env("GE_NT", g.max_failures as f64) as usize,
-        min_grazing_angle: env("GE_LAMBDA", g.min_grazing_angle),
-        step_window: env("GE_STEPW", g.step_window as f64) as usize,
-        step_sigmas: env("GE_STEPZ", g.step_sigmas),
         hypotheses: Hypotheses::Points {
             sigma_k: env("GE_SIGK", 8.0),
+        },
+        common: WsacCommon {
+            min_segment_points: env("GE_SEGPTS", gc.min_segment_points as f64) as usize,
+            min_segment_length: env("GE_SEGLEN", gc.min_segment_length),
+            max_r_std: env("GE_RSTD", gc.max_r_std),
+            min_grazing_angle: env("GE_LAMBDA", gc.min_grazing_angle),
+            step_window: env("GE_STEPW", gc.step_window as f64) as usize,
+            step_sigmas: env("GE_STEPZ", gc.step_sigmas),
+            ..gc
         },
         ..g
     };

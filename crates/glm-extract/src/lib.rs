@@ -64,6 +64,6 @@ pub use scan::{Scan, ScanError, ScanGeometry};
 pub use sld::{SldOptions, split_segments};
 pub use smsm::{Smsm, SmsmOptions};
 pub use wsac::{
-    GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, Wsac, WsacGe, WsacGeOptions,
-    WsacOptions, WsacOptionsError,
+    GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, Wsac, WsacCommon, WsacGe,
+    WsacGeOptions, WsacOptions, WsacOptionsError,
 };

@@ -2,8 +2,8 @@
 mod wsac_synth;
 
 use glm_extract::{
-    Extractor, GeTestKind, GeTestRecord, Hypotheses, LineMap, Scan, ScanGeometry, Wsac, WsacGe,
-    WsacGeOptions, WsacOptions, split_segments,
+    Extractor, GeTestKind, GeTestRecord, Hypotheses, LineMap, Scan, ScanGeometry, Wsac, WsacCommon,
+    WsacGe, WsacGeOptions, WsacOptions, split_segments,
 };
 use glm_fit::{Line, LineEstimator, Pose2, Tls, rng_from_seed, tukey_weight};
 use rand::RngExt;
@@ -188,9 +188,12 @@ fn full_turn_short_wall_across_the_seam_spans_its_length() {
         "wsac: {got:?}"
     );
     let wide = WsacGeOptions {
-        sld: glm_extract::SldOptions {
-            max_gap: 1.0,
-            ..Default::default()
+        common: WsacCommon {
+            sld: glm_extract::SldOptions {
+                max_gap: 1.0,
+                ..Default::default()
+            },
+            ..WsacGeOptions::default().common
         },
         ..Default::default()
     };
@@ -198,12 +201,12 @@ fn full_turn_short_wall_across_the_seam_spans_its_length() {
         let mut found = 0;
         for seed in 0..10 {
             let got = stub_lengths(0.3, &ge, seed);
-            assert!(got.len() <= 1, "{:?}: {got:?}", ge.options().sld);
+            assert!(got.len() <= 1, "{:?}: {got:?}", ge.options().common.sld);
             if let Some(&len) = got.first() {
                 assert!(
                     len > 0.55 && len <= 0.6 + 1e-9,
                     "{:?}: {len}",
-                    ge.options().sld
+                    ge.options().common.sld
                 );
                 found += 1;
             }
@@ -211,7 +214,7 @@ fn full_turn_short_wall_across_the_seam_spans_its_length() {
         assert!(
             found >= 8,
             "{:?}: found in {found} of 10 seeds",
-            ge.options().sld
+            ge.options().common.sld
         );
     }
 }
@@ -289,7 +292,10 @@ fn degenerate_scans_give_empty_maps() {
 fn invalid_options_are_errors() {
     let bad = [
         WsacOptions {
-            sigma: 0.0,
+            common: WsacCommon {
+                sigma: 0.0,
+                ..WsacOptions::default().common
+            },
             ..Default::default()
         },
         WsacOptions {
@@ -301,7 +307,10 @@ fn invalid_options_are_errors() {
             ..Default::default()
         },
         WsacOptions {
-            passes: 0,
+            common: WsacCommon {
+                passes: 0,
+                ..WsacOptions::default().common
+            },
             ..Default::default()
         },
     ];
@@ -330,7 +339,10 @@ fn invalid_options_are_errors() {
             ..Default::default()
         },
         WsacGeOptions {
-            passes: 0,
+            common: WsacCommon {
+                passes: 0,
+                ..WsacGeOptions::default().common
+            },
             ..Default::default()
         },
         WsacGeOptions {
@@ -367,13 +379,18 @@ fn score_from_scratch(scan: &Scan, lines: &[Line], o: &WsacGeOptions) -> f64 {
     for l in lines {
         let mut row: Vec<f64> = idx
             .iter()
-            .map(|&i| tukey_weight(l.signed_distance(&scan.point(i)) / o.sigma, o.tukey_k))
+            .map(|&i| {
+                tukey_weight(
+                    l.signed_distance(&scan.point(i)) / o.common.sigma,
+                    o.common.tukey_k,
+                )
+            })
             .collect();
         if o.penalty {
             let members: Vec<usize> = (0..n).filter(|&k| row[k] > 0.0).collect();
             let scan_members: Vec<usize> = members.iter().map(|&k| idx[k]).collect();
             let mut segs0 = Vec::new();
-            split_segments(scan, &scan_members, &o.sld, &mut segs0);
+            split_segments(scan, &scan_members, &o.common.sld, &mut segs0);
             // The incidence bound (Borges & Aldon), as documented.
             let mut segs = Vec::new();
             for sg in segs0 {
@@ -381,10 +398,10 @@ fn score_from_scratch(scan: &Scan, lines: &[Line], o: &WsacGeOptions) -> f64 {
                 for k in sg.start + 1..sg.end {
                     let (i, j) = (scan_members[k - 1], scan_members[k]);
                     let dphi = (scan.angle(j) - scan.angle(i)).abs();
-                    if o.min_grazing_angle > 0.0 && dphi < o.min_grazing_angle {
+                    if o.common.min_grazing_angle > 0.0 && dphi < o.common.min_grazing_angle {
                         let bound = scan.range(i).min(scan.range(j)) * dphi.sin()
-                            / (o.min_grazing_angle - dphi).sin()
-                            + 3.0 * o.sigma;
+                            / (o.common.min_grazing_angle - dphi).sin()
+                            + 3.0 * o.common.sigma;
                         if (scan.point(j) - scan.point(i)).norm() > bound {
                             segs.push(start..k);
                             start = k;
@@ -601,7 +618,10 @@ fn short_walls_are_found_where_their_readings_determine_them() {
     };
     let (found, per_wall, gated) = run(&Wsac::default());
     let ungated = Wsac::new(WsacOptions {
-        max_r_std: f64::INFINITY,
+        common: WsacCommon {
+            max_r_std: f64::INFINITY,
+            ..WsacOptions::default().common
+        },
         ..Default::default()
     })
     .unwrap();
@@ -645,7 +665,13 @@ fn ge_reassociation_passes_improve_accuracy() {
         s
     };
     let d = WsacGeOptions::default();
-    let thesis = run(WsacGeOptions { passes: 1, ..d });
+    let thesis = run(WsacGeOptions {
+        common: WsacCommon {
+            passes: 1,
+            ..d.common
+        },
+        ..d
+    });
     let no_merge = run(WsacGeOptions {
         merge_similar: false,
         ..d
@@ -717,7 +743,10 @@ fn wsac_cuts_where_beams_see_through_the_line() {
     let scan = Scan::from_points(&pts).unwrap();
     let cut = Wsac::default().extract(&scan, &mut rng_from_seed(4));
     let whole = Wsac::new(WsacOptions {
-        see_through_margin: f64::INFINITY,
+        common: WsacCommon {
+            see_through_margin: f64::INFINITY,
+            ..WsacOptions::default().common
+        },
         ..Default::default()
     })
     .unwrap()
@@ -758,7 +787,10 @@ fn recessed_door_scans() -> Vec<(Scan, Vec<(usize, glm_fit::Segment)>)> {
 #[test]
 fn wsac_takes_a_recessed_door_off_its_wall() {
     let no_step = Wsac::new(WsacOptions {
-        step_window: 0,
+        common: WsacCommon {
+            step_window: 0,
+            ..WsacOptions::default().common
+        },
         ..Default::default()
     })
     .unwrap();
@@ -788,7 +820,10 @@ fn wsac_takes_a_recessed_door_off_its_wall() {
 #[test]
 fn wsac_ge_takes_a_recessed_door_off_its_wall() {
     let no_step = WsacGe::new(WsacGeOptions {
-        step_window: 0,
+        common: WsacCommon {
+            step_window: 0,
+            ..WsacGeOptions::default().common
+        },
         ..Default::default()
     })
     .unwrap();

@@ -1,0 +1,76 @@
+//! The segment penalty of WSAC-GE (SPEC §2.6, thesis algorithm 13): a hypothesis's
+//! row of Tukey weights, with its short, small and sparse segments weakened or
+//! zeroed before the row enters the map score.
+use super::{GeScratch, WsacGe};
+use crate::Scan;
+use crate::post::{Nf, dist};
+use crate::wsac::segments::{cut_segments, piece_ends, tukey_unit};
+
+impl WsacGe {
+    /// The row of `hyp` (Tukey weights, then algorithm 13's penalty) into q_idx/q_w.
+    pub(super) fn build_row(&self, scan: &Scan, hyp: &Nf, sc: &mut GeScratch) {
+        let o = &self.options;
+        let inv_reach = 1.0 / (o.common.tukey_k * o.common.sigma);
+        sc.q_idx.clear();
+        sc.q_w.clear();
+        for (i, (&x, &y)) in sc.px.iter().zip(&sc.py).enumerate() {
+            let u = hyp.signed(x, y) * inv_reach;
+            if u * u < 1.0 {
+                let w = tukey_unit(u);
+                if w > 0.0 {
+                    sc.q_idx.push(i as u32);
+                    sc.q_w.push(w);
+                }
+            }
+        }
+        if !o.penalty || sc.q_idx.is_empty() {
+            return;
+        }
+        sc.members.clear();
+        sc.members
+            .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
+        cut_segments(
+            scan,
+            &sc.members,
+            &o.common.sld,
+            o.common.min_grazing_angle,
+            o.common.sigma,
+            &mut sc.segs,
+            &mut sc.tmp,
+        );
+        for seg in &sc.segs {
+            let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
+            let (a, b) = (
+                sc.q_idx[seg.start + ka] as usize,
+                sc.q_idx[seg.start + kb] as usize,
+            );
+            let beams = beams as f64;
+            let factor = if seg.len() < o.penalty_min_points
+                || (seg.len() as f64) < o.penalty_min_density * beams
+            {
+                0.0
+            } else {
+                let len = dist(sc.px[b] - sc.px[a], sc.py[b] - sc.py[a]);
+                if len < o.penalty_min_length {
+                    o.penalty_factor
+                } else {
+                    continue;
+                }
+            };
+            for w in &mut sc.q_w[seg.clone()] {
+                *w *= factor;
+            }
+        }
+        // Keep the row sparse: drop the zeroed points.
+        let mut k = 0;
+        for t in 0..sc.q_idx.len() {
+            if sc.q_w[t] > 0.0 {
+                sc.q_idx[k] = sc.q_idx[t];
+                sc.q_w[k] = sc.q_w[t];
+                k += 1;
+            }
+        }
+        sc.q_idx.truncate(k);
+        sc.q_w.truncate(k);
+    }
+}

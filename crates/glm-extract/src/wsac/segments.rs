@@ -1,0 +1,277 @@
+//! The segment work WSAC and WSAC-GE share (SPEC §2.3, §2.5–2.6): cutting a line's
+//! points into segments (SLD plus the incidence bound and the see-through cut), the
+//! ends of a piece on 360° scans, the step test, the alignment test and pushing
+//! pieces into the [`LineMap`].
+use crate::post::Nf;
+use crate::{AbdBorges, LineMap, Scan, SldOptions, split_segments};
+use std::ops::Range;
+
+/// SLD (SPEC §2.3) on `members`, then a further cut between consecutive members
+/// farther apart than a surface seen at incidence ≤ 90° − λ can put them (Borges &
+/// Aldon's bound, SPEC §2.2: `d > r_min · sin Δφ / sin(λ − Δφ) + 3σ`). SLD alone never
+/// cuts members at most k_d beams apart, so a line crossing a near object and a far
+/// wall in adjacent beams would otherwise make one segment. `lambda ≤ 0` disables the
+/// bound.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn cut_segments(
+    scan: &Scan,
+    members: &[usize],
+    sld: &SldOptions,
+    lambda: f64,
+    sigma: f64,
+    segs: &mut Vec<Range<usize>>,
+    tmp: &mut Vec<Range<usize>>,
+) {
+    segs.clear();
+    if lambda <= 0.0 {
+        split_segments(scan, members, sld, segs);
+        return;
+    }
+    tmp.clear();
+    split_segments(scan, members, sld, tmp);
+    let (x, y) = (scan.x(), scan.y());
+    let (angles, ranges) = (scan.angles(), scan.ranges());
+    let inv_sin_lambda = 1.0 / lambda.sin();
+    let borges = AbdBorges {
+        lambda,
+        sigma_r: sigma,
+    };
+    for seg in tmp.drain(..) {
+        let mut start = seg.start;
+        for k in seg.start + 1..seg.end {
+            let (i, j) = (members[k - 1], members[k]);
+            let dphi = (angles[j] - angles[i]).abs();
+            if dphi < lambda {
+                let r_min = ranges[i].min(ranges[j]);
+                let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
+                let d2 = dx * dx + dy * dy;
+                // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
+                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
+                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + 3.0 * sigma;
+                if d2 <= low * low {
+                    continue;
+                }
+                let bound = borges.d_max(r_min, dphi);
+                if d2 > bound * bound {
+                    segs.push(start..k);
+                    start = k;
+                }
+            }
+        }
+        segs.push(start..seg.end);
+    }
+}
+
+/// Beyond the thesis: cuts the segments `segs` of `members` (scan order) of `line`
+/// between consecutive members that skip a valid reading lying beyond the line — on
+/// the far side from the sensor by more than `margin` (m): that beam passed through
+/// where the line would be, so there is an opening there (a doorway seen at grazing
+/// incidence, whose few beams SLD's k_d lets through). Readings in front of the line
+/// (occlusions) never cut. Lines passing within `margin` of the sensor and
+/// `margin = ∞` are left alone.
+pub(crate) fn cut_see_through(
+    scan: &Scan,
+    members: &[usize],
+    line: &Nf,
+    margin: f64,
+    segs: &mut Vec<Range<usize>>,
+    tmp: &mut Vec<Range<usize>>,
+) {
+    if !margin.is_finite() || line.r().abs() <= margin {
+        return;
+    }
+    let sign = line.r().signum();
+    let (x, y, valid) = (scan.x(), scan.y(), scan.validity());
+    tmp.clear();
+    tmp.append(segs);
+    for seg in tmp.drain(..) {
+        let mut start = seg.start;
+        // A piece crossing the seam of a 360° scan has its outside between two of its
+        // members: that gap is not an opening.
+        let (outside, _, _) = piece_ends(scan, &members[seg.clone()]);
+        for k in seg.start + 1..seg.end {
+            let (i, j) = (members[k - 1], members[k]);
+            if k - seg.start != outside
+                && j > i + 1
+                && (i + 1..j).any(|b| valid[b] && sign * line.signed(x[b], y[b]) > margin)
+            {
+                segs.push(start..k);
+                start = k;
+            }
+        }
+        segs.push(start..seg.end);
+    }
+}
+
+/// Pushes each segment `segs[k]` of `members` (scan order) that passes `keep` as its
+/// own map line carrying `line` and `cov`. On a 360° scan the last kept segment and
+/// the first one are one piece of wall when SLD (SPEC §2.3) would not break between
+/// them across the seam (at most k_d readings skipped, or closer than t_b): they are
+/// pushed as one line whose segment runs from the later piece's first point to the
+/// earlier piece's last.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn push_pieces(
+    scan: &Scan,
+    out: &mut LineMap,
+    line: glm_fit::Line,
+    cov: glm_fit::Matrix2,
+    members: &[usize],
+    segs: &[Range<usize>],
+    sld: &SldOptions,
+    keep: impl Fn(&Range<usize>) -> bool,
+) {
+    let first = segs.iter().position(&keep);
+    let last = segs.iter().rposition(&keep);
+    let seam = match (first, last) {
+        (Some(f), Some(l)) if f != l && scan.wraps_around() => {
+            let (i, j) = (members[segs[l].end - 1], members[segs[f].start]);
+            crate::sld::joined(scan, i, j, (scan.len() - 1 - i) + j, sld).then_some((f, l))
+        }
+        _ => None,
+    };
+    for (k, seg) in segs.iter().enumerate() {
+        if !keep(seg) || seam.is_some_and(|(f, l)| k == f || k == l) {
+            continue;
+        }
+        push_piece(scan, out, line, cov, &members[seg.clone()]);
+    }
+    if let Some((f, l)) = seam {
+        let (later, earlier) = (&members[segs[l].clone()], &members[segs[f].clone()]);
+        let segment = glm_fit::Segment::new(
+            line,
+            scan.point(later[0]),
+            scan.point(earlier[earlier.len() - 1]),
+        );
+        let pts = later.iter().chain(earlier).copied();
+        let _ = out.push_with_segment(scan, line, cov, pts, segment);
+    }
+}
+
+/// The ends of a piece of a line — positions (ka, kb) in `piece`, scan indices in
+/// scan order, at least one — and the beams it spans. On a 360° scan a piece that
+/// holds both the first and the last readings crosses the seam (SLD, SPEC §2.3, keeps
+/// the two sides together when they are within t_b): its ends are then the members on
+/// either side of the widest gap between consecutive members, seam included — a
+/// straight wall subtends less than 180°, so that gap is its outside.
+#[inline]
+pub(crate) fn piece_ends(scan: &Scan, piece: &[usize]) -> (usize, usize, usize) {
+    let m = piece.len();
+    let (first, last) = (piece[0], piece[m - 1]);
+    if !scan.wraps_around() || m < 2 {
+        return (0, m - 1, last - first + 1);
+    }
+    let mut widest = scan.len() - 1 - last + first;
+    let (mut ka, mut kb) = (0, m - 1);
+    for k in 1..m {
+        let gap = piece[k] - piece[k - 1] - 1;
+        if gap > widest {
+            (widest, ka, kb) = (gap, k, k - 1);
+        }
+    }
+    (ka, kb, scan.len() - widest)
+}
+
+/// Pushes `members` (scan order, ≥ 2 of them) as one map line carrying `line` and
+/// `cov`, its segment between the piece's ends ([`piece_ends`]: across the seam of a
+/// 360° scan when the piece crosses it).
+pub(crate) fn push_piece(
+    scan: &Scan,
+    out: &mut LineMap,
+    line: glm_fit::Line,
+    cov: glm_fit::Matrix2,
+    members: &[usize],
+) {
+    if members.is_empty() {
+        return;
+    }
+    let (ka, kb, _) = piece_ends(scan, members);
+    let segment = glm_fit::Segment::new(line, scan.point(members[ka]), scan.point(members[kb]));
+    let _ = out.push_with_segment(scan, line, cov, members.iter().copied(), segment);
+}
+
+/// The step test (beyond the thesis): marks in `flags` (one per point of `pts`, 1 =
+/// off the line) every run of `window` consecutive points of one segment `segs[k]`
+/// whose mean residual to `line` exceeds `z_sigma / √window` in magnitude — a
+/// surface a few cm in front of or behind the line (a recessed door) that the
+/// gathering band lets in. Returns how many points are marked.
+pub(crate) fn flag_steps(
+    scan: &Scan,
+    pts: &[usize],
+    segs: &[Range<usize>],
+    line: &Nf,
+    window: usize,
+    z_sigma: f64,
+    flags: &mut Vec<usize>,
+) -> usize {
+    flags.clear();
+    flags.resize(pts.len(), 0);
+    if window < 2 || !z_sigma.is_finite() {
+        return 0;
+    }
+    let (x, y) = (scan.x(), scan.y());
+    let limit = z_sigma * (window as f64).sqrt();
+    let e = |k: usize| line.signed(x[pts[k]], y[pts[k]]);
+    let mut off = 0;
+    for seg in segs.iter().filter(|seg| seg.len() >= window) {
+        let mut sum: f64 = (seg.start..seg.start + window).map(e).sum();
+        for k in seg.start..=seg.end - window {
+            if k > seg.start {
+                sum += e(k + window - 1) - e(k - 1);
+            }
+            // |Σ e| > z σ √w  ⇔  |mean e| > z σ / √w.
+            if sum.abs() > limit {
+                for f in &mut flags[k..k + window] {
+                    off += (*f == 0) as usize;
+                    *f = 1;
+                }
+            }
+        }
+    }
+    off
+}
+
+/// Whether the points of one segment run along `line`: the angle between their own
+/// TLS line and `line` is at most `sigmas` standard deviations of that fit's angle
+/// (σ_α from first-order propagation with noise `sigma`), and never less than 2°.
+/// A cluster of another surface that crosses the band at an angle fails; a piece of
+/// the same wall passes. `sigmas = ∞` disables the test.
+pub(crate) fn aligned(
+    x: &[f64],
+    y: &[f64],
+    pts: &[usize],
+    line: &glm_fit::Line,
+    sigma: f64,
+    sigmas: f64,
+) -> bool {
+    if !sigmas.is_finite() || pts.len() < 3 {
+        return true;
+    }
+    let mut m = glm_fit::Moments::with_shift(x[pts[0]], y[pts[0]]);
+    for &i in pts {
+        m.add(x[i], y[i], 1.0);
+    }
+    let Ok(own) = m.line() else {
+        return true;
+    };
+    let std = m.covariance_unit(&own)[(0, 0)].sqrt() * sigma;
+    // Directions are compared modulo π.
+    let d = glm_fit::wrap_angle(2.0 * (own.alpha() - line.alpha())).abs() / 2.0;
+    d <= (sigmas * std).max(2f64.to_radians())
+}
+
+/// The Tukey weight of a residual already divided by kσ: `(1 − u²)²` for |u| < 1.
+#[inline]
+pub(crate) fn tukey_unit(u: f64) -> f64 {
+    let u2 = u * u;
+    if u2 < 1.0 {
+        let v = 1.0 - u2;
+        v * v
+    } else {
+        0.0
+    }
+}
+
+/// Whether a line's standard deviations are within the reporting limits.
+pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64) -> bool {
+    cov[(0, 0)].sqrt() <= max_alpha_std && cov[(1, 1)].sqrt() <= max_r_std
+}
