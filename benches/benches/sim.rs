@@ -5,7 +5,8 @@
 //! Run: `cargo bench -p glm-benches --bench sim`.
 use criterion::{Criterion, criterion_group, criterion_main};
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_sim::{BeamFan, CastRays, DatFormat, DatReader, Laser, Wall, World};
+use glm_io::{DatFormat, DatShotReader, write_dat_shot};
+use glm_sim::{BeamFan, CastRays, Laser, SimScan, Wall, World};
 use rand::RngExt;
 use std::hint::black_box;
 
@@ -70,6 +71,14 @@ fn cast(c: &mut Criterion) {
     });
 }
 
+/// The scans as `.dat` text (what `glm-sim` writes).
+fn write_dat(out: &mut Vec<u8>, scans: &[SimScan]) {
+    let format = DatFormat::default();
+    for s in scans {
+        write_dat_shot(out, &s.pose, &s.angles, &s.ranges, &format).unwrap();
+    }
+}
+
 fn simulate(c: &mut Criterion) {
     let bench = glm_sim::benchmark();
     let mut sim = glm_sim::Simulator::new(&bench.world, bench.laser).unwrap();
@@ -87,17 +96,17 @@ fn simulate(c: &mut Criterion) {
     });
     let run = glm_sim::simulate(&bench.world, &bench.trajectory, &bench.laser, 7).unwrap();
     let mut text = Vec::new();
-    glm_sim::write_dat(&mut text, &run.scans, &DatFormat::default()).unwrap();
+    write_dat(&mut text, &run.scans);
     group.bench_function("dat_write_350", |b| {
         b.iter(|| {
             let mut out = Vec::with_capacity(text.len());
-            glm_sim::write_dat(&mut out, &run.scans, &DatFormat::default()).unwrap();
+            write_dat(&mut out, &run.scans);
             black_box(out)
         })
     });
     group.bench_function("dat_read_350", |b| {
         b.iter(|| {
-            let n = DatReader::new(&text[..], 361)
+            let n = DatShotReader::new(&text[..], 361)
                 .unwrap()
                 .map(|s| s.unwrap().ranges.len())
                 .sum::<usize>();

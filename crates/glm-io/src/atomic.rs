@@ -117,6 +117,18 @@ impl Drop for AtomicFile {
     }
 }
 
+/// Writes `bytes` to `target` atomically (see [`AtomicFile`]).
+///
+/// ```
+/// let p = std::env::temp_dir().join(format!("glm-io-doc-write-{}.txt", std::process::id()));
+/// glm_io::write_file_atomic(&p, b"42\n").unwrap();
+/// assert_eq!(std::fs::read_to_string(&p).unwrap(), "42\n");
+/// # std::fs::remove_file(&p).ok();
+/// ```
+pub fn write_file_atomic(target: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    write_atomic(target, |f| f.write_all(bytes))
+}
+
 /// Writes `target` atomically with `f`, which gets a buffered writer.
 pub(crate) fn write_atomic<F>(target: &Path, f: F) -> Result<(), WriteError>
 where

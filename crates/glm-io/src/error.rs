@@ -158,3 +158,51 @@ pub enum WriteError {
     #[error("cannot write: {0}")]
     Invalid(String),
 }
+
+/// Why a `.dat` shot could not be read or written ([`crate::DatShotReader`],
+/// [`crate::write_dat_shot`]). [`crate::DatReader`] reports these as [`ReadError`]s.
+#[derive(Debug, Error)]
+pub enum DatError {
+    /// An I/O error from the underlying reader or writer.
+    #[error("I/O error: {0}")]
+    Io(#[from] std::io::Error),
+    /// A token is not a number.
+    #[error("line {line}: {token:?} is not a number")]
+    NotANumber {
+        /// 1-based line number.
+        line: usize,
+        /// The offending token.
+        token: String,
+    },
+    /// A number is NaN or infinite, or a range is negative.
+    #[error("line {line}: invalid value {token:?} ({reason})")]
+    InvalidValue {
+        /// 1-based line number.
+        line: usize,
+        /// The offending token.
+        token: String,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
+    /// The input ends in the middle of a shot.
+    #[error("line {line}: the file ends in the middle of a shot ({got} of {expected} numbers)")]
+    Truncated {
+        /// 1-based number of the last line read.
+        line: usize,
+        /// Numbers the shot needs (3 for the pose + 2 per beam).
+        expected: usize,
+        /// Numbers found.
+        got: usize,
+    },
+    /// The reader was asked for zero beams per shot.
+    #[error("beams per shot must be at least 1")]
+    ZeroBeams,
+    /// The scans to write do not have one angle per range.
+    #[error("{angles} angles for {ranges} ranges")]
+    LengthMismatch {
+        /// Number of angles.
+        angles: usize,
+        /// Number of ranges.
+        ranges: usize,
+    },
+}

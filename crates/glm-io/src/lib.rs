@@ -16,17 +16,19 @@
 //! - CSV (angle,range or x,y): [`CsvReader`], [`CsvOptions`], [`AngleUnit`], [`CsvColumns`].
 //! - LaserScan-shaped JSON: [`LaserScanJsonReader`].
 //! - CSM `laser_data` JSON stream: [`CsmReader`].
-//! - Thesis `.dat` (through glm-sim): [`DatReader`], [`DatOptions`].
+//! - Thesis `.dat`: [`DatReader`], [`DatOptions`]; shot level: [`DatShotReader`],
+//!   [`DatShot`], [`detect_beams_per_shot`].
 //!
-//! # Writers (all atomic: temporary file + rename, see [`AtomicFile`])
-//! - Scans: [`ScanWriter`] with [`ScanFormat`] (`.dat`, LaserScan JSON Lines, CSV).
+//! # Writers (all atomic: temporary file + rename, see [`AtomicFile`], [`write_file_atomic`])
+//! - Scans: [`ScanWriter`] with [`ScanFormat`] (`.dat`, LaserScan JSON Lines, CSV);
+//!   one `.dat` shot: [`write_dat_shot`] with [`DatFormat`].
 //! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
 //!   [`map_svg`], [`SvgStyle`].
 //!
 //! # Errors
-//! [`ReadError`] ([`Location`], [`ReadErrorKind`]) and [`WriteError`].
+//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`].
 #![warn(missing_docs)]
 
 mod atomic;
@@ -45,12 +47,14 @@ mod scan_out;
 mod source;
 mod svg;
 
-pub use atomic::AtomicFile;
+pub use atomic::{AtomicFile, write_file_atomic};
 pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
 pub use cdr::LaserScanMsg;
 pub use csm::CsmReader;
-pub use dat::{DatOptions, DatReader};
-pub use error::{Location, ReadError, ReadErrorKind, WriteError};
+pub use dat::{
+    DatFormat, DatOptions, DatReader, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot,
+};
+pub use error::{DatError, Location, ReadError, ReadErrorKind, WriteError};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};

@@ -66,55 +66,6 @@ pub enum TrajectoryError {
     Json(String),
 }
 
-/// Why a `.dat` file could not be read or written.
-#[derive(Debug, Error)]
-pub enum DatError {
-    /// An I/O error from the underlying reader or writer.
-    #[error("I/O error: {0}")]
-    Io(#[from] std::io::Error),
-    /// A token is not a number.
-    #[error("line {line}: {token:?} is not a number")]
-    NotANumber {
-        /// 1-based line number.
-        line: usize,
-        /// The offending token.
-        token: String,
-    },
-    /// A number is NaN or infinite, or a range is negative.
-    #[error("line {line}: invalid value {token:?} ({reason})")]
-    InvalidValue {
-        /// 1-based line number.
-        line: usize,
-        /// The offending token.
-        token: String,
-        /// What is wrong with it.
-        reason: &'static str,
-    },
-    /// The input ends in the middle of a shot.
-    #[error("line {line}: the file ends in the middle of a shot ({got} of {expected} numbers)")]
-    Truncated {
-        /// 1-based number of the last line read.
-        line: usize,
-        /// Numbers the shot needs (3 for the pose + 2 per beam).
-        expected: usize,
-        /// Numbers found.
-        got: usize,
-    },
-    /// The reader was asked for zero beams per shot.
-    #[error("beams per shot must be at least 1")]
-    ZeroBeams,
-    /// The scans to write do not have one angle per range.
-    #[error("shot {shot}: {angles} angles for {ranges} ranges")]
-    LengthMismatch {
-        /// Index of the shot.
-        shot: usize,
-        /// Number of angles.
-        angles: usize,
-        /// Number of ranges.
-        ranges: usize,
-    },
-}
-
 /// Why a simulation could not run.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimError {

@@ -23,16 +23,15 @@
 //! - [`simulate`], [`simulate_with_rng`], [`Simulator`] → [`Simulation`], [`SimScan`].
 //! - [`benchmark`]: the embedded office world of the thesis test ([`Benchmark`]).
 //! ## Files
-//! - `.dat` range images: [`write_dat`], [`write_dat_shot`], [`DatReader`],
-//!   [`detect_beams_per_shot`], [`DatFormat`], [`DatShot`].
+//! Scans are produced in memory; `.dat` range images are read and written by glm-io
+//! (`glm_io::write_dat_shot`, `glm_io::DatShotReader`).
 //! - `truth.json`: [`Truth`], [`TruthScan`], [`TruthWall`], [`PoseRecord`].
 //! - SVG figures: [`render_svg`], [`SvgOptions`], [`SvgScan`].
 //! ## Errors
-//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`DatError`], [`SimError`].
+//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`SimError`].
 #![warn(missing_docs)]
 
 mod benchmark;
-mod dat;
 mod error;
 mod laser;
 mod robot;
@@ -46,8 +45,7 @@ pub use benchmark::{
     BENCHMARK_SEED, Benchmark, OFFICE_TRAJECTORY_JSON, OFFICE_WORLD_JSON, RECESSED_DOOR,
     SHORT_WALLS, UNSEEN_WALLS, benchmark,
 };
-pub use dat::{DatFormat, DatReader, DatShot, detect_beams_per_shot, write_dat, write_dat_shot};
-pub use error::{DatError, LaserError, SimError, TrajectoryError, WorldError};
+pub use error::{LaserError, SimError, TrajectoryError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use robot::{OdometryNoise, Robot};
 pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};

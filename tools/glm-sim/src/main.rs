@@ -5,12 +5,10 @@
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use glm_fit::Point2;
-use glm_sim::{
-    BENCHMARK_SEED, DatFormat, DatReader, Laser, SvgOptions, SvgScan, Trajectory, Truth, World,
-};
+use glm_io::{DatFormat, DatShotReader};
+use glm_sim::{BENCHMARK_SEED, Laser, SvgOptions, SvgScan, Trajectory, Truth, World};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -141,29 +139,10 @@ where
     parse(&text).with_context(|| format!("{}", path.display()))
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then
-/// a rename.
+/// Writes `bytes` to `path` atomically (temporary file in the same directory, then a
+/// rename).
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file path", path.display()))?
-        .to_string_lossy()
-        .into_owned();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("cannot write {}", path.display()));
-    }
+    glm_io::write_file_atomic(path, bytes)?;
     tracing::info!("wrote {}", path.display());
     Ok(())
 }
@@ -204,7 +183,10 @@ fn simulate_to_dir(
     tracing::info!("{} scans simulated", sim.scans.len());
 
     let mut dat = Vec::new();
-    glm_sim::write_dat(&mut dat, &sim.scans, &DatFormat::default())?;
+    let format = DatFormat::default();
+    for s in &sim.scans {
+        glm_io::write_dat_shot(&mut dat, &s.pose, &s.angles, &s.ranges, &format)?;
+    }
     write_atomic(&out.join("scans.dat"), &dat)?;
     let truth = Truth::new(world, &sim);
     write_atomic(&out.join("truth.json"), truth.to_json().as_bytes())?;
@@ -260,7 +242,7 @@ fn render(world: &Path, truth: Option<&Path>, scan: Option<usize>, out: &Path) -
             let dat_path = tp.with_file_name("scans.dat");
             let file = fs::File::open(&dat_path)
                 .with_context(|| format!("cannot read {}", dat_path.display()))?;
-            let reader = DatReader::new(std::io::BufReader::new(file), t.laser.beam_count())?;
+            let reader = DatShotReader::new(std::io::BufReader::new(file), t.laser.beam_count())?;
             let mut found = None;
             for (i, shot) in reader.enumerate() {
                 let shot = shot.with_context(|| format!("{}", dat_path.display()))?;

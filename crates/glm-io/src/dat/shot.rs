@@ -15,7 +15,7 @@
 //! `truth.json`. [`detect_beams_per_shot`] guesses n from the first shot's angle
 //! sequence when it is not known.
 //!
-//! The reader ([`DatReader`]) streams over any `impl BufRead`, accepts blank lines,
+//! The reader ([`DatShotReader`]) streams over any `impl BufRead`, accepts blank lines,
 //! CRLF, tabs and trailing spaces, and reports malformed input with the 1-based line
 //! number. Values are converted to SI (metres, radians).
 use crate::DatError;
@@ -26,7 +26,7 @@ use std::io::{BufRead, Write};
 /// angles (0.01°), 5 pairs per line (as in thesis fig. C.4).
 ///
 /// ```
-/// let f = glm_sim::DatFormat::default();
+/// let f = glm_io::DatFormat::default();
 /// assert_eq!((f.length_decimals, f.angle_decimals, f.pairs_per_line), (1, 2, 5));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,7 +53,7 @@ impl Default for DatFormat {
 ///
 /// ```
 /// let text = "1000.0 5000.0 90.0\n-90.0 1500.0 0.0 2000.0\n";
-/// let shot = glm_sim::DatReader::new(text.as_bytes(), 2).unwrap().next().unwrap().unwrap();
+/// let shot = glm_io::DatShotReader::new(text.as_bytes(), 2).unwrap().next().unwrap().unwrap();
 /// assert_eq!(shot.pose.x(), 1.0);
 /// assert!((shot.angles[0] + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
 /// assert_eq!(shot.ranges, vec![1.5, 2.0]);
@@ -73,8 +73,8 @@ pub struct DatShot {
 /// ```
 /// use glm_fit::Pose2;
 /// let mut out = Vec::new();
-/// glm_sim::write_dat_shot(&mut out, &Pose2::new(1.0, 5.0, 0.5f64.to_radians()), &[-0.1, 0.1], &[3.1615, 32.0],
-///     &glm_sim::DatFormat::default()).unwrap();
+/// glm_io::write_dat_shot(&mut out, &Pose2::new(1.0, 5.0, 0.5f64.to_radians()), &[-0.1, 0.1], &[3.1615, 32.0],
+///     &glm_io::DatFormat::default()).unwrap();
 /// assert_eq!(String::from_utf8(out).unwrap(), "1000.0 5000.0 0.50\n-5.73 3161.5 5.73 32000.0\n");
 /// ```
 pub fn write_dat_shot<W: Write>(
@@ -86,7 +86,6 @@ pub fn write_dat_shot<W: Write>(
 ) -> Result<(), DatError> {
     if angles.len() != ranges.len() {
         return Err(DatError::LengthMismatch {
-            shot: 0,
             angles: angles.len(),
             ranges: ranges.len(),
         });
@@ -122,34 +121,6 @@ pub fn write_dat_shot<W: Write>(
 fn clean(v: f64, decimals: usize) -> f64 {
     let scale = 10f64.powi(decimals as i32);
     if (v * scale).round() == 0.0 { 0.0 } else { v }
-}
-
-/// Writes the scans of a simulation (true poses on the pose lines).
-///
-/// ```
-/// let b = glm_sim::benchmark();
-/// let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
-/// let mut out = Vec::new();
-/// glm_sim::write_dat(&mut out, &sim.scans[..2], &glm_sim::DatFormat::default()).unwrap();
-/// let shots: Vec<_> = glm_sim::DatReader::new(&out[..], 361).unwrap().collect::<Result<_, _>>().unwrap();
-/// assert_eq!(shots.len(), 2);
-/// ```
-pub fn write_dat<W: Write>(
-    out: &mut W,
-    scans: &[crate::SimScan],
-    format: &DatFormat,
-) -> Result<(), DatError> {
-    for (i, s) in scans.iter().enumerate() {
-        write_dat_shot(out, &s.pose, &s.angles, &s.ranges, format).map_err(|e| match e {
-            DatError::LengthMismatch { angles, ranges, .. } => DatError::LengthMismatch {
-                shot: i,
-                angles,
-                ranges,
-            },
-            other => other,
-        })?;
-    }
-    Ok(())
 }
 
 /// Streams numbers from a reader with their line numbers.
@@ -211,27 +182,27 @@ impl<R: BufRead> Tokens<R> {
 /// ```
 /// // Any wrapping, CRLF, blank lines and trailing spaces are fine.
 /// let text = "0 0 0\r\n\r\n -90 1000.0  \r\n-89.5\r\n1001.5 10 \n 20 90 \n-90 500 -89.5 501\n";
-/// let shots: Vec<_> = glm_sim::DatReader::new(text.as_bytes(), 2).unwrap()
+/// let shots: Vec<_> = glm_io::DatShotReader::new(text.as_bytes(), 2).unwrap()
 ///     .collect::<Result<_, _>>().unwrap();
 /// assert_eq!(shots.len(), 2);
 /// assert_eq!(shots[1].ranges, vec![0.5, 0.501]);
 /// // Malformed input names the line.
-/// let err = glm_sim::DatReader::new("0 0 0\n-90 x\n".as_bytes(), 1).unwrap().next().unwrap();
+/// let err = glm_io::DatShotReader::new("0 0 0\n-90 x\n".as_bytes(), 1).unwrap().next().unwrap();
 /// assert!(err.unwrap_err().to_string().starts_with("line 2:"));
 /// ```
-pub struct DatReader<R> {
+pub struct DatShotReader<R> {
     tokens: Tokens<R>,
     beams: usize,
     done: bool,
 }
 
-impl<R: BufRead> DatReader<R> {
+impl<R: BufRead> DatShotReader<R> {
     /// A reader of shots of `beams_per_shot` beams each.
-    pub fn new(input: R, beams_per_shot: usize) -> Result<DatReader<R>, DatError> {
+    pub fn new(input: R, beams_per_shot: usize) -> Result<DatShotReader<R>, DatError> {
         if beams_per_shot == 0 {
             return Err(DatError::ZeroBeams);
         }
-        Ok(DatReader {
+        Ok(DatShotReader {
             tokens: Tokens::new(input),
             beams: beams_per_shot,
             done: false,
@@ -241,7 +212,7 @@ impl<R: BufRead> DatReader<R> {
     /// Beams per shot this reader expects.
     ///
     /// ```
-    /// assert_eq!(glm_sim::DatReader::new(&b""[..], 361).unwrap().beams_per_shot(), 361);
+    /// assert_eq!(glm_io::DatShotReader::new(&b""[..], 361).unwrap().beams_per_shot(), 361);
     /// ```
     pub fn beams_per_shot(&self) -> usize {
         self.beams
@@ -299,7 +270,7 @@ impl<R: BufRead> DatReader<R> {
     }
 }
 
-impl<R: BufRead> Iterator for DatReader<R> {
+impl<R: BufRead> Iterator for DatShotReader<R> {
     type Item = Result<DatShot, DatError>;
     fn next(&mut self) -> Option<Self::Item> {
         if self.done {
@@ -327,7 +298,7 @@ impl<R: BufRead> Iterator for DatReader<R> {
 ///
 /// ```
 /// let text = "0 0 0 -90 1000 -89.5 1000 -89 1200 5 5 0 -90 800 -89.5 900 -89 950";
-/// assert_eq!(glm_sim::detect_beams_per_shot(text.as_bytes()), Some(3));
+/// assert_eq!(glm_io::detect_beams_per_shot(text.as_bytes()), Some(3));
 /// ```
 pub fn detect_beams_per_shot<R: BufRead>(input: R) -> Option<usize> {
     let mut t = Tokens::new(input);
@@ -367,7 +338,7 @@ mod tests {
     use super::*;
 
     fn read_all(text: &str, beams: usize) -> Result<Vec<DatShot>, DatError> {
-        DatReader::new(text.as_bytes(), beams)?.collect()
+        DatShotReader::new(text.as_bytes(), beams)?.collect()
     }
 
     #[test]
@@ -413,12 +384,12 @@ mod tests {
         let e = read_all("0 0 NaN 1 100\n", 1).unwrap_err();
         assert!(matches!(e, DatError::InvalidValue { line: 1, .. }), "{e}");
         assert!(matches!(
-            DatReader::new(&b""[..], 0),
+            DatShotReader::new(&b""[..], 0),
             Err(DatError::ZeroBeams)
         ));
         assert!(read_all("", 5).unwrap().is_empty());
         assert!(read_all("\n \r\n", 5).unwrap().is_empty());
-        let e = DatReader::new(&[0xff, 0xfe, b'\n'][..], 1)
+        let e = DatShotReader::new(&[0xff, 0xfe, b'\n'][..], 1)
             .unwrap()
             .next()
             .unwrap();
@@ -445,7 +416,7 @@ mod tests {
             write_dat_shot(&mut text, &pose, &angles, &ranges, &format).unwrap();
             shots.push((pose, angles, ranges));
         }
-        let read: Vec<DatShot> = DatReader::new(&text[..], 37)
+        let read: Vec<DatShot> = DatShotReader::new(&text[..], 37)
             .unwrap()
             .collect::<Result<_, _>>()
             .unwrap();

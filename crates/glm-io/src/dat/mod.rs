@@ -1,16 +1,20 @@
-//! The thesis simulator's `.dat` range images, read and written through glm-sim's
-//! implementation (one copy of the format; see `glm_sim::DatReader`).
+//! The thesis simulator's `.dat` range images (SPEC §3): the shot-level format
+//! ([`DatShotReader`], [`write_dat_shot`]) and the file reader of [`LogScan`]s
+//! ([`DatReader`]).
 //!
 //! Each shot: the robot pose `x y θ` (mm, mm, degrees), then n pairs `angle range`
 //! (degrees relative to the heading, mm), wrapped at any width. The beam count n is
 //! [`DatOptions::beams`] or, when `None`, detected from the first shot's regular angle
 //! sequence. Ranges at or above [`DatOptions::range_max`] (32 m, the thesis laser) are
 //! "no return".
-use crate::error::{Location, ReadError, ReadErrorKind};
+mod shot;
+
+pub use shot::{DatFormat, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot};
+
+use crate::error::{DatError, Location, ReadError, ReadErrorKind};
 use crate::log::LogScan;
 use crate::source::open_text;
 use glm_extract::{Scan, ScanGeometry};
-use glm_sim::{DatError, DatShot};
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
@@ -54,7 +58,7 @@ impl Default for DatOptions {
 /// ```
 pub struct DatReader {
     path: PathBuf,
-    inner: glm_sim::DatReader<Box<dyn BufRead + Send>>,
+    inner: DatShotReader<Box<dyn BufRead + Send>>,
     options: DatOptions,
     index: usize,
 }
@@ -70,7 +74,7 @@ impl DatReader {
     pub fn open(path: &Path, options: DatOptions) -> Result<DatReader, ReadError> {
         let beams = match options.beams {
             Some(n) => n,
-            None => glm_sim::detect_beams_per_shot(open_text(path)?).ok_or_else(|| {
+            None => detect_beams_per_shot(open_text(path)?).ok_or_else(|| {
                 ReadError::new(
                     path,
                     Location::Line(1),
@@ -92,7 +96,7 @@ impl DatReader {
             ));
         }
         let inner =
-            glm_sim::DatReader::new(open_text(path)?, beams).map_err(|e| convert_error(path, e))?;
+            DatShotReader::new(open_text(path)?, beams).map_err(|e| convert_error(path, e))?;
         Ok(DatReader {
             path: path.to_path_buf(),
             inner,
@@ -183,12 +187,12 @@ pub(crate) fn write_dat_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> s
         })
         .collect();
     let pose = s.pose.unwrap_or_default();
-    glm_sim::write_dat_shot(
+    write_dat_shot(
         out,
         &pose,
         s.scan.angles(),
         &ranges,
-        &glm_sim::DatFormat {
+        &DatFormat {
             length_decimals: 1,
             // Enough for any beam step to survive (CSM's 0.3516°, thesis 0.5°).
             angle_decimals: 6,
