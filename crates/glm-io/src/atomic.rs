@@ -1,12 +1,10 @@
 //! Atomic file output: write to a temporary file in the target's directory, then
-//! rename it over the target, so readers never see a half-written file.
+//! rename it over the target, so readers never see a half-written file. Built on
+//! `tempfile::NamedTempFile` (unique name, removed on drop, `persist` = rename).
 use crate::WriteError;
-use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
-
-static COUNTER: AtomicU64 = AtomicU64::new(0);
+use tempfile::NamedTempFile;
 
 /// A file being written atomically: bytes go to a temporary file next to the target;
 /// [`AtomicFile::commit`] renames it into place. Dropping without committing removes
@@ -26,33 +24,36 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// ```
 pub struct AtomicFile {
     target: PathBuf,
-    temp: PathBuf,
-    out: Option<BufWriter<File>>,
+    out: Option<BufWriter<NamedTempFile>>,
 }
 
 impl AtomicFile {
     /// Starts writing `target` (its directory must exist).
     pub fn create(target: &Path) -> Result<AtomicFile, WriteError> {
         let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
         };
         let name = target.file_name().ok_or_else(|| {
             WriteError::Invalid(format!("{} is not a file path", target.display()))
         })?;
-        let temp = dir.join(format!(
-            ".{}.tmp-{}-{}",
-            name.to_string_lossy(),
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        let file = File::create(&temp).map_err(|source| WriteError::Io {
+        // A hidden name that says whose temporary file it is.
+        let prefix = format!(".{}.", name.to_string_lossy());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        // The mode a plain `File::create` gives (0666 less the umask), not tempfile's
+        // private 0600: the temporary file becomes the output.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let file = builder.tempfile_in(dir).map_err(|source| WriteError::Io {
             path: target.to_path_buf(),
             source,
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
-            temp,
             out: Some(BufWriter::with_capacity(1 << 16, file)),
         })
     }
@@ -73,12 +74,12 @@ impl AtomicFile {
             .take()
             .ok_or_else(|| err(io::Error::other("already committed")))?;
         let file = out.into_inner().map_err(|e| err(e.into_error()))?;
-        file.sync_all().map_err(err)?;
-        drop(file);
-        std::fs::rename(&self.temp, &self.target).map_err(err)
+        file.as_file().sync_all().map_err(err)?;
+        file.persist(&self.target).map_err(|e| err(e.error))?;
+        Ok(())
     }
 
-    fn writer(&mut self) -> io::Result<&mut BufWriter<File>> {
+    fn writer(&mut self) -> io::Result<&mut BufWriter<NamedTempFile>> {
         self.out
             .as_mut()
             .ok_or_else(|| io::Error::other("already committed"))
@@ -109,14 +110,6 @@ impl io::Seek for AtomicFile {
     }
 }
 
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.out.take().is_some() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
-    }
-}
-
 /// Writes `bytes` to `target` atomically (see [`AtomicFile`]).
 ///
 /// ```
@@ -137,4 +130,84 @@ where
     let mut file = AtomicFile::create(target)?;
     f(&mut file).map_err(|e| file.error(e))?;
     file.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("glm-io-atomic-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn replaces_the_target_only_on_commit_and_leaves_no_temporary_file() {
+        let dir = temp_dir("commit");
+        let target = dir.join("a.txt");
+        std::fs::write(&target, "old").unwrap();
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.write_all(b"new").unwrap();
+        assert_eq!(
+            names(&dir).len(),
+            2,
+            "the temporary file sits beside the target"
+        );
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old");
+        f.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        assert_eq!(names(&dir), vec!["a.txt"]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn dropping_without_commit_keeps_the_old_target() {
+        let dir = temp_dir("drop");
+        let target = dir.join("b.txt");
+        std::fs::write(&target, "old").unwrap();
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.write_all(b"half").unwrap();
+        drop(f);
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old");
+        assert_eq!(names(&dir), vec!["b.txt"]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn errors_name_the_target() {
+        let dir = temp_dir("errors");
+        let missing = dir.join("no/such/dir/c.txt");
+        let e = AtomicFile::create(&missing).err().unwrap();
+        assert!(e.to_string().contains("c.txt"), "{e}");
+        assert!(matches!(
+            AtomicFile::create(Path::new("/")),
+            Err(WriteError::Invalid(_))
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn output_has_the_usual_mode_not_a_private_one() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = temp_dir("mode");
+        let plain = dir.join("plain.txt");
+        std::fs::write(&plain, "x").unwrap();
+        let atomic = dir.join("atomic.txt");
+        write_file_atomic(&atomic, b"x").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

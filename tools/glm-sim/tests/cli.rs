@@ -265,7 +265,7 @@ fn cli_run_and_render() {
         .iter()
         .flat_map(|d| std::fs::read_dir(d).unwrap())
         .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
         .collect();
     assert!(leftovers.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
