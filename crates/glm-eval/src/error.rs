@@ -39,4 +39,15 @@ pub enum EvalError {
     /// The results could not be (de)serialised.
     #[error("results JSON: {0}")]
     Json(String),
+    /// A file could not be written (the message names the file).
+    #[error("writing {path}: {reason}")]
+    Write {
+        /// The file (or directory) being written.
+        path: std::path::PathBuf,
+        /// What the operating system said.
+        reason: String,
+    },
+    /// The matcher name is not registered in glm-slam.
+    #[error(transparent)]
+    UnknownMatcher(#[from] glm_slam::UnknownMatcher),
 }

@@ -19,6 +19,12 @@
 //! # Reports
 //! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
 //!   report.html; [`figures`]: SVG maps in the style of thesis fig. 5.3.
+//!
+//! # Scan matching
+//! - [`slam`]: the mapper chain of glm-slam against reference poses (SPEC §5), the
+//!   rows of `results.json` under `"slam"`.
+//!
+//! The `glm-eval` command-line tool over this library is `tools/glm-eval`.
 #![warn(missing_docs)]
 
 mod error;

@@ -964,13 +964,22 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
 /// assert_eq!(std::fs::read_to_string(&path).unwrap(), "# hi\n");
 /// # std::fs::remove_dir_all(&dir).ok();
 /// ```
-pub fn write_atomic(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
-    use anyhow::Context;
+pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), crate::EvalError> {
     use std::io::Write;
+    let fail = |p: &std::path::Path, reason: String| crate::EvalError::Write {
+        path: p.to_path_buf(),
+        reason,
+    };
+    // glm-io's error already names the file: keep only its cause.
+    let cause = |e: glm_io::WriteError| match e {
+        glm_io::WriteError::Io { source, .. } => source.to_string(),
+        other => other.to_string(),
+    };
     let dir = path.parent().unwrap_or(std::path::Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {dir:?}"))?;
-    let mut f = glm_io::AtomicFile::create(path)?;
-    f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
-    f.commit()?;
+    std::fs::create_dir_all(dir).map_err(|e| fail(dir, e.to_string()))?;
+    let mut f = glm_io::AtomicFile::create(path).map_err(|e| fail(path, cause(e)))?;
+    f.write_all(text.as_bytes())
+        .map_err(|e| fail(path, e.to_string()))?;
+    f.commit().map_err(|e| fail(path, cause(e)))?;
     Ok(())
 }

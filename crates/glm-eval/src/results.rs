@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// ```
 /// let r = glm_eval::Results { seed: 1, scans: 0, world: "benchmark".into(), methods: vec![] };
-/// let back = glm_eval::Results::from_json(&r.to_json()).unwrap();
+/// let back = glm_eval::Results::from_json(&r.to_json().unwrap()).unwrap();
 /// assert_eq!(back, r);
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,12 +29,13 @@ impl Results {
     ///
     /// ```
     /// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
-    /// assert!(r.to_json().contains("\"seed\": 1"));
+    /// assert!(r.to_json().unwrap().contains("\"seed\": 1"));
     /// ```
-    pub fn to_json(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+    pub fn to_json(&self) -> Result<String, EvalError> {
+        let mut s =
+            serde_json::to_string_pretty(self).map_err(|e| EvalError::Json(e.to_string()))?;
         s.push('\n');
-        s
+        Ok(s)
     }
 
     /// The JSON text of these results with the `"slam"` rows of an existing
@@ -43,26 +44,27 @@ impl Results {
     ///
     /// ```
     /// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
-    /// let merged = r.to_json_keeping_slam(Some(r#"{"slam": [{"dataset": "intel"}], "seed": 9}"#));
+    /// let merged = r.to_json_keeping_slam(Some(r#"{"slam": [{"dataset": "intel"}], "seed": 9}"#)).unwrap();
     /// let v: serde_json::Value = serde_json::from_str(&merged).unwrap();
     /// assert_eq!(v["seed"], 1);
     /// assert_eq!(v["slam"][0]["dataset"], "intel");
-    /// assert_eq!(r.to_json_keeping_slam(None), r.to_json());
+    /// assert_eq!(r.to_json_keeping_slam(None).unwrap(), r.to_json().unwrap());
     /// ```
-    pub fn to_json_keeping_slam(&self, existing: Option<&str>) -> String {
+    pub fn to_json_keeping_slam(&self, existing: Option<&str>) -> Result<String, EvalError> {
         let slam = existing
             .and_then(|t| serde_json::from_str::<serde_json::Value>(t).ok())
             .and_then(|v| v.get("slam").cloned());
         let Some(slam) = slam else {
             return self.to_json();
         };
-        let mut v = serde_json::to_value(self).unwrap_or_default();
+        let json = |e: serde_json::Error| EvalError::Json(e.to_string());
+        let mut v = serde_json::to_value(self).map_err(json)?;
         if let Some(o) = v.as_object_mut() {
             o.insert("slam".into(), slam);
         }
-        let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
+        let mut s = serde_json::to_string_pretty(&v).map_err(json)?;
         s.push('\n');
-        s
+        Ok(s)
     }
 
     /// Parses `results.json` text.

@@ -420,7 +420,7 @@ fn results_json_round_trip_and_schema() {
         world: "room".into(),
         methods: vec![r],
     };
-    let text = results.to_json();
+    let text = results.to_json().unwrap();
     assert_eq!(Results::from_json(&text).unwrap(), results);
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let keys = |v: &serde_json::Value| {

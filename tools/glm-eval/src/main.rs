@@ -12,7 +12,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+mod slam;
 mod tune;
+
+/// How the README runs this tool (the package is `glm-eval-cli`; the library keeps
+/// the name `glm-eval`).
+const MAIN_COMMAND: &str = "cargo run --release --bin glm-eval";
 
 /// The worker pool of a run: `threads` workers (default: every core), at least one.
 fn thread_pool(threads: Option<usize>) -> Result<(usize, rayon::ThreadPool)> {
@@ -51,7 +56,7 @@ enum Command {
     /// comparison"); writes tune.md and tune.json.
     Tune(tune::TuneArgs),
     /// Scan matching and global map building (SPEC §5).
-    Slam(glm_eval::slam::SlamArgs),
+    Slam(slam::SlamArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -110,7 +115,7 @@ fn main() {
         Some(Command::Bench(a)) => a,
         Some(Command::Slam(a)) => {
             init_logs(false);
-            if let Err(e) = glm_eval::slam::run(&a) {
+            if let Err(e) = slam::run(&a) {
                 eprintln!("glm-eval: error: {e:#}");
                 std::process::exit(2);
             }
@@ -280,10 +285,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     let figures = make_figures(&data, &results, &runs, &extractors, a.seed);
     let mut info = RunInfo {
         command: match &a.tuning {
-            Some(_) => format!(
-                "cargo run --release -p glm-eval -- tune` then `{}",
-                command_line()
-            ),
+            Some(_) => format!("{MAIN_COMMAND} -- tune` then `{}", command_line()),
             None => command_line(),
         },
         threads,
@@ -323,7 +325,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     // Outputs.
     let results_path = a.out.join("results.json");
     let existing = std::fs::read_to_string(&results_path).ok();
-    let results_text = results.to_json_keeping_slam(existing.as_deref());
+    let results_text = results.to_json_keeping_slam(existing.as_deref())?;
     write_atomic(&results_path, &results_text)?;
     write_atomic(
         &a.out.join("report.md"),
@@ -431,9 +433,9 @@ fn machine_note(load_at_start: &Option<String>) -> String {
 fn command_line() -> String {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.is_empty() {
-        "cargo run --release -p glm-eval".into()
+        MAIN_COMMAND.into()
     } else {
-        format!("cargo run --release -p glm-eval -- {}", args.join(" "))
+        format!("{MAIN_COMMAND} -- {}", args.join(" "))
     }
 }
 

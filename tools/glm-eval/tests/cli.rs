@@ -1,4 +1,4 @@
-//! The `glm-eval` binary: --json output, --world on a small fixture world, errors.
+//! The `glm-eval` binary (tools/glm-eval): --json output, --world on a small fixture world, errors.
 use std::path::PathBuf;
 use std::process::Command;
 

@@ -1,0 +1,294 @@
+//! `glm-eval slam`: scan matching and global map building on the simulated benchmark
+//! and on the real CARMEN logs (SPEC §5; thesis §5.2, figs. 5.7–5.8).
+//!
+//! - Simulated benchmark (glm-sim, noisy odometry): the [`glm_slam::Mapper`] chain
+//!   from the odometry guess; ATE and RPE against the true poses.
+//! - Every CARMEN log in `../shared/data/carmen` (or `--log FILE`): the chain without
+//!   odometry (constant-velocity guess; the corrected logs' odometry slot holds the
+//!   reference pose, so it is never used); RPE of every consecutive pair against the
+//!   logs' corrected poses. A pair *succeeds* when its RPE is below 0.10 m and 2°.
+//! - The FLASER beam step of even beam counts (180, 360): the same run with
+//!   180°/n and with 180°/(n−1); the slope of estimated against reference rotations
+//!   between consecutive scans settles which is right (a wrong step scales every
+//!   bearing, hence every rotation, by n/(n−1)).
+//! - One SVG per dataset and matcher (points grey, lines black, trajectory), and the
+//!   rows appended to `results.json` under `"slam"` (docs/formats.md).
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use glm_eval::report::write_atomic;
+use glm_eval::slam::{SlamDataset, SlamRow, map_figure, run_matcher};
+use glm_extract::{Extractor, Scan, extractor};
+use glm_fit::Pose2;
+use glm_io::{CarmenOptions, CarmenReader, FlaserStep};
+use glm_slam::{MATCHER_NAMES, Mapper, matcher};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `glm-eval slam`.
+#[derive(Args, Debug, Clone)]
+pub struct SlamArgs {
+    /// Comma-separated matcher names (default: every registered matcher).
+    #[arg(long, value_name = "M,…", value_delimiter = ',')]
+    pub matcher: Option<Vec<String>>,
+    /// One CARMEN log instead of every available dataset.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+    /// Output directory (results.json, slam-*.svg).
+    #[arg(long, value_name = "DIR", default_value = "target/glm-eval")]
+    pub out: PathBuf,
+    /// Line extractor (glm-extract registry name) for the GLMs.
+    #[arg(long, value_name = "NAME", default_value = "wsac-ge")]
+    pub extractor: String,
+    /// Use only the first N scans of each dataset.
+    #[arg(long, value_name = "N")]
+    pub scans: Option<usize>,
+    /// Skip the FLASER beam-step comparison.
+    #[arg(long)]
+    pub no_beam_step: bool,
+    /// Data folder (default: `<workspace>/../shared/data`).
+    #[arg(long, value_name = "DIR")]
+    pub data: Option<PathBuf>,
+    /// Seed of the simulation.
+    #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
+    pub seed: u64,
+}
+
+fn data_dir(args: &SlamArgs) -> PathBuf {
+    args.data
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"))
+}
+
+fn prepare(
+    name: &str,
+    scans: Vec<Scan>,
+    truth: Vec<Pose2>,
+    odometry: Option<Vec<Pose2>>,
+    ex: &dyn Extractor,
+) -> SlamDataset {
+    let pb = bar(scans.len() as u64, &format!("{name}: lines"));
+    let d = SlamDataset::prepare(name, scans, truth, odometry, ex, &|| pb.inc(1));
+    pb.finish_and_clear();
+    d
+}
+
+fn bar(len: u64, msg: &str) -> ProgressBar {
+    let pb = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template("{msg:30} {bar:40} {pos}/{len} {eta}") {
+        pb.set_style(style);
+    }
+    pb.set_message(msg.to_string());
+    pb
+}
+
+fn simulated(args: &SlamArgs, ex: &dyn Extractor) -> Result<SlamDataset> {
+    let b = glm_sim::benchmark();
+    let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, args.seed)
+        .context("simulating the benchmark")?;
+    let take = args.scans.unwrap_or(usize::MAX);
+    let mut scans = Vec::new();
+    let mut truth = Vec::new();
+    let mut odom = Vec::new();
+    for s in sim.scans.iter().take(take) {
+        scans.push(Scan::from_sim(s, &sim.laser).context("simulated scan")?);
+        truth.push(s.pose);
+        odom.push(s.odometry);
+    }
+    Ok(prepare("benchmark", scans, truth, Some(odom), ex))
+}
+
+fn carmen(
+    path: &Path,
+    step: FlaserStep,
+    name: &str,
+    args: &SlamArgs,
+    ex: &dyn Extractor,
+) -> Result<SlamDataset> {
+    let opts = CarmenOptions {
+        step,
+        ..CarmenOptions::default()
+    };
+    let reader = CarmenReader::open(path, opts).with_context(|| format!("opening {path:?}"))?;
+    let take = args.scans.unwrap_or(usize::MAX);
+    let mut scans = Vec::new();
+    let mut truth = Vec::new();
+    for rec in reader.scans().take(take) {
+        let rec = rec.with_context(|| format!("reading {path:?}"))?;
+        let Some(pose) = rec.pose else {
+            bail!("{path:?}: scan {} has no reference pose", rec.index);
+        };
+        scans.push(rec.scan);
+        truth.push(pose);
+    }
+    if scans.len() < 2 {
+        bail!("{path:?}: fewer than two scans");
+    }
+    Ok(prepare(name, scans, truth, None, ex))
+}
+
+/// Runs one matcher over a prepared dataset, with a progress bar.
+fn run_one(d: &SlamDataset, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
+    let pb = bar(
+        d.scans.len() as u64,
+        &format!("{} {}", d.name, matcher_name),
+    );
+    let out = run_matcher(d, matcher_name, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    Ok(out)
+}
+
+fn slug(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Appends (replacing rows with the same dataset and matcher) to `results.json`.
+fn append_results(path: &Path, rows: &[SlamRow]) -> Result<()> {
+    let mut doc: serde_json::Value = match std::fs::read_to_string(path) {
+        Ok(t) => serde_json::from_str(&t).with_context(|| format!("parsing {path:?}"))?,
+        Err(_) => serde_json::json!({}),
+    };
+    let obj = doc
+        .as_object_mut()
+        .context("results.json is not a JSON object")?;
+    let mut existing: Vec<serde_json::Value> = obj
+        .get("slam")
+        .and_then(|v| v.as_array().cloned())
+        .unwrap_or_default();
+    for r in rows {
+        existing.retain(|v| {
+            v.get("dataset").and_then(|d| d.as_str()) != Some(&r.dataset)
+                || v.get("matcher").and_then(|d| d.as_str()) != Some(&r.matcher)
+        });
+        existing.push(serde_json::to_value(r)?);
+    }
+    obj.insert("slam".into(), serde_json::Value::Array(existing));
+    write_atomic(path, &serde_json::to_string_pretty(&doc)?)?;
+    Ok(())
+}
+
+fn log_name(path: &Path) -> String {
+    let f = path.file_name().and_then(|s| s.to_str()).unwrap_or("log");
+    f.trim_end_matches(".gz")
+        .trim_end_matches(".log")
+        .to_string()
+}
+
+/// `glm-eval slam`.
+pub fn run(args: &SlamArgs) -> Result<()> {
+    let matchers: Vec<String> = match &args.matcher {
+        Some(m) => m.clone(),
+        None => MATCHER_NAMES.iter().map(|s| s.to_string()).collect(),
+    };
+    for m in &matchers {
+        matcher(m)?;
+    }
+    // One extractor for every dataset, made before any log is read: a mistyped name
+    // is refused (the error lists the registry) rather than replaced by another.
+    let ex = extractor(&args.extractor).context("--extractor")?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {:?}", args.out))?;
+    let mut logs: Vec<PathBuf> = Vec::new();
+    let mut datasets: Vec<SlamDataset> = Vec::new();
+    match &args.log {
+        Some(p) => logs.push(p.clone()),
+        None => {
+            datasets.push(simulated(args, ex.as_ref())?);
+            let dir = data_dir(args).join("carmen");
+            match std::fs::read_dir(&dir) {
+                Ok(rd) => {
+                    let mut v: Vec<PathBuf> = rd
+                        .filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|p| {
+                            p.file_name()
+                                .and_then(|s| s.to_str())
+                                .is_some_and(|s| s.ends_with(".log") || s.ends_with(".log.gz"))
+                        })
+                        .collect();
+                    v.sort();
+                    logs.extend(v);
+                }
+                Err(_) => tracing::warn!("no CARMEN logs: {dir:?} is absent"),
+            }
+        }
+    }
+    let mut rows = Vec::new();
+    let emit = |d: &SlamDataset, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
+        let (row, mapper) = run_one(d, m)?;
+        tracing::info!(
+            "{} {}: success {:.1} %, RPE {:.4} m {:.3}°, {:.2} ms, failures {}",
+            row.dataset,
+            row.matcher,
+            100.0 * row.success_rate,
+            row.rpe_trans_mean_m,
+            row.rpe_rot_mean_deg,
+            row.mean_ms,
+            row.failures
+        );
+        let svg = map_figure(&mapper, &format!("{} — {}", row.dataset, row.matcher));
+        write_atomic(
+            &args
+                .out
+                .join(format!("slam-{}-{}.svg", slug(&row.dataset), slug(m))),
+            &svg,
+        )?;
+        rows.push(row);
+        Ok(())
+    };
+    for d in &datasets {
+        for m in &matchers {
+            emit(d, m, &mut rows)?;
+        }
+    }
+    for path in &logs {
+        let name = log_name(path);
+        let d = carmen(path, FlaserStep::Auto, &name, args, ex.as_ref())?;
+        let beams = d.scans.first().map(|s| s.0.len()).unwrap_or(0);
+        for m in &matchers {
+            emit(&d, m, &mut rows)?;
+        }
+        if !args.no_beam_step && beams % 2 == 0 {
+            // Auto is 180°/n for even counts: compare with 180°/(n−1) on the first
+            // matcher (the best combination when given first).
+            drop(d);
+            let alt = carmen(
+                path,
+                FlaserStep::FovOverNMinus1,
+                &format!("{name} step=180/(n-1)"),
+                args,
+                ex.as_ref(),
+            )?;
+            emit(&alt, &matchers[0], &mut rows)?;
+        }
+    }
+    append_results(&args.out.join("results.json"), &rows)?;
+    // A plain summary for the terminal.
+    println!(
+        "{:<36} {:<18} {:>6} {:>8} {:>9} {:>8} {:>8} {:>7} {:>5} {:>8}",
+        "dataset", "matcher", "scans", "success", "RPE m", "RPE °", "ATE m", "ms", "fail", "slope"
+    );
+    for r in &rows {
+        println!(
+            "{:<36} {:<18} {:>6} {:>7.1}% {:>9.4} {:>8.3} {:>8} {:>7.2} {:>5} {:>8.5}",
+            r.dataset,
+            r.matcher,
+            r.scans,
+            100.0 * r.success_rate,
+            r.rpe_trans_mean_m,
+            r.rpe_rot_mean_deg,
+            r.ate_m
+                .map(|a| format!("{a:.4}"))
+                .unwrap_or_else(|| "—".into()),
+            r.mean_ms,
+            r.failures,
+            r.rotation_slope
+        );
+    }
+    Ok(())
+}
