@@ -29,7 +29,7 @@ fn pairs() -> Vec<Pair> {
         .expect("an extractor");
     let mut rng = rng_from_seed(1);
     let mut prep = |i: usize| {
-        let scan = Scan::from_sim(&sim.scans[i], &sim.laser).expect("valid scan");
+        let scan = glm_eval::scan_from_sim(&sim.scans[i], &sim.laser).expect("valid scan");
         let lines = ex.extract(&scan, &mut rng);
         (scan, lines)
     };

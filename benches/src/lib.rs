@@ -22,7 +22,7 @@ pub fn benchmark_scans(count: usize) -> Vec<Scan> {
         .iter()
         .step_by(step)
         .take(count)
-        .map(|s| Scan::from_sim(s, &b.laser).expect("valid geometry"))
+        .map(|s| glm_eval::scan_from_sim(s, &b.laser).expect("valid geometry"))
         .collect()
 }
 

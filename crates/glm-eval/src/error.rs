@@ -47,6 +47,9 @@ pub enum EvalError {
         /// What the operating system said.
         reason: String,
     },
+    /// A scan could not be built (its geometry or readings are invalid).
+    #[error(transparent)]
+    Scan(#[from] glm_extract::ScanError),
     /// The matcher name is not registered in glm-slam.
     #[error(transparent)]
     UnknownMatcher(#[from] glm_slam::UnknownMatcher),

@@ -12,7 +12,8 @@
 //!   `results.json` file (docs/formats.md).
 //!
 //! # Running
-//! - [`dataset_from_simulation`], [`walls_of`]: datasets from glm-sim simulations.
+//! - [`dataset_from_simulation`], [`walls_of`], [`scan_from_sim`]: datasets from glm-sim
+//!   simulations.
 //! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
 //!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
 //!
@@ -42,5 +43,5 @@ pub use glm_fit::{scan_rng, scan_seed};
 pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
-pub use sim::{dataset_from_simulation, walls_of};
+pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

@@ -2,8 +2,33 @@
 use crate::{
     BeamTruth, Dataset, EvalError, LabelledWall, ScanCase, ScoreOptions, VisibilityOptions,
 };
-use glm_extract::Scan;
-use glm_sim::{Case, Simulation, World};
+use glm_extract::{Scan, ScanGeometry};
+use glm_sim::{Case, Laser, SimScan, Simulation, World};
+
+/// A glm-sim shot as an extractor scan: the laser's `angle_min`, `resolution` and
+/// `max_range` (max-range readings, case A, are "no return"), `range_min` 0, and the
+/// shot's own beam angles.
+///
+/// ```
+/// let b = glm_sim::benchmark();
+/// let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
+/// let scan = glm_eval::scan_from_sim(&sim.scans[0], &b.laser).unwrap();
+/// assert_eq!(scan.len(), 361);
+/// assert!((scan.angle(10) - sim.scans[0].angles[10]).abs() < 1e-15);
+/// ```
+pub fn scan_from_sim(shot: &SimScan, laser: &Laser) -> Result<Scan, EvalError> {
+    let g = ScanGeometry {
+        angle_min: laser.angle_min,
+        angle_increment: laser.resolution,
+        range_min: 0.0,
+        range_max: laser.max_range,
+    };
+    Ok(Scan::from_polar(
+        g,
+        shot.angles.clone(),
+        shot.ranges.clone(),
+    )?)
+}
 
 /// The walls of a glm-sim world as labelled segments (world frame).
 ///
@@ -49,7 +74,7 @@ pub fn dataset_from_simulation(
                 readings: s.ranges.len(),
             });
         }
-        let scan = Scan::from_sim(s, &sim.laser).map_err(|_| EvalError::BadOption {
+        let scan = scan_from_sim(s, &sim.laser).map_err(|_| EvalError::BadOption {
             field: "laser",
             reason: "the simulated laser does not make a valid scan geometry",
         })?;

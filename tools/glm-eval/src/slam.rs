@@ -90,7 +90,7 @@ fn simulated(args: &SlamArgs, ex: &dyn Extractor) -> Result<SlamDataset> {
     let mut truth = Vec::new();
     let mut odom = Vec::new();
     for s in sim.scans.iter().take(take) {
-        scans.push(Scan::from_sim(s, &sim.laser).context("simulated scan")?);
+        scans.push(glm_eval::scan_from_sim(s, &sim.laser).context("simulated scan")?);
         truth.push(s.pose);
         odom.push(s.odometry);
     }
