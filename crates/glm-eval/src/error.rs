@@ -39,4 +39,18 @@ pub enum EvalError {
     /// The results could not be (de)serialised.
     #[error("results JSON: {0}")]
     Json(String),
+    /// A file could not be written (the message names the file).
+    #[error("writing {path}: {reason}")]
+    Write {
+        /// The file (or directory) being written.
+        path: std::path::PathBuf,
+        /// What the operating system said.
+        reason: String,
+    },
+    /// A scan could not be built (its geometry or readings are invalid).
+    #[error(transparent)]
+    Scan(#[from] glm_extract::ScanError),
+    /// The matcher name is not registered in glm-slam.
+    #[error(transparent)]
+    UnknownMatcher(#[from] glm_slam::UnknownMatcher),
 }

@@ -12,13 +12,20 @@
 //!   `results.json` file (docs/formats.md).
 //!
 //! # Running
-//! - [`dataset_from_simulation`], [`walls_of`]: datasets from glm-sim simulations.
+//! - [`dataset_from_simulation`], [`walls_of`], [`scan_from_sim`]: datasets from glm-sim
+//!   simulations.
 //! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
 //!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
 //!
 //! # Reports
 //! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
 //!   report.html; [`figures`]: SVG maps in the style of thesis fig. 5.3.
+//!
+//! # Scan matching
+//! - [`slam`]: the mapper chain of glm-slam against reference poses (SPEC §5), the
+//!   rows of `results.json` under `"slam"`.
+//!
+//! The `glm-eval` command-line tool over this library is `tools/glm-eval`.
 #![warn(missing_docs)]
 
 mod error;
@@ -36,5 +43,5 @@ pub use glm_fit::{scan_rng, scan_seed};
 pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
-pub use sim::{dataset_from_simulation, walls_of};
+pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};
