@@ -10,8 +10,9 @@
 //! (`duplicate` similarity) the weaker is dropped. At convergence every point goes to
 //! its most likely line when within `t` of it; SLD cuts each line's members into
 //! segments and the shared clean-up follows.
-use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
+use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line, LineSimilarity, Moments};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -98,7 +99,7 @@ impl EmExtractor {
 #[derive(Debug, Default)]
 struct Scratch {
     lines: Vec<Line>,
-    nf: Vec<Nf>,
+    nf: Vec<NormalLine>,
     moments: Vec<Moments>,
     g: Vec<f64>,
     members: Cands,
@@ -155,7 +156,7 @@ impl Extractor for EmExtractor {
                 s.g.resize(nl, 0.0);
                 // E-step and the M-step accumulation in one pass.
                 s.nf.clear();
-                s.nf.extend(s.lines.iter().map(Nf::of));
+                s.nf.extend(s.lines.iter().map(NormalLine::of));
                 for &i in v {
                     let mut sum = c_out;
                     for (g, l) in s.g.iter_mut().zip(&s.nf) {
@@ -229,11 +230,11 @@ impl Extractor for EmExtractor {
                 s.members.push_new();
             }
             s.nf.clear();
-            s.nf.extend(s.lines.iter().map(Nf::of));
+            s.nf.extend(s.lines.iter().map(NormalLine::of));
             for &i in v {
                 let mut best = (usize::MAX, o.t);
                 for (k, l) in s.nf.iter().enumerate() {
-                    let e = l.dist(x[i], y[i]);
+                    let e = l.distance(x[i], y[i]);
                     if e <= best.1 {
                         best = (k, e);
                     }

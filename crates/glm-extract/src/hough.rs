@@ -6,8 +6,9 @@
 //! `t` of the fit and refit (twice); cut the members into segments with SLD; accept
 //! the segments with enough points; remove the members (and their votes); stop when
 //! the strongest cell has fewer than `min_votes` votes.
-use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
+use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -175,12 +176,12 @@ impl Extractor for HoughExtractor {
                 let mut band = o.r_resolution;
                 // Collect, refit, re-collect.
                 for _ in 0..3 {
-                    let nf = Nf::of(&line);
+                    let nf = NormalLine::of(&line);
                     s.members.clear();
                     s.members.extend(
                         v.iter()
                             .copied()
-                            .filter(|&i| s.alive[i] && nf.dist(x[i], y[i]) <= band),
+                            .filter(|&i| s.alive[i] && nf.distance(x[i], y[i]) <= band),
                     );
                     match moments_of(scan, &s.members).line() {
                         Ok(l) => line = l,
@@ -188,8 +189,8 @@ impl Extractor for HoughExtractor {
                     }
                     band = o.t;
                 }
-                let nf = Nf::of(&line);
-                s.members.retain(|&i| nf.dist(x[i], y[i]) <= o.t);
+                let nf = NormalLine::of(&line);
+                s.members.retain(|&i| nf.distance(x[i], y[i]) <= o.t);
                 if s.members.is_empty() {
                     s.acc[best] = 0;
                     continue;

@@ -176,7 +176,7 @@ pub(crate) fn split_run(
                 Some(line) => {
                     let (mut k, mut dmax) = (a, -1.0);
                     for (j, &i) in run.iter().enumerate().take(b + 1).skip(a) {
-                        let d = line.dist(x[i], y[i]);
+                        let d = line.distance(x[i], y[i]);
                         if d > dmax {
                             (k, dmax) = (j, d);
                         }
@@ -300,7 +300,7 @@ pub(crate) fn merge_similar(
                     && union.nf().is_some_and(|u| {
                         cur.iter()
                             .chain(prev.iter())
-                            .all(|&i| u.dist(x[i], y[i]) <= max_spread)
+                            .all(|&i| u.distance(x[i], y[i]) <= max_spread)
                     })));
             if merge {
                 let (left, right) = sets.split_at_mut(r);
@@ -335,7 +335,7 @@ pub(crate) fn reject_outliers(scan: &Scan, cands: &mut Cands, max_residual: f64)
                 break;
             };
             let n = s.len();
-            s.retain(|&i| line.dist(x[i], y[i]) <= max_residual);
+            s.retain(|&i| line.distance(x[i], y[i]) <= max_residual);
             if s.len() == n || s.len() < 2 {
                 break;
             }

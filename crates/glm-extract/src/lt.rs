@@ -98,7 +98,7 @@ pub(crate) fn track(scan: &Scan, valid: &[usize], o: &LtOptions, cands: &mut Can
             let p = valid[last];
             let gap = crate::post::dist(x[q] - x[p], y[q] - y[p]);
             let close = gap <= o.max_gap;
-            let near = m.count() < seed || m.nf().is_some_and(|l| l.dist(x[q], y[q]) <= o.t);
+            let near = m.count() < seed || m.nf().is_some_and(|l| l.distance(x[q], y[q]) <= o.t);
             if !(close && near) {
                 fails += 1;
                 if fails > o.max_outliers {

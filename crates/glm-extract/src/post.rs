@@ -6,7 +6,7 @@
 //! Extractors collect *candidate supports* (sorted reading indices) in a [`Cands`]
 //! pool and hand them to [`finalize`], which fills the [`LineMap`].
 use crate::{LineMap, Scan, SldOptions};
-use glm_fit::{Line, LineSimilarity, Moments, Segment};
+use glm_fit::{LineSimilarity, Moments, NormalLine, Segment};
 use serde::{Deserialize, Serialize};
 
 /// Acceptance and clean-up options shared by the baseline extractors.
@@ -129,7 +129,7 @@ pub(crate) fn dist(dx: f64, dy: f64) -> f64 {
 }
 
 /// Running unweighted TLS sums of a point set (add and remove in O(1)), whose line
-/// comes as a [`Nf`] without trigonometric calls: the principal direction by the
+/// comes as a [`NormalLine`] without trigonometric calls: the principal direction by the
 /// half-angle formulas. The same line as `Moments::line`; used where many fits are
 /// needed (growth tests, boundary refinement, trimming). Coordinates are taken
 /// relative to the first point added.
@@ -181,7 +181,7 @@ impl Acc {
 
     /// The TLS line, or `None` with fewer than 2 points or no defined direction.
     #[inline]
-    pub(crate) fn nf(&self) -> Option<Nf> {
+    pub(crate) fn nf(&self) -> Option<NormalLine> {
         if self.n < 2 {
             return None;
         }
@@ -201,87 +201,21 @@ impl Acc {
         let ds = (0.5 * (1.0 - c2)).max(0.0).sqrt().copysign(b);
         let (c, s) = (-ds, dc);
         let r = c * (self.ox + mu) + s * (self.oy + mv);
-        Some(Nf { c, s, r })
+        Some(NormalLine::from_unit_normal(c, s, r))
     }
 }
 
 /// Moments of the valid readings `set` of `scan`.
 pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
-    let (x, y) = (scan.x(), scan.y());
-    let mut m = Moments::new();
-    for &i in set {
-        m.add(x[i], y[i], 1.0);
-    }
-    m
-}
-
-/// A line's normal form with its cosine and sine computed once, for distance loops
-/// (`Line::signed_distance_xy` evaluates them on every call).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Nf {
-    c: f64,
-    s: f64,
-    r: f64,
-}
-
-impl Nf {
-    /// The line through two points; `None` when they coincide or are not finite.
-    #[inline]
-    pub(crate) fn through(x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Nf> {
-        let (dx, dy) = (x2 - x1, y2 - y1);
-        let len = (dx * dx + dy * dy).sqrt();
-        if !(len > 0.0 && len.is_finite()) {
-            return None;
-        }
-        let (c, s) = (-dy / len, dx / len);
-        Some(Nf {
-            c,
-            s,
-            r: c * x1 + s * y1,
-        })
-    }
-
-    /// Whether the sensor would see this line at (mx, my), a point on it, at an
-    /// incidence beyond 90° − λ (`sin2_lambda` = sin² λ): the beam to (mx, my) meets
-    /// the normal at cos(incidence) = |r| / ‖m‖ (SPEC §2.2, Borges & Aldon).
-    #[inline]
-    pub(crate) fn grazing(&self, mx: f64, my: f64, sin2_lambda: f64) -> bool {
-        self.r * self.r < (mx * mx + my * my) * sin2_lambda
-    }
-
-    /// Distance of the line from the sensor (r ≥ 0 for lines from [`Nf::of`]).
-    #[inline]
-    pub(crate) fn r(&self) -> f64 {
-        self.r
-    }
-
-    #[inline]
-    pub(crate) fn of(line: &Line) -> Nf {
-        let (s, c) = line.alpha().sin_cos();
-        Nf { c, s, r: line.r() }
-    }
-
-    /// The line in polar form.
-    pub(crate) fn line(&self) -> Line {
-        Line::new(self.s.atan2(self.c), self.r)
-    }
-
-    /// Signed orthogonal distance of (x, y).
-    #[inline]
-    pub(crate) fn signed(&self, x: f64, y: f64) -> f64 {
-        x * self.c + y * self.s - self.r
-    }
-
-    /// Orthogonal distance of (x, y).
-    #[inline]
-    pub(crate) fn dist(&self, x: f64, y: f64) -> f64 {
-        self.signed(x, y).abs()
+    match scan.points().with_subset(set) {
+        Ok(points) => Moments::of(&points),
+        Err(_) => Moments::new(),
     }
 }
 
 #[inline]
-pub(crate) fn residual(scan: &Scan, line: &Nf, i: usize) -> f64 {
-    line.dist(scan.x()[i], scan.y()[i])
+pub(crate) fn residual(scan: &Scan, line: &NormalLine, i: usize) -> f64 {
+    line.distance(scan.x()[i], scan.y()[i])
 }
 
 /// Moves boundary points between two candidates adjacent in scan order (`a`

@@ -6,8 +6,9 @@
 //! re-collect them; cut them into segments with SLD; accept the segments with enough
 //! points; remove the inliers; repeat until the best consensus is below
 //! `PostOptions::min_points`.
-use crate::post::{Cands, Nf, finalize, moments_of, with_scratch};
+use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line, adaptive_trial_count};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -150,21 +151,21 @@ impl Extractor for SequentialRansac {
                     break;
                 }
                 for _ in 0..2 {
-                    let nf = Nf::of(&line);
+                    let nf = NormalLine::of(&line);
                     s.members.clear();
                     s.members.extend(
                         s.rem
                             .iter()
                             .copied()
-                            .filter(|&i| nf.dist(x[i], y[i]) <= o.t),
+                            .filter(|&i| nf.distance(x[i], y[i]) <= o.t),
                     );
                     match moments_of(scan, &s.members).line() {
                         Ok(l) => line = l,
                         Err(_) => break,
                     }
                 }
-                let nf = Nf::of(&line);
-                s.members.retain(|&i| nf.dist(x[i], y[i]) <= o.t);
+                let nf = NormalLine::of(&line);
+                s.members.retain(|&i| nf.distance(x[i], y[i]) <= o.t);
                 if s.members.is_empty() {
                     break;
                 }

@@ -4,7 +4,7 @@
 //! `range_min` and strictly below `range_max` (a reading at the maximum range means
 //! "no return"). Invalid readings stay in the scan so that indices remain aligned with
 //! the sensor's beams; extractors never use them as line support.
-use glm_fit::{Point2, Pose2};
+use glm_fit::{Point2, Pose2, SoaPoints};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use thiserror::Error;
@@ -423,6 +423,24 @@ impl Scan {
     /// ```
     pub fn validity(&self) -> &[bool] {
         &self.valid
+    }
+
+    /// The readings' coordinates as a glm-fit point set (every reading, NaN where
+    /// invalid): restrict it to valid indices with [`SoaPoints::with_subset`] and
+    /// hand it to glm-fit's estimators without copying.
+    ///
+    /// ```
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// use glm_fit::{Moments, PointSet};
+    /// let g = ScanGeometry { angle_min: -0.5, angle_increment: 0.1, range_min: 0.1, range_max: 10.0 };
+    /// let ranges: Vec<f64> = (0..11).map(|i| 2.0 / (-0.5 + 0.1 * i as f64).cos()).collect();
+    /// let scan = Scan::new(g, ranges).unwrap();
+    /// let set = scan.points().with_subset(scan.valid_indices()).unwrap();
+    /// assert_eq!(set.len(), 11);
+    /// assert!((Moments::of(&set).line().unwrap().r() - 2.0).abs() < 1e-9); // the wall x = 2
+    /// ```
+    pub fn points(&self) -> SoaPoints<'_> {
+        SoaPoints::new(&self.x, &self.y).expect("a scan's x and y have one entry per reading")
     }
 
     /// Indices of the valid readings, increasing.

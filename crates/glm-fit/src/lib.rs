@@ -8,10 +8,16 @@
 //! - [`Point2`], [`Vector2`]: nalgebra points and vectors in metres.
 //! - [`Line`]: a line in polar normal form `x cos α + y sin α = r`, always normalised
 //!   to `r ≥ 0, α ∈ (−π, π]` (SPEC, vocabulary).
+//! - [`NormalLine`]: a line as (cos α, sin α, r), for loops measuring many distances.
 //! - [`Segment`]: a line plus the extent of its supporting points.
 //! - [`Pose2`]: a rigid transform of the plane (SE(2)); frames are named explicitly,
 //!   `world_from_scan * point_in_scan`.
 //! - [`LineSimilarity`]: the similarity of two lines (SPEC §1.4, thesis app. B).
+//!
+//! # Point sets
+//! - [`PointSet`]: the points an estimator reads, implemented for `[Point2]` and for
+//!   [`SoaPoints`], x/y slices (a scan's layout) with an optional index subset and
+//!   optional weights, borrowed without copying. [`Moments::of`] sums any of them.
 //!
 //! # Estimators
 //! Every estimator implements [`LineEstimator`] and returns a [`LineFit`]: the line,
@@ -58,6 +64,7 @@ mod error;
 pub mod estimators;
 mod fit;
 pub mod geometry;
+mod points;
 
 pub(crate) use error::check_positive;
 pub use error::{FitError, GeometryError};
@@ -77,9 +84,11 @@ pub use estimators::ransac::{Ransac, RansacCost};
 pub use estimators::tls::{Tls, Wtls, fit_wtls};
 pub use fit::{LineEstimator, LineFit, Moments, ResidualStats};
 pub use geometry::line::Line;
+pub use geometry::normal::NormalLine;
 pub use geometry::pose::Pose2;
 pub use geometry::segment::Segment;
 pub use geometry::similarity::{LineDifference, LineSimilarity};
+pub use points::{PointSet, SoaPoints};
 
 /// A point of the plane, in metres.
 ///

@@ -2,8 +2,8 @@
 //! points into segments (SLD plus the incidence bound and the see-through cut), the
 //! ends of a piece on 360° scans, the step test, the alignment test and pushing
 //! pieces into the [`LineMap`].
-use crate::post::Nf;
 use crate::{AbdBorges, LineMap, Scan, SldOptions, split_segments};
+use glm_fit::NormalLine;
 use std::ops::Range;
 
 /// SLD (SPEC §2.3) on `members`, then a further cut between consecutive members
@@ -72,7 +72,7 @@ pub(crate) fn cut_segments(
 pub(crate) fn cut_see_through(
     scan: &Scan,
     members: &[usize],
-    line: &Nf,
+    line: &NormalLine,
     margin: f64,
     segs: &mut Vec<Range<usize>>,
     tmp: &mut Vec<Range<usize>>,
@@ -198,7 +198,7 @@ pub(crate) fn flag_steps(
     scan: &Scan,
     pts: &[usize],
     segs: &[Range<usize>],
-    line: &Nf,
+    line: &NormalLine,
     window: usize,
     z_sigma: f64,
     flags: &mut Vec<usize>,
@@ -246,10 +246,10 @@ pub(crate) fn aligned(
     if !sigmas.is_finite() || pts.len() < 3 {
         return true;
     }
-    let mut m = glm_fit::Moments::with_shift(x[pts[0]], y[pts[0]]);
-    for &i in pts {
-        m.add(x[i], y[i], 1.0);
-    }
+    let Ok(points) = glm_fit::SoaPoints::new(x, y).and_then(|p| p.with_subset(pts)) else {
+        return true;
+    };
+    let m = glm_fit::Moments::of(&points);
     let Ok(own) = m.line() else {
         return true;
     };

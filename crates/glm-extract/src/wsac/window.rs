@@ -5,9 +5,10 @@ use super::segments::{
     push_pieces, tukey_unit,
 };
 use super::{RefineOptions, RefineScale, WsacOptions, WsacOptionsError};
-use crate::post::{Nf, dist};
+use crate::post::dist;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::GlmRng;
+use glm_fit::NormalLine;
 use rand::RngExt;
 use std::cell::RefCell;
 use std::ops::Range;
@@ -106,13 +107,13 @@ impl Wsac {
         free: &[usize],
         l: usize,
         rng: &mut GlmRng,
-    ) -> Option<(Nf, f64)> {
+    ) -> Option<(NormalLine, f64)> {
         let o = &self.options;
         let (x, y) = (scan.x(), scan.y());
         let nf = free.len();
         let inv_reach = 1.0 / (o.common.sigma * o.common.tukey_k);
         let sin2_lambda = o.common.min_grazing_angle.max(0.0).sin().powi(2);
-        let mut best: Option<(Nf, f64)> = None;
+        let mut best: Option<(NormalLine, f64)> = None;
         for _ in 0..o.trials {
             let k = rng.random_range(0..=o.max_slide);
             let start = (l + k).min(nf - 2);
@@ -125,7 +126,7 @@ impl Wsac {
                 b += 1;
             }
             let (ia, ib) = (win[a], win[b]);
-            let Some(h) = Nf::through(x[ia], y[ia], x[ib], y[ib]) else {
+            let Some(h) = NormalLine::through(x[ia], y[ia], x[ib], y[ib]) else {
                 continue;
             };
             if h.grazing(0.5 * (x[ia] + x[ib]), 0.5 * (y[ia] + y[ib]), sin2_lambda) {
@@ -150,7 +151,7 @@ impl Wsac {
         &self,
         scan: &Scan,
         members: &[usize],
-        h: &Nf,
+        h: &NormalLine,
         line: &glm_fit::Line,
         check_aligned: bool,
         segs: &mut Vec<Range<usize>>,
@@ -193,7 +194,13 @@ impl Wsac {
 
     /// Algorithm 10 step 3: gather, prune, refine (repeated `passes` times), then
     /// associate and add to the map. False when fewer than two points survive.
-    fn global(&self, scan: &Scan, hyp: Nf, sc: &mut WsacScratch, out: &mut LineMap) -> bool {
+    fn global(
+        &self,
+        scan: &Scan,
+        hyp: NormalLine,
+        sc: &mut WsacScratch,
+        out: &mut LineMap,
+    ) -> bool {
         let o = &self.options;
         let (x, y) = (scan.x(), scan.y());
         let WsacScratch {
@@ -252,7 +259,7 @@ impl Wsac {
             };
             refined = true;
             line = r.line;
-            h = Nf::of(&line);
+            h = NormalLine::of(&line);
             if kept == prev {
                 break;
             }
@@ -280,7 +287,7 @@ impl Wsac {
             // as a group (a door recessed a few cm in its wall, SPEC §3): they stay
             // unassociated, free to make their own line, and the line is refined on
             // the rest.
-            let hr = Nf::of(&r.line);
+            let hr = NormalLine::of(&r.line);
             let off = flag_steps(
                 scan,
                 kept,

@@ -3,13 +3,14 @@
 //! re-association to the refined lines, merging of similar lines, the step test and
 //! the reporting of segments.
 use super::{GeScratch, WsacGe};
-use crate::post::{Nf, dist};
+use crate::post::dist;
 use crate::wsac::refine::refine_tukey;
 use crate::wsac::segments::{
     cut_see_through, cut_segments, flag_steps, piece_ends, precise, push_piece, push_pieces,
 };
 use crate::{LineMap, Scan};
 use glm_fit::Line;
+use glm_fit::NormalLine;
 
 /// No line (an unassociated point).
 const NONE: u32 = u32::MAX;
@@ -31,7 +32,7 @@ impl WsacGe {
         sc.fits.clear();
         sc.fits.resize(slots, None);
         sc.fit_h.clear();
-        sc.fit_h.resize(slots, Nf::of(&Line::new(0.0, 0.0)));
+        sc.fit_h.resize(slots, NormalLine::of(&Line::new(0.0, 0.0)));
         sc.count.clear();
         sc.count.resize(slots, 0);
         let min_points = o.min_points.max(2);
@@ -126,7 +127,7 @@ impl WsacGe {
                 ) else {
                     continue;
                 };
-                sc.fit_h[j] = Nf::of(&r.line);
+                sc.fit_h[j] = NormalLine::of(&r.line);
                 sc.fits[j] = Some(r);
                 sc.count[j] = sc.bucket.len();
                 sc.fitted.insert(j);
@@ -188,7 +189,7 @@ impl WsacGe {
                         continue;
                     }
                     r = again;
-                    sc.fit_h[j] = Nf::of(&r.line);
+                    sc.fit_h[j] = NormalLine::of(&r.line);
                 }
             }
             if c.split_segments {

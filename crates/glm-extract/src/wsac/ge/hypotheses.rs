@@ -1,8 +1,8 @@
 //! Hypothesis generators of WSAC-GE's addition test (SPEC §2.6, thesis §4.5,
 //! algorithm 12 and the static window).
 use super::{GeScratch, WsacGe};
-use crate::post::Nf;
 use glm_fit::GlmRng;
+use glm_fit::NormalLine;
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -56,11 +56,11 @@ impl Hypotheses {
 
 impl WsacGe {
     /// A hypothesis (algorithm 12 or the static window).
-    pub(super) fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<Nf> {
+    pub(super) fn hypothesis(&self, sc: &GeScratch, rng: &mut GlmRng) -> Option<NormalLine> {
         let n = sc.px.len();
         let (px, py) = (&sc.px, &sc.py);
         let sin2_lambda = self.options.common.min_grazing_angle.max(0.0).sin().powi(2);
-        let grazing = |h: &Nf, a: usize, b: usize| {
+        let grazing = |h: &NormalLine, a: usize, b: usize| {
             h.grazing(0.5 * (px[a] + px[b]), 0.5 * (py[a] + py[b]), sin2_lambda)
         };
         match self.options.hypotheses {
@@ -87,7 +87,7 @@ impl WsacGe {
                     if k2 == k1 {
                         k2 = if k1 + 1 < n { k1 + 1 } else { k1 - 1 };
                     }
-                    let h = Nf::through(px[k1], py[k1], px[k2], py[k2])?;
+                    let h = NormalLine::through(px[k1], py[k1], px[k2], py[k2])?;
                     if !grazing(&h, k1, k2) {
                         return Some(h);
                     }
@@ -102,7 +102,7 @@ impl WsacGe {
                 let w = window.min(n);
                 let start = rng.random_range(0..=n - w);
                 let t2 = threshold * threshold;
-                let mut best: Option<(Nf, f64)> = None;
+                let mut best: Option<(NormalLine, f64)> = None;
                 for _ in 0..trials {
                     let a = rng.random_range(0..w);
                     let mut b = rng.random_range(0..w - 1);
@@ -110,7 +110,7 @@ impl WsacGe {
                         b += 1;
                     }
                     let (a, b) = (start + a, start + b);
-                    let Some(h) = Nf::through(px[a], py[a], px[b], py[b]) else {
+                    let Some(h) = NormalLine::through(px[a], py[a], px[b], py[b]) else {
                         continue;
                     };
                     if grazing(&h, a, b) {

@@ -20,8 +20,8 @@ pub use options::WsacGeOptions;
 use super::WsacOptionsError;
 use super::bits::BitSet;
 use super::refine::Refined;
-use crate::post::Nf;
 use crate::{Extractor, LineMap, Scan};
+use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line};
 use score::MapScore;
 use serde::{Deserialize, Serialize};
@@ -126,7 +126,7 @@ struct GeScratch {
     // Refined line of each map slot (final stage), as (cos α, sin α, r) too, and
     // its point count.
     fits: Vec<Option<Refined>>,
-    fit_h: Vec<Nf>,
+    fit_h: Vec<NormalLine>,
     count: Vec<usize>,
     fitted: BitSet,
     pass_lines: BitSet,

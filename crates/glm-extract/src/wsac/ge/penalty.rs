@@ -3,12 +3,13 @@
 //! zeroed before the row enters the map score.
 use super::{GeScratch, WsacGe};
 use crate::Scan;
-use crate::post::{Nf, dist};
+use crate::post::dist;
 use crate::wsac::segments::{cut_segments, piece_ends, tukey_unit};
+use glm_fit::NormalLine;
 
 impl WsacGe {
     /// The row of `hyp` (Tukey weights, then algorithm 13's penalty) into q_idx/q_w.
-    pub(super) fn build_row(&self, scan: &Scan, hyp: &Nf, sc: &mut GeScratch) {
+    pub(super) fn build_row(&self, scan: &Scan, hyp: &NormalLine, sc: &mut GeScratch) {
         let o = &self.options;
         let inv_reach = 1.0 / (o.common.tukey_k * o.common.sigma);
         sc.q_idx.clear();

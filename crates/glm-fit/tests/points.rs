@@ -1,0 +1,122 @@
+//! The point-set views (struct of arrays, index subset, weights) and the cached-normal
+//! line, on the layout the extractors hold: a scan's x/y arrays with one line's
+//! support as an index subset among other readings.
+mod common;
+
+use common::{add_noise, line_points};
+use glm_fit::{
+    Line, LineDifference, Matrix2, Moments, NormalLine, Point2, PointSet, SoaPoints, rng_from_seed,
+};
+
+/// A "scan": the clean points of `truth` interleaved with far clutter; the support
+/// is every other reading.
+fn interleaved(points: &[Point2]) -> (Vec<f64>, Vec<f64>, Vec<usize>) {
+    let (mut x, mut y, mut idx) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, p) in points.iter().enumerate() {
+        idx.push(x.len());
+        x.push(p.x);
+        y.push(p.y);
+        x.push(9.0 + k as f64);
+        y.push(-7.0);
+    }
+    (x, y, idx)
+}
+
+#[test]
+fn soa_subset_moments_equal_the_gathered_points_bit_for_bit() {
+    let truth = Line::new(0.7, 2.0);
+    let pts = add_noise(
+        &line_points(&truth, 40, 0.5, 2.5),
+        0.02,
+        &mut rng_from_seed(3),
+    );
+    let (x, y, idx) = interleaved(&pts);
+    let set = SoaPoints::new(&x, &y).unwrap().with_subset(&idx).unwrap();
+    assert_eq!(set.len(), pts.len());
+    let a = Moments::of(&set);
+    let b = Moments::of(&pts[..]);
+    assert_eq!(a, b);
+    assert_eq!(a.line().unwrap(), b.line().unwrap());
+    // Weights are indexed by reading, like the coordinates.
+    let w: Vec<f64> = (0..x.len()).map(|i| 1.0 + (i % 7) as f64).collect();
+    let weighted = set.with_weights(&w).unwrap();
+    let mut c = Moments::new();
+    for (j, p) in pts.iter().enumerate() {
+        c.add(p.x, p.y, w[idx[j]]);
+    }
+    assert_eq!(Moments::of(&weighted), c);
+}
+
+#[test]
+fn soa_subset_covariance_matches_monte_carlo() {
+    // As glm-fit's TLS Monte-Carlo test, through the view the extractors use.
+    let truth = Line::new(0.7, 2.0);
+    let clean = line_points(&truth, 40, 0.5, 2.5);
+    let sigma = 0.02;
+    let (x0, y0, idx) = interleaved(&clean);
+    let set = SoaPoints::new(&x0, &y0).unwrap().with_subset(&idx).unwrap();
+    let m = Moments::of(&set);
+    let pred = m.covariance_unit(&m.line().unwrap()) * (sigma * sigma);
+    let mut rng = rng_from_seed(77);
+    let samples: Vec<(f64, f64)> = (0..2000)
+        .map(|_| {
+            let noisy = add_noise(&clean, sigma, &mut rng);
+            let (x, y, idx) = interleaved(&noisy);
+            let set = SoaPoints::new(&x, &y).unwrap().with_subset(&idx).unwrap();
+            let l = Moments::of(&set).line().unwrap();
+            let d = LineDifference::between(&l, &truth);
+            (d.d_alpha, d.d_r)
+        })
+        .collect();
+    let n = samples.len() as f64;
+    let (ma, mr) = samples
+        .iter()
+        .fold((0.0, 0.0), |(a, r), s| (a + s.0 / n, r + s.1 / n));
+    let mut emp = Matrix2::zeros();
+    for &(a, r) in &samples {
+        let d = [a - ma, r - mr];
+        for i in 0..2 {
+            for j in 0..2 {
+                emp[(i, j)] += d[i] * d[j] / (n - 1.0);
+            }
+        }
+    }
+    for i in 0..2 {
+        for j in 0..2 {
+            let scale = (pred[(i, i)] * pred[(j, j)]).sqrt();
+            assert!(
+                (emp[(i, j)] - pred[(i, j)]).abs() <= 0.1 * scale,
+                "({i},{j}): empirical {:e} vs predicted {:e}",
+                emp[(i, j)],
+                pred[(i, j)]
+            );
+        }
+    }
+}
+
+#[test]
+fn invalid_views_are_errors() {
+    let (x, y) = ([0.0, 1.0], [0.0, 1.0]);
+    assert!(SoaPoints::new(&x, &y[..1]).is_err());
+    let s = SoaPoints::new(&x, &y).unwrap();
+    assert!(s.with_subset(&[0, 2]).is_err());
+    assert!(s.with_weights(&[1.0, f64::NAN]).is_err());
+    assert!(s.with_weights(&[1.0]).is_err());
+}
+
+#[test]
+fn normal_line_agrees_with_line() {
+    let mut rng = rng_from_seed(5);
+    for k in 0..200 {
+        let l = Line::new(-3.1 + 0.031 * k as f64, 0.01 * k as f64);
+        let n = NormalLine::of(&l);
+        let p = add_noise(&[l.point_at(0.3 * k as f64 - 30.0)], 0.5, &mut rng)[0];
+        assert!((n.signed(p.x, p.y) - l.signed_distance(&p)).abs() < 1e-12);
+        let back = n.line();
+        assert!((back.alpha() - l.alpha()).abs() < 1e-12 && (back.r() - l.r()).abs() < 1e-12);
+        let (a, b) = (l.point_at(-1.0), l.point_at(2.0));
+        let t = NormalLine::through(a.x, a.y, b.x, b.y).unwrap();
+        let d = LineDifference::between(&t.line(), &l);
+        assert!(d.d_alpha.abs() < 1e-9 && d.d_r.abs() < 1e-9, "{k}: {d:?}");
+    }
+}
