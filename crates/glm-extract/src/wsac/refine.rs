@@ -1,12 +1,11 @@
 //! The IRLS (Beaton–Tukey) refinement shared by WSAC and WSAC-GE (SPEC §1.2, §2.5 (c),
 //! §2.6 step 4; thesis §4.5.4).
 //!
-//! It works on reading indices of a [`Scan`](crate::Scan)'s struct-of-arrays points and
-//! accumulates into [`Moments`], so it never allocates once its residual buffer has
-//! grown.
-use glm_fit::{Line, Matrix2, Moments, tukey_weight, wrap_angle};
+//! It runs glm-fit's [`Irls`] on reading indices of a [`Scan`](crate::Scan)'s
+//! struct-of-arrays points (a [`SoaPoints`] view), so it never copies them and never
+//! allocates once its residual buffer has grown.
+use glm_fit::{Irls, Line, Matrix2, RobustLoss, Scale, SoaPoints};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 /// The scale that divides residuals before the Tukey weight in IRLS.
 ///
@@ -20,9 +19,11 @@ pub enum RefineScale {
     Sensor,
     /// `min(σ, 1.4826 · median |e|)` re-estimated in the first three iterations
     /// (SPEC §1.2's robust scale, capped by the sensor σ so that contamination never
-    /// widens the weights), floored at 1 µm. On noise-free data this rejects the few points of a
-    /// neighbouring wall that fall inside the band near a corner, so that the fit is
-    /// exact; on noisy data it behaves like [`RefineScale::Sensor`].
+    /// widens the weights), floored at 1 µm: glm-fit's
+    /// [`Scale::SensorCapped`](glm_fit::Scale::SensorCapped). On noise-free data this
+    /// rejects the few points of a neighbouring wall that fall inside the band near a
+    /// corner, so that the fit is exact; on noisy data it behaves like
+    /// [`RefineScale::Sensor`].
     Robust,
 }
 
@@ -67,20 +68,9 @@ pub(crate) struct Refined {
     pub covariance: Matrix2,
 }
 
-/// Signed difference of two lines' parameters, accounting for the flip at r ≈ 0.
-fn changed(a: &Line, b: &Line, tol: f64) -> bool {
-    let mut da = wrap_angle(a.alpha() - b.alpha());
-    let mut dr = a.r() - b.r();
-    if da.abs() > PI / 2.0 {
-        da = wrap_angle(da + PI);
-        dr = a.r() + b.r();
-    }
-    da.abs() > tol || dr.abs() > tol
-}
-
-/// IRLS with Tukey weights `w_T(e / scale, k)` on the readings `idx` of the SoA
-/// points `x`, `y`, starting from `start`. `None` when fewer than two points keep a
-/// positive weight (or they coincide).
+/// glm-fit's IRLS ([`Irls::refine_points`]) with Tukey weights `w_T(e / scale, k)` on
+/// the readings `idx` of the SoA points `x`, `y`, starting from `start`. `None` when
+/// fewer than two points keep a positive weight (or they coincide).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine_tukey(
     x: &[f64],
@@ -92,56 +82,32 @@ pub(crate) fn refine_tukey(
     options: &RefineOptions,
     resid: &mut Vec<f64>,
 ) -> Option<Refined> {
-    if idx.len() < 2 {
-        return None;
-    }
-    let (sx, sy) = (x[idx[0]], y[idx[0]]);
-    let mut line = start;
-    let mut moments = None;
-    let mut scale = sigma;
-    for iteration in 0..options.max_iterations.max(1) {
-        let (s, c) = line.alpha().sin_cos();
-        let r = line.r();
-        // The robust scale settles within a few iterations; keep it fixed after.
-        scale = match options.scale {
-            RefineScale::Sensor => sigma,
-            RefineScale::Robust if iteration >= ROBUST_SCALE_ITERATIONS => scale,
-            RefineScale::Robust => {
-                resid.clear();
-                resid.extend(idx.iter().map(|&i| (x[i] * c + y[i] * s - r).abs()));
-                let mid = resid.len() / 2;
-                let (_, med, _) = resid.select_nth_unstable_by(mid, f64::total_cmp);
-                (1.4826 * *med).min(sigma).max(SCALE_FLOOR)
-            }
-        };
-        let mut m = Moments::with_shift(sx, sy);
-        let inv = 1.0 / scale;
-        for &i in idx {
-            let w = tukey_weight((x[i] * c + y[i] * s - r) * inv, k);
-            if w > 0.0 {
-                m.add(x[i], y[i], w);
-            }
-        }
-        let Ok(next) = m.line() else {
-            break;
-        };
-        let moved = changed(&next, &line, options.tolerance);
-        line = next;
-        moments = Some(m);
-        if !moved {
-            break;
-        }
-    }
-    let m = moments?;
+    let points = SoaPoints::new(x, y).ok()?.with_subset(idx).ok()?;
+    let irls = Irls {
+        loss: RobustLoss::Tukey { k },
+        scale: match options.scale {
+            RefineScale::Sensor => Scale::Known(sigma),
+            RefineScale::Robust => Scale::SensorCapped {
+                sigma,
+                iterations: ROBUST_SCALE_ITERATIONS,
+            },
+        },
+        max_iterations: options.max_iterations.max(1),
+        tolerance: options.tolerance,
+        min_scale: SCALE_FLOOR,
+        ..Irls::tukey()
+    };
+    let out = irls.refine_points(&points, start, resid).ok()?;
     Some(Refined {
-        line,
-        covariance: m.covariance_unit(&line) * (sigma * sigma),
+        line: out.line,
+        covariance: out.covariance_unit() * (sigma * sigma),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn exact_on_noise_free_line_with_contamination() {

@@ -8,7 +8,7 @@ use crate::estimators::lqs::Lqs;
 use crate::estimators::tls::{MOMENT_LANES, require_two, unrolled};
 use crate::{
     FitError, GlmRng, Line, LineDifference, LineEstimator, LineFit, Matrix2, Moments, Point2,
-    ResidualStats, RobustLoss, check_positive, fit_wtls,
+    PointSet, ResidualStats, RobustLoss, check_positive, fit_wtls,
 };
 
 /// Consistency factor of the MAD for Gaussian noise: σ ≈ 1.4826 · median(abs(e)).
@@ -38,7 +38,23 @@ pub enum Scale {
     Mad,
     /// σ = 1.4826 · MAD re-estimated about the current line at every iteration.
     MadEachIteration,
+    /// The robust scale capped by the sensor: σ = min(`sigma`, 1.4826 · m), m the
+    /// upper median of abs(e_i) (element n/2 of the n sorted residuals), re-estimated
+    /// about the current line in the first `iterations` iterations and then held,
+    /// floored at [`Irls::min_scale`]. Contamination never widens the weights beyond
+    /// the sensor's σ; on noise-free data the scale collapses to the floor, so the
+    /// few points of a neighbouring surface inside the band get weight 0 and the fit
+    /// is exact. The scale WSAC and WSAC-GE refine with (SPEC §2.5–2.6).
+    SensorCapped {
+        /// The sensor's σ, metres (finite, > 0).
+        sigma: f64,
+        /// Iterations in which the scale is re-estimated (the first one included).
+        iterations: usize,
+    },
 }
+
+/// The factor of [`Scale::SensorCapped`]: SPEC §1.2's 1.4826.
+const SPEC_MAD_FACTOR: f64 = 1.4826;
 
 /// Where IRLS starts.
 ///
@@ -102,7 +118,7 @@ pub struct Irls {
     pub start: IrlsStart,
     /// Maximum number of WTLS solves. Default 50.
     pub max_iterations: usize,
-    /// Convergence: stop when both abs(Δα) (rad) and abs(Δr) (m) fall below it.
+    /// Convergence: stop when neither abs(Δα) (rad) nor abs(Δr) (m) exceeds it.
     /// Default 1e-6 (1 µrad, 1 µm: ~10⁻⁴ of the sensor's σ_r; IRLS converges linearly,
     /// so the remaining error is of the same order). Lower it for exact fixed points.
     pub tolerance: f64,
@@ -202,7 +218,7 @@ impl Irls {
         if self.loss != RobustLoss::LeastSquares {
             check_positive("loss.k", self.loss_k())?;
         }
-        if let Scale::Known(s) = self.scale
+        if let Scale::Known(s) | Scale::SensorCapped { sigma: s, .. } = self.scale
             && !(s.is_finite() && s > 0.0)
         {
             return Err(FitError::InvalidOption {
@@ -256,7 +272,6 @@ impl Irls {
         initial: Line,
         scratch: &mut Vec<f64>,
     ) -> Result<IrlsOutcome, FitError> {
-        self.check()?;
         if let Some(w) = weights
             && w.len() != points.len()
         {
@@ -265,33 +280,78 @@ impl Irls {
                 weights: w.len(),
             });
         }
+        if subset.is_some_and(|s| s.iter().any(|&i| i >= points.len())) {
+            return Err(FitError::InvalidOption {
+                name: "subset",
+                reason: "index out of range",
+            });
+        }
+        let view = SliceView {
+            points,
+            weights,
+            subset,
+        };
+        self.run::<_, MOMENT_LANES>(&view, initial, scratch)
+    }
+
+    /// [`Irls::refine`] on any [`PointSet`], e.g. a scan's x/y arrays restricted to
+    /// one line's support ([`SoaPoints`](crate::SoaPoints)), without copying them.
+    /// Sums point by point in the set's order (the slice entry point sums in two
+    /// interleaved lanes, so the last bits may differ). Errors name positions in the
+    /// set.
+    ///
+    /// ```
+    /// use glm_fit::{Irls, Line, Scale, SoaPoints};
+    /// let x = [0.0, 9.0, 1.0, 2.0];
+    /// let y = [1.0, 9.0, 1.0, 1.0];
+    /// let set = SoaPoints::new(&x, &y).unwrap().with_subset(&[0, 2, 3]).unwrap();
+    /// let irls = Irls {
+    ///     scale: Scale::SensorCapped { sigma: 0.02, iterations: 3 },
+    ///     min_scale: 1e-6,
+    ///     ..Irls::tukey()
+    /// };
+    /// let out = irls.refine_points(&set, Line::new(1.6, 1.05), &mut Vec::new()).unwrap();
+    /// assert!((out.line.r() - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn refine_points<P: PointSet + ?Sized>(
+        &self,
+        points: &P,
+        initial: Line,
+        scratch: &mut Vec<f64>,
+    ) -> Result<IrlsOutcome, FitError> {
+        self.run::<P, 1>(points, initial, scratch)
+    }
+
+    /// The IRLS loop, summing in `L` interleaved lanes.
+    fn run<P: PointSet + ?Sized, const L: usize>(
+        &self,
+        set: &P,
+        initial: Line,
+        scratch: &mut Vec<f64>,
+    ) -> Result<IrlsOutcome, FitError> {
+        self.check()?;
         if !initial.is_finite() {
             return Err(FitError::InvalidOption {
                 name: "initial",
                 reason: "the start line is not finite",
             });
         }
-        let n = subset.map_or(points.len(), |s| s.len());
-        let index = |j: usize| subset.map_or(j, |s| s[j]);
+        let n = set.len();
         // Validate once, find the shift (first point of positive weight).
         let mut shift = None;
         let mut used = 0usize;
         for j in 0..n {
-            let i = index(j);
-            let p = points.get(i).ok_or(FitError::InvalidOption {
-                name: "subset",
-                reason: "index out of range",
-            })?;
-            if !(p.x.is_finite() && p.y.is_finite()) {
-                return Err(FitError::NonFinitePoint { index: i });
+            let (x, y) = set.xy(j);
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(FitError::NonFinitePoint { index: j });
             }
-            let a = weights.map_or(1.0, |w| w[i]);
+            let a = set.weight(j);
             if !(a.is_finite() && a >= 0.0) {
-                return Err(FitError::InvalidWeight { index: i });
+                return Err(FitError::InvalidWeight { index: j });
             }
             if a > 0.0 {
                 used += 1;
-                shift.get_or_insert((p.x, p.y));
+                shift.get_or_insert((x, y));
             }
         }
         require_two(n, used)?;
@@ -300,21 +360,26 @@ impl Irls {
         let mut line = initial;
         let mut sigma = match self.scale {
             Scale::Known(s) => s,
-            Scale::Mad | Scale::MadEachIteration => {
-                self.mad(points, weights, subset, n, &line, scratch)
-            }
+            _ => self.scale_about(set, &line, scratch),
         };
         let mut iterations = 0;
         let mut converged = false;
         let mut last_weights_from = line;
         while iterations < self.max_iterations {
-            if iterations > 0 && self.scale == Scale::MadEachIteration {
-                sigma = self.mad(points, weights, subset, n, &line, scratch);
+            let again = match self.scale {
+                Scale::Known(_) | Scale::Mad => false,
+                Scale::MadEachIteration => iterations > 0,
+                Scale::SensorCapped { iterations: re, .. } => iterations > 0 && iterations < re,
+            };
+            if again {
+                sigma = self.scale_about(set, &line, scratch);
             }
-            let m = self.solve::<false>(points, weights, subset, n, &line, 1.0 / sigma, shift);
+            let m = self.solve::<false, P, L>(set, &line, 1.0 / sigma, shift);
             iterations += 1;
             let new = match m.line() {
                 Ok(l) => l,
+                // A later iteration left fewer than two points: keep the last line.
+                Err(_) if iterations > 1 => break,
                 Err(_) if k.is_finite() => {
                     return Err(FitError::NoConsensus(
                         "fewer than two distinct points keep a positive robust weight",
@@ -325,21 +390,13 @@ impl Irls {
             let d = LineDifference::between(&new, &line);
             last_weights_from = line;
             line = new;
-            if d.d_alpha.abs() < self.tolerance && d.d_r.abs() < self.tolerance {
+            if d.d_alpha.abs() <= self.tolerance && d.d_r.abs() <= self.tolerance {
                 converged = true;
                 break;
             }
         }
         // The moments of the last solve, now with the squared weights (covariance).
-        let moments = self.solve::<true>(
-            points,
-            weights,
-            subset,
-            n,
-            &last_weights_from,
-            1.0 / sigma,
-            shift,
-        );
+        let moments = self.solve::<true, P, L>(set, &last_weights_from, 1.0 / sigma, shift);
         Ok(IrlsOutcome {
             line,
             moments,
@@ -349,54 +406,30 @@ impl Irls {
         })
     }
 
-    /// One reweighting: the moments of the points with weights a_i·w(e_i/σ) about
-    /// `line` (with the squared weights too when `SQ`), monomorphised for the
-    /// weights / subset / loss combination.
-    #[allow(clippy::too_many_arguments)]
-    fn solve<const SQ: bool>(
+    fn solve<const SQ: bool, P: PointSet + ?Sized, const L: usize>(
         &self,
-        points: &[Point2],
-        weights: Option<&[f64]>,
-        subset: Option<&[usize]>,
-        n: usize,
+        set: &P,
         line: &Line,
         inv_sigma: f64,
         shift: (f64, f64),
     ) -> Moments {
-        let geo = (points, n, line, inv_sigma, shift);
-        match (weights, subset) {
-            (None, None) => self.with_loss::<SQ, _, _>(geo, |_| 1.0, |j| j),
-            (Some(w), None) => self.with_loss::<SQ, _, _>(geo, |i| w[i], |j| j),
-            (None, Some(s)) => self.with_loss::<SQ, _, _>(geo, |_| 1.0, |j| s[j]),
-            (Some(w), Some(s)) => self.with_loss::<SQ, _, _>(geo, |i| w[i], |j| s[j]),
-        }
-    }
-
-    #[inline(always)]
-    fn with_loss<const SQ: bool, A: Fn(usize) -> f64, I: Fn(usize) -> usize>(
-        &self,
-        geo: SumArgs<'_>,
-        a: A,
-        index: I,
-    ) -> Moments {
+        let geo = (line, inv_sigma, shift);
         match self.loss {
-            RobustLoss::LeastSquares => sums::<SQ, _, _, _>(geo, a, index, |_| 1.0),
+            RobustLoss::LeastSquares => sums::<SQ, P, L, _>(set, geo, |_| 1.0),
             // Branch-free forms (outliers interleave with inliers in a scan, so a
             // branch per point mispredicts): the same values as `RobustLoss::weight`.
             RobustLoss::Huber { k } => {
-                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| k / e.abs().max(k))
+                sums::<SQ, P, L, _>(set, geo, move |e: f64| k / e.abs().max(k))
             }
-            RobustLoss::Tukey { k } => {
-                let ik = 1.0 / k;
-                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
-                    let q = e * ik;
-                    let u = (1.0 - q * q).max(0.0);
-                    u * u
-                })
-            }
+            RobustLoss::Tukey { k } => sums::<SQ, P, L, _>(set, geo, move |e: f64| {
+                // e / k as `tukey_weight` computes it, to the last bit.
+                let q = e / k;
+                let u = (1.0 - q * q).max(0.0);
+                u * u
+            }),
             RobustLoss::Cauchy { k } => {
                 let ik = 1.0 / k;
-                sums::<SQ, _, _, _>(geo, a, index, move |e: f64| {
+                sums::<SQ, P, L, _>(set, geo, move |e: f64| {
                     let q = e * ik;
                     1.0 / (1.0 + q * q)
                 })
@@ -404,29 +437,36 @@ impl Irls {
         }
     }
 
-    /// 1.4826 · median(abs(e_i)) over the points of positive weight, at least
-    /// `min_scale`.
-    fn mad(
+    /// The robust scale about `line` from the residuals of the points of positive
+    /// weight: 1.4826 · MAD for [`Scale::Mad`] and [`Scale::MadEachIteration`], the
+    /// capped upper-median form for [`Scale::SensorCapped`]; at least `min_scale`.
+    fn scale_about<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
-        weights: Option<&[f64]>,
-        subset: Option<&[usize]>,
-        n: usize,
+        set: &P,
         line: &Line,
         scratch: &mut Vec<f64>,
     ) -> f64 {
         scratch.clear();
         let (s, c) = line.alpha().sin_cos();
         let r = line.r();
-        for j in 0..n {
-            let i = subset.map_or(j, |sub| sub[j]);
-            if weights.is_none_or(|w| w[i] > 0.0) {
-                let p = &points[i];
-                scratch.push((p.x * c + p.y * s - r).abs());
+        for j in 0..set.len() {
+            if set.weight(j) > 0.0 {
+                let (x, y) = set.xy(j);
+                scratch.push((x * c + y * s - r).abs());
             }
         }
-        let med = median(scratch);
-        (MAD_TO_SIGMA * med).max(self.min_scale)
+        match self.scale {
+            Scale::SensorCapped { sigma, .. } => {
+                let upper = if scratch.is_empty() {
+                    0.0
+                } else {
+                    let mid = scratch.len() / 2;
+                    *scratch.select_nth_unstable_by(mid, f64::total_cmp).1
+                };
+                (SPEC_MAD_FACTOR * upper).min(sigma).max(self.min_scale)
+            }
+            _ => (MAD_TO_SIGMA * median(scratch)).max(self.min_scale),
+        }
     }
 
     /// IRLS from `initial` on all points, returning a full [`LineFit`] (with the
@@ -467,31 +507,61 @@ impl Irls {
     }
 }
 
-type SumArgs<'a> = (&'a [Point2], usize, &'a Line, f64, (f64, f64));
+type SumArgs<'a> = (&'a Line, f64, (f64, f64));
 
-/// The weighted moment sums of one IRLS step, unrolled (see
+/// The slice form of a point set: `points` (or `points[j]` for j in `subset`),
+/// weighted by `weights[i]`, indexed like `points`.
+struct SliceView<'a> {
+    points: &'a [Point2],
+    weights: Option<&'a [f64]>,
+    subset: Option<&'a [usize]>,
+}
+
+impl SliceView<'_> {
+    #[inline(always)]
+    fn index(&self, j: usize) -> usize {
+        self.subset.map_or(j, |s| s[j])
+    }
+}
+
+impl PointSet for SliceView<'_> {
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.subset.map_or(self.points.len(), <[usize]>::len)
+    }
+
+    #[inline(always)]
+    fn xy(&self, j: usize) -> (f64, f64) {
+        let p = &self.points[self.index(j)];
+        (p.x, p.y)
+    }
+
+    #[inline(always)]
+    fn weight(&self, j: usize) -> f64 {
+        self.weights.map_or(1.0, |w| w[self.index(j)])
+    }
+}
+
+/// The weighted moment sums of one IRLS step in `L` interleaved lanes (see
 /// [`crate::estimators::tls`]); points of weight 0 add exact zeros.
 #[inline(always)]
-fn sums<const SQ: bool, A, I, W>(geo: SumArgs<'_>, a: A, index: I, wf: W) -> Moments
+fn sums<const SQ: bool, P, const L: usize, W>(set: &P, geo: SumArgs<'_>, wf: W) -> Moments
 where
-    A: Fn(usize) -> f64,
-    I: Fn(usize) -> usize,
+    P: PointSet + ?Sized,
     W: Fn(f64) -> f64,
 {
-    let (points, n, line, inv, shift) = geo;
+    let (line, inv, shift) = geo;
     let (s, c) = line.alpha().sin_cos();
     let r = line.r();
     let (sx, sy) = shift;
-    const L: usize = MOMENT_LANES;
     let mut acc = [[0.0f64; L]; 6];
     let mut acc2 = [[0.0f64; L]; 6];
     let mut count = 0usize;
-    unrolled::<L>(n, |j, k| {
-        let i = index(j);
-        let p = &points[i];
-        let e = (p.x * c + p.y * s - r) * inv;
-        let w = a(i) * wf(e);
-        let (u, v) = (p.x - sx, p.y - sy);
+    unrolled::<L>(set.len(), |j, k| {
+        let (x, y) = set.xy(j);
+        let e = (x * c + y * s - r) * inv;
+        let w = set.weight(j) * wf(e);
+        let (u, v) = (x - sx, y - sy);
         let t = [1.0, u, v, u * u, v * v, u * v];
         for q in 0..6 {
             acc[q][k] += w * t[q];
