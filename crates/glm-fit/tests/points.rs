@@ -220,3 +220,18 @@ fn soa_and_slice_irls_agree() {
     assert!(d.d_alpha.abs() < 1e-12 && d.d_r.abs() < 1e-12, "{d:?}");
     assert_eq!(a.iterations, b.iterations);
 }
+
+#[test]
+fn msac_cost_on_a_view_equals_the_engine_cost() {
+    use glm_fit::{ConsensusCost, MsacCost};
+    let (truth, pts) = outlier_scene(4, 60, 0.3);
+    let (x, y, idx) = interleaved(&pts);
+    let set = SoaPoints::new(&x, &y).unwrap().with_subset(&idx).unwrap();
+    let msac = MsacCost { threshold: 0.06 };
+    let on_view = msac.cost_of(&NormalLine::of(&truth), &set);
+    let engine = msac.evaluate(&truth, &pts, None, &mut ()).cost;
+    assert!(
+        (on_view - engine).abs() <= 1e-12 * engine,
+        "{on_view} vs {engine}"
+    );
+}

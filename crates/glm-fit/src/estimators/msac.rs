@@ -2,8 +2,8 @@
 //! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
 use crate::estimators::tls::unrolled;
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
-    check_positive,
+    ConsensusCost, Evaluation, FitError, Line, NormalLine, Point2, PointSet, SampleConsensus,
+    UniformPairs, check_positive,
 };
 
 /// MSAC's truncated quadratic cost.
@@ -24,6 +24,30 @@ pub struct MsacCost {
 impl Default for MsacCost {
     fn default() -> Self {
         MsacCost { threshold: 0.06 }
+    }
+}
+
+impl MsacCost {
+    /// The cost C = Σ a_j min(e_j², t²) of `line` on any [`PointSet`], summed in the
+    /// set's order: for hypothesis loops on a scan's arrays (e.g. a window of
+    /// consecutive readings) with the line's normal cached.
+    ///
+    /// ```
+    /// use glm_fit::{MsacCost, NormalLine, SoaPoints};
+    /// let (x, y) = ([0.0, 1.0, 2.0], [0.01, 0.0, 5.0]);
+    /// let line = NormalLine::through(0.0, 0.0, 1.0, 0.0).unwrap(); // y = 0
+    /// let cost = MsacCost { threshold: 0.06 }.cost_of(&line, &SoaPoints::new(&x, &y).unwrap());
+    /// assert!((cost - (0.01f64.powi(2) + 0.06f64.powi(2))).abs() < 1e-15);
+    /// ```
+    pub fn cost_of<P: PointSet + ?Sized>(&self, line: &NormalLine, points: &P) -> f64 {
+        let t2 = self.threshold * self.threshold;
+        let mut cost = 0.0;
+        for j in 0..points.len() {
+            let (x, y) = points.xy(j);
+            let e = line.signed(x, y);
+            cost += points.weight(j) * (e * e).min(t2);
+        }
+        cost
     }
 }
 

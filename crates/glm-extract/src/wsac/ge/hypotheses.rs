@@ -1,8 +1,8 @@
 //! Hypothesis generators of WSAC-GE's addition test (SPEC §2.6, thesis §4.5,
 //! algorithm 12 and the static window).
 use super::{GeScratch, WsacGe};
-use glm_fit::GlmRng;
 use glm_fit::NormalLine;
+use glm_fit::{GlmRng, MsacCost, SoaPoints};
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -101,7 +101,10 @@ impl WsacGe {
             } => {
                 let w = window.min(n);
                 let start = rng.random_range(0..=n - w);
-                let t2 = threshold * threshold;
+                let msac = MsacCost { threshold };
+                let Ok(win) = SoaPoints::new(&px[start..start + w], &py[start..start + w]) else {
+                    return None;
+                };
                 let mut best: Option<(NormalLine, f64)> = None;
                 for _ in 0..trials {
                     let a = rng.random_range(0..w);
@@ -116,9 +119,7 @@ impl WsacGe {
                     if grazing(&h, a, b) {
                         continue;
                     }
-                    let cost: f64 = (start..start + w)
-                        .map(|i| h.signed(px[i], py[i]).powi(2).min(t2))
-                        .sum();
+                    let cost = msac.cost_of(&h, &win);
                     if best.is_none_or(|(_, c)| cost < c) {
                         best = Some((h, cost));
                     }
