@@ -8,6 +8,7 @@ use crate::cdr::LaserScanMsg;
 use crate::error::{Location, ReadError, ReadErrorKind};
 use crate::log::LogScan;
 use rusqlite::{Connection, OpenFlags};
+use serde::Deserialize;
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 
@@ -20,7 +21,7 @@ pub const LASER_SCAN_TYPE: &str = "sensor_msgs/msg/LaserScan";
 
 const PAGE: i64 = 128;
 
-/// The parts of a bag's `metadata.yaml` that the reader needs.
+/// What a bag's `metadata.yaml` says about its storage, files and topics.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct BagMetadata {
     /// `storage_identifier` (`sqlite3` or `mcap`).
@@ -29,43 +30,75 @@ pub struct BagMetadata {
     pub files: Vec<String>,
     /// `compression_format` (empty when the bag is not compressed).
     pub compression: String,
+    /// `topics_with_message_count`: name, type and message count of each topic.
+    pub topics: Vec<BagTopic>,
+}
+
+/// The `metadata.yaml` document (rosbag2 `BagMetadata`, any version); unknown keys
+/// (QoS profiles, durations, per-file entries) are ignored.
+#[derive(Deserialize)]
+struct MetadataFile {
+    rosbag2_bagfile_information: BagInformation,
+}
+
+#[derive(Deserialize)]
+struct BagInformation {
+    storage_identifier: String,
+    #[serde(default)]
+    relative_file_paths: Vec<String>,
+    #[serde(default)]
+    compression_format: Option<String>,
+    #[serde(default)]
+    topics_with_message_count: Vec<TopicWithCount>,
+}
+
+#[derive(Deserialize)]
+struct TopicWithCount {
+    topic_metadata: TopicMetadata,
+    #[serde(default)]
+    message_count: u64,
+}
+
+#[derive(Deserialize)]
+struct TopicMetadata {
+    name: String,
+    #[serde(rename = "type")]
+    type_name: String,
 }
 
 impl BagMetadata {
-    /// Parses the few fields needed from the text of `metadata.yaml` (a line-based
-    /// reading of the fixed layout rosbag2 writes; unknown keys are ignored).
+    /// Parses the text of `metadata.yaml` (YAML, block or flow style); an error says
+    /// what is malformed or missing.
     ///
     /// ```
-    /// let m = glm_io::BagMetadata::parse("rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths:\n    - b_0.db3\n  files: []\n");
+    /// let m = glm_io::BagMetadata::parse("rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths:\n    - b_0.db3\n  files: []\n").unwrap();
     /// assert_eq!(m.storage, "sqlite3");
     /// assert_eq!(m.files, vec!["b_0.db3"]);
+    /// assert!(glm_io::BagMetadata::parse("relative_file_paths: [a.db3]").is_err());
     /// ```
-    pub fn parse(text: &str) -> BagMetadata {
-        let mut m = BagMetadata::default();
-        let mut in_files = false;
-        for line in text.lines() {
-            let trimmed = line.trim();
-            if let Some(v) = trimmed.strip_prefix("storage_identifier:") {
-                m.storage = unquote(v);
-                in_files = false;
-            } else if let Some(v) = trimmed.strip_prefix("compression_format:") {
-                m.compression = unquote(v);
-                in_files = false;
-            } else if trimmed.starts_with("relative_file_paths:") {
-                in_files = true;
-            } else if in_files {
-                match trimmed.strip_prefix("- ") {
-                    Some(v) => m.files.push(unquote(v)),
-                    None => in_files = false,
-                }
-            }
-        }
-        m
+    pub fn parse(text: &str) -> Result<BagMetadata, String> {
+        // The error's first line says what and where; the rest is a source snippet.
+        let doc: MetadataFile = serde_saphyr::from_str(text).map_err(|e| {
+            let msg = e.to_string();
+            let first = msg.lines().next().unwrap_or_default();
+            first.strip_prefix("error: ").unwrap_or(first).to_string()
+        })?;
+        let info = doc.rosbag2_bagfile_information;
+        Ok(BagMetadata {
+            storage: info.storage_identifier,
+            files: info.relative_file_paths,
+            compression: info.compression_format.unwrap_or_default(),
+            topics: info
+                .topics_with_message_count
+                .into_iter()
+                .map(|t| BagTopic {
+                    name: t.topic_metadata.name,
+                    type_name: t.topic_metadata.type_name,
+                    count: t.message_count,
+                })
+                .collect(),
+        })
     }
-}
-
-fn unquote(v: &str) -> String {
-    v.trim().trim_matches(|c| c == '"' || c == '\'').to_string()
 }
 
 /// Resolves what the user named (a bag directory, its `metadata.yaml`, or one `.db3`)
@@ -82,7 +115,13 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
         Some(mp) => {
             let text = std::fs::read_to_string(&mp)
                 .map_err(|e| ReadError::new(&mp, Location::File, ReadErrorKind::Io(e)))?;
-            let meta = BagMetadata::parse(&text);
+            let meta = BagMetadata::parse(&text).map_err(|e| {
+                ReadError::new(
+                    &mp,
+                    Location::File,
+                    ReadErrorKind::Syntax(format!("bag metadata: {e}")),
+                )
+            })?;
             if !meta.compression.is_empty() {
                 return Err(ReadError::new(
                     &mp,
@@ -109,6 +148,7 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
                 storage: "sqlite3".into(),
                 files: vec![path.display().to_string()],
                 compression: String::new(),
+                topics: Vec::new(),
             },
             vec![path.to_path_buf()],
         )),
@@ -431,5 +471,86 @@ impl Iterator for McapBagReader {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A metadata file in flow style: flow lists and maps, a QoS flow string.
+    const FLOW: &str = r#"rosbag2_bagfile_information: {version: 9, storage_identifier: "sqlite3",
+  duration: {nanoseconds: 70704918739}, message_count: 7,
+  topics_with_message_count: [{topic_metadata: {name: /scan, type: sensor_msgs/msg/LaserScan,
+      serialization_format: cdr, offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1",
+      type_description_hash: RIHS01_abc}, message_count: 5},
+    {topic_metadata: {name: /odom, type: nav_msgs/msg/Odometry, serialization_format: cdr,
+      offered_qos_profiles: ""}, message_count: 2}],
+  compression_format: '', compression_mode: '',
+  relative_file_paths: [run_0.db3, 'run_1.db3'],
+  files: [{path: run_0.db3, message_count: 7}], custom_data: {}, ros_distro: jazzy}
+"#;
+
+    #[test]
+    fn reads_flow_style_metadata() {
+        let m = BagMetadata::parse(FLOW).unwrap();
+        assert_eq!(m.storage, "sqlite3");
+        assert_eq!(m.files, vec!["run_0.db3", "run_1.db3"]);
+        assert_eq!(m.compression, "");
+        assert_eq!(
+            m.topics,
+            vec![
+                BagTopic {
+                    name: "/scan".into(),
+                    type_name: LASER_SCAN_TYPE.into(),
+                    count: 5
+                },
+                BagTopic {
+                    name: "/odom".into(),
+                    type_name: "nav_msgs/msg/Odometry".into(),
+                    count: 2
+                },
+            ]
+        );
+    }
+
+    #[test]
+    fn block_and_flow_style_agree() {
+        let block = "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n  topics_with_message_count:\n    - topic_metadata:\n        name: /scan\n        type: sensor_msgs/msg/LaserScan\n        serialization_format: cdr\n        offered_qos_profiles: \"- history: 3\\n  depth: 0\\n  reliability: 1\"\n        type_description_hash: RIHS01_abc\n      message_count: 5\n    - topic_metadata:\n        name: /odom\n        type: nav_msgs/msg/Odometry\n        serialization_format: cdr\n        offered_qos_profiles: \"\"\n      message_count: 2\n  compression_format: \"\"\n  relative_file_paths:\n    - run_0.db3\n    - run_1.db3\n";
+        assert_eq!(
+            BagMetadata::parse(block).unwrap(),
+            BagMetadata::parse(FLOW).unwrap()
+        );
+    }
+
+    #[test]
+    fn malformed_metadata_is_an_error() {
+        for text in [
+            "",
+            "rosbag2_bagfile_information: [",
+            "rosbag2_bagfile_information: {relative_file_paths: [a.db3]}",
+            "rosbag2_bagfile_information: {storage_identifier: sqlite3, relative_file_paths: a.db3}",
+        ] {
+            let e = BagMetadata::parse(text).unwrap_err();
+            assert!(!e.contains('\n'), "one line: {e}");
+        }
+    }
+
+    #[test]
+    fn a_flow_metadata_bag_directory_resolves_its_files() {
+        let dir = std::env::temp_dir().join(format!("glm-io-bagmeta-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("metadata.yaml"), FLOW).unwrap();
+        let (meta, files) = bag_files(&dir).unwrap();
+        assert_eq!(meta.topics.len(), 2);
+        assert_eq!(files, vec![dir.join("run_0.db3"), dir.join("run_1.db3")]);
+        std::fs::write(
+            dir.join("metadata.yaml"),
+            "rosbag2_bagfile_information: {storage_identifier: sqlite3, relative_file_paths: [",
+        )
+        .unwrap();
+        let e = bag_files(&dir).unwrap_err();
+        assert!(e.to_string().contains("metadata.yaml"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -121,6 +121,29 @@ fn rosbag2_508_scans_of_360() {
 }
 
 #[test]
+fn rosbag2_metadata_lists_the_topics() {
+    let Some(p) = data("rosbag2/metadata.yaml") else {
+        return;
+    };
+    let m = glm_io::BagMetadata::parse(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    assert_eq!(m.storage, "sqlite3");
+    assert_eq!(m.files, vec!["my_data_bag_0.db3"]);
+    assert_eq!(m.compression, "");
+    let topics: Vec<(&str, &str, u64)> = m
+        .topics
+        .iter()
+        .map(|t| (t.name.as_str(), t.type_name.as_str(), t.count))
+        .collect();
+    assert_eq!(
+        topics,
+        vec![
+            ("/imu_data", "sensor_msgs/msg/Imu", 2122),
+            ("/scan", glm_io::LASER_SCAN_TYPE, 508)
+        ]
+    );
+}
+
+#[test]
 fn rosbag2_without_the_topic_is_an_error() {
     let Some(p) = data("rosbag2") else { return };
     let o = ReadOptions {
