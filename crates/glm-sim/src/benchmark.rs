@@ -11,8 +11,9 @@
 //!
 //! The trajectory (a waypoint path, 0.1 m steps) fires exactly 350 scans while
 //! visiting S1, the corridor, N1 and N3; S2 is seen through its doorway. The laser
-//! is the thesis's (tables 5.1–5.2): [`Laser::default`]. The same files are
-//! committed as `fixtures/worlds/office.json` and `fixtures/trajectories/office.json`.
+//! is the thesis's (tables 5.1–5.2): [`Laser::default`]. The files are
+//! `crates/glm-sim/data/office-world.json` and `crates/glm-sim/data/office-trajectory.json`
+//! (the only copies; tools and docs use them by path).
 use crate::{Laser, Trajectory, World};
 
 /// The benchmark world file (JSON, see [`World::from_json`]).

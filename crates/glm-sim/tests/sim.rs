@@ -2,19 +2,14 @@
 //! and determinism (the CLI and `.dat` files are tested in tools/glm-sim).
 use glm_sim::{Case, CastRays, Truth, benchmark, simulate};
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 #[test]
-fn fixtures_are_identical_to_the_embedded_benchmark() {
-    let root = workspace_root();
-    let world = std::fs::read_to_string(root.join("fixtures/worlds/office.json")).unwrap();
-    let traj = std::fs::read_to_string(root.join("fixtures/trajectories/office.json")).unwrap();
-    assert_eq!(world, glm_sim::OFFICE_WORLD_JSON);
-    assert_eq!(traj, glm_sim::OFFICE_TRAJECTORY_JSON);
+fn the_embedded_files_are_the_benchmark() {
+    let b = benchmark();
+    let world = glm_sim::World::from_json(glm_sim::OFFICE_WORLD_JSON).unwrap();
+    let traj = glm_sim::Trajectory::from_json(glm_sim::OFFICE_TRAJECTORY_JSON).unwrap();
+    assert_eq!(world.walls(), b.world.walls());
+    assert_eq!(traj, b.trajectory);
 }
 
 #[test]

@@ -234,9 +234,9 @@ fn cli_run_and_render() {
     expect_success(
         bin()
             .args(["run", "--world"])
-            .arg(root.join("fixtures/worlds/office.json"))
+            .arg(root.join("crates/glm-sim/data/office-world.json"))
             .arg("--trajectory")
-            .arg(root.join("fixtures/trajectories/office.json"))
+            .arg(root.join("crates/glm-sim/data/office-trajectory.json"))
             .arg("--laser")
             .arg(&laser)
             .arg("--out")
@@ -251,7 +251,7 @@ fn cli_run_and_render() {
     expect_success(
         bin()
             .args(["render", "--world"])
-            .arg(root.join("fixtures/worlds/office.json"))
+            .arg(root.join("crates/glm-sim/data/office-world.json"))
             .arg("--truth")
             .arg(dir.join("r/truth.json"))
             .args(["--scan", "20", "--out"])
@@ -294,9 +294,9 @@ fn expect_error(args: &[&str], needle: &str) {
 fn cli_errors_exit_with_code_2() {
     let dir = temp_dir("errors");
     let root = workspace_root();
-    let traj = root.join("fixtures/trajectories/office.json");
+    let traj = root.join("crates/glm-sim/data/office-trajectory.json");
     let traj = traj.to_str().unwrap();
-    let world = root.join("fixtures/worlds/office.json");
+    let world = root.join("crates/glm-sim/data/office-world.json");
     let world = world.to_str().unwrap();
     let out = dir.join("out");
     let out = out.to_str().unwrap();
