@@ -1,4 +1,5 @@
 //! `glm convert FILE --to dat|json|csv --out FILE`.
+use super::values::ScanFormatArg;
 use super::{Ctx, ReadArgs, emit, progress};
 use clap::Args;
 use glm_io::{ScanFormat, ScanWriter};
@@ -9,9 +10,9 @@ use std::path::PathBuf;
 pub struct ConvertArgs {
     /// The log (file, or ROS 2 bag directory).
     pub file: PathBuf,
-    /// Output format: dat (thesis), json (LaserScan JSON Lines) or csv.
-    #[arg(long)]
-    pub to: ScanFormat,
+    /// Output format.
+    #[arg(long, value_enum, ignore_case = true)]
+    pub to: ScanFormatArg,
     /// Output file (written atomically).
     #[arg(long, short)]
     pub out: PathBuf,
@@ -23,7 +24,8 @@ pub struct ConvertArgs {
 pub fn run(ctx: &Ctx, args: &ConvertArgs) -> anyhow::Result<()> {
     let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
     let from = reader.format();
-    let mut writer = ScanWriter::create(&args.out, args.to)?;
+    let to = ScanFormat::from(args.to);
+    let mut writer = ScanWriter::create(&args.out, to)?;
     let bar = progress(ctx, "converting");
     for s in reader {
         writer.write(&s?)?;
@@ -34,12 +36,7 @@ pub fn run(ctx: &Ctx, args: &ConvertArgs) -> anyhow::Result<()> {
     writer.finish()?;
     if !ctx.quiet {
         let mut o = String::new();
-        outln!(
-            o,
-            "{n} scans from {from} to {} in {}",
-            args.to,
-            args.out.display()
-        );
+        outln!(o, "{n} scans from {from} to {to} in {}", args.out.display());
         return emit(&o);
     }
     Ok(())

@@ -4,6 +4,7 @@
 //! Scan `k` is extracted with the generator `glm_fit::scan_rng(N, method, k)` (the one
 //! glm-eval uses), so a scan gives the same map alone (`--scan k`) or within `--all`,
 //! serial or parallel.
+use super::values::LineMapFormatArg;
 use super::{Ctx, ReadArgs, emit, progress};
 use anyhow::{Context, bail};
 use clap::Args;
@@ -33,9 +34,9 @@ pub struct ExtractArgs {
     /// Write the line maps here (.json or .csv, or as --out-format says).
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Line map format when --out has another extension: json or csv.
-    #[arg(long, value_name = "FMT")]
-    pub out_format: Option<LineMapFormat>,
+    /// Line map format when --out has another extension.
+    #[arg(long, value_name = "FMT", value_enum, ignore_case = true)]
+    pub out_format: Option<LineMapFormatArg>,
     /// Draw an SVG: the scan in the sensor frame, or with --all the map in the world
     /// frame (needs poses in the log).
     #[arg(long, value_name = "FILE")]
@@ -83,7 +84,7 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
     let method = args.method.as_deref().unwrap_or_else(|| default_method());
     let extractor = glm_extract::extractor(method)?;
     let out_format = match (&args.out, args.out_format) {
-        (_, Some(f)) => Some(f),
+        (_, Some(f)) => Some(f.into()),
         (Some(p), None) => Some(LineMapFormat::from_path(p).with_context(|| {
             format!("{}: cannot tell the line map format from the extension; use .json, .csv or --out-format", p.display())
         })?),

@@ -1,8 +1,9 @@
 //! One module per subcommand, plus the options every reader shares. A new subcommand
 //! is a new file here and one arm in `main.rs`.
 use clap::Args;
-use glm_io::{AngleUnit, CsvColumns, FlaserStep, LogFormat, ReadOptions};
+use glm_io::{FlaserStep, ReadOptions};
 use indicatif::{ProgressBar, ProgressStyle};
+use values::{AngleUnitArg, ColumnsArg, FormatArg};
 
 /// `writeln!` into a `String` buffer (printed at the end with [`emit`]).
 macro_rules! outln {
@@ -16,6 +17,7 @@ pub mod convert;
 pub mod extract;
 pub mod info;
 pub mod map;
+pub mod values;
 
 /// What every subcommand gets from the global flags.
 pub struct Ctx {
@@ -26,9 +28,9 @@ pub struct Ctx {
 /// Reader options shared by every subcommand that reads a log.
 #[derive(Args, Debug, Clone)]
 pub struct ReadArgs {
-    /// Input format instead of detecting it: dat, carmen, rosbag2, mcap, csv, json, csm.
-    #[arg(long, value_name = "FORMAT")]
-    pub format: Option<LogFormat>,
+    /// Input format instead of detecting it.
+    #[arg(long, value_name = "FORMAT", value_enum, ignore_case = true)]
+    pub format: Option<FormatArg>,
     /// LaserScan topic of a ROS 2 bag or MCAP file (default: the only one, or /scan).
     #[arg(long)]
     pub topic: Option<String>,
@@ -46,14 +48,15 @@ pub struct ReadArgs {
     /// Beams per shot of a .dat file (default: detected from the first shot).
     #[arg(long, value_name = "N")]
     pub dat_beams: Option<usize>,
-    /// Unit of CSV angles when the header does not say: rad or deg.
-    #[arg(long, value_name = "UNIT", default_value = "rad", value_parser = parse_unit)]
-    pub angle_unit: AngleUnit,
-    /// Columns of a header-less CSV: angle-range or xy.
-    #[arg(long, value_name = "COLS", default_value = "angle-range", value_parser = parse_columns)]
-    pub csv_columns: CsvColumns,
+    /// Unit of CSV angles when the header does not say.
+    #[arg(long, value_name = "UNIT", value_enum, default_value_t = AngleUnitArg::Rad)]
+    pub angle_unit: AngleUnitArg,
+    /// Columns of a header-less CSV.
+    #[arg(long, value_name = "COLS", value_enum, default_value_t = ColumnsArg::AngleRange)]
+    pub csv_columns: ColumnsArg,
 }
 
+/// `--flaser-step` takes a rule name or a number, so it is parsed by hand.
 fn parse_step(s: &str) -> Result<FlaserStep, String> {
     match s {
         "auto" => Ok(FlaserStep::Auto),
@@ -68,27 +71,11 @@ fn parse_step(s: &str) -> Result<FlaserStep, String> {
     }
 }
 
-fn parse_unit(s: &str) -> Result<AngleUnit, String> {
-    match s {
-        "rad" | "radians" => Ok(AngleUnit::Radians),
-        "deg" | "degrees" => Ok(AngleUnit::Degrees),
-        _ => Err(format!("{s:?} is not rad or deg")),
-    }
-}
-
-fn parse_columns(s: &str) -> Result<CsvColumns, String> {
-    match s {
-        "angle-range" => Ok(CsvColumns::AngleRange),
-        "xy" => Ok(CsvColumns::Xy),
-        _ => Err(format!("{s:?} is not angle-range or xy")),
-    }
-}
-
 impl ReadArgs {
     /// The glm-io reader options.
     pub fn options(&self) -> anyhow::Result<ReadOptions> {
         let mut o = ReadOptions {
-            format: self.format,
+            format: self.format.map(Into::into),
             topic: self.topic.clone(),
             ..Default::default()
         };
@@ -107,8 +94,8 @@ impl ReadArgs {
             o.csv.range_max = m;
         }
         o.dat.beams = self.dat_beams;
-        o.csv.angle_unit = self.angle_unit;
-        o.csv.columns = self.csv_columns;
+        o.csv.angle_unit = self.angle_unit.into();
+        o.csv.columns = self.csv_columns.into();
         Ok(o)
     }
 }
