@@ -5,6 +5,7 @@ use glm_eval::{
 };
 use glm_extract::{Extractor, LineMap, Scan, ScanGeometry};
 use glm_fit::{GlmRng, Line, Point2, Pose2, Segment};
+use glm_sim::{BeamFan, CastRays, Wall, World};
 
 fn wall(label: u32, a: (f64, f64), b: (f64, f64)) -> LabelledWall {
     LabelledWall::new(
@@ -29,51 +30,30 @@ fn room() -> Vec<LabelledWall> {
     ]
 }
 
-/// Exact ray casting of the sensor at `world_from_sensor` against `walls`: ranges
-/// and per-beam truth (every reading case C).
+/// The scan of the sensor at `world_from_sensor` among `walls`, ray-cast by glm-sim
+/// (exact; its own tests check it against analytic distances), with per-beam truth:
+/// every hit is case C, a beam that hits nothing reads `range_max`.
 fn cast(walls: &[LabelledWall], world_from_sensor: &Pose2, g: &ScanGeometry, n: usize) -> ScanCase {
-    let sensor_from_world = world_from_sensor.inverse();
-    let ws: Vec<Segment> = walls
+    let world = World::new(
+        walls
+            .iter()
+            .map(|w| Wall::new(w.label(), w.segment().start(), w.segment().end()))
+            .collect(),
+    )
+    .unwrap();
+    let fan = BeamFan::new(g.angle_min, g.angle_increment, n).unwrap();
+    let hits = world.cast_fan(world_from_sensor, &fan);
+    let ranges = hits
         .iter()
-        .map(|w| w.segment().transformed(&sensor_from_world))
+        .map(|h| h.map_or(g.range_max, |h| h.distance))
         .collect();
-    let mut ranges = Vec::with_capacity(n);
-    let mut beams = Vec::with_capacity(n);
-    for k in 0..n {
-        let phi = g.angle_min + k as f64 * g.angle_increment;
-        let d = glm_fit::Vector2::new(phi.cos(), phi.sin());
-        let mut best: Option<(f64, u32)> = None;
-        for (w, lw) in ws.iter().zip(walls) {
-            // Ray–segment intersection.
-            let (a, b) = (w.start(), w.end());
-            let e = b - a;
-            let den = d.x * e.y - d.y * e.x;
-            if den.abs() < 1e-12 {
-                continue;
-            }
-            let t = (a.x * e.y - a.y * e.x) / den;
-            let u = (a.x * d.y - a.y * d.x) / den;
-            if t > 0.0 && (-1e-12..=1.0 + 1e-12).contains(&u) && best.is_none_or(|b| t < b.0) {
-                best = Some((t, lw.label()));
-            }
-        }
-        match best {
-            Some((t, l)) => {
-                ranges.push(t);
-                beams.push(BeamTruth {
-                    case_c: true,
-                    hit: Some(l),
-                });
-            }
-            None => {
-                ranges.push(g.range_max);
-                beams.push(BeamTruth {
-                    case_c: false,
-                    hit: None,
-                });
-            }
-        }
-    }
+    let beams = hits
+        .iter()
+        .map(|h| BeamTruth {
+            case_c: h.is_some(),
+            hit: h.map(|h| h.label),
+        })
+        .collect();
     let scan = Scan::new(*g, ranges).unwrap();
     ScanCase::new(scan, *world_from_sensor, beams).unwrap()
 }

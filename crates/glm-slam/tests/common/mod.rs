@@ -1,7 +1,8 @@
-//! A tiny ray caster for the tests: walls as segments, a 361-beam 180° laser.
+//! Test worlds (walls as segments) and scans of them from a 361-beam 180° laser.
 #![allow(dead_code)]
 use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
 use glm_fit::{GlmRng, Point2, Pose2};
+use glm_sim::{BeamFan, CastRays, World};
 use glm_slam::Keyframe;
 use rand_distr::{Distribution, Normal};
 
@@ -39,35 +40,29 @@ pub fn geometry() -> ScanGeometry {
     ScanGeometry::sick_lms()
 }
 
-/// Ranges of a 361-beam scan from `world_from_sensor`, noise σ (metres).
+/// Ranges of a 361-beam scan from `world_from_sensor`, noise σ (metres), ray-cast by
+/// glm-sim (its own tests check the caster against analytic distances).
 pub fn cast(walls: &[Wall], world_from_sensor: Pose2, sigma: f64, rng: &mut GlmRng) -> Scan {
     let g = geometry();
+    let world = World::new(
+        walls
+            .iter()
+            .enumerate()
+            .map(|(i, (p, q))| glm_sim::Wall::new(i as u32, *p, *q))
+            .collect(),
+    )
+    .unwrap();
+    let fan = BeamFan::new(g.angle_min, g.angle_increment, 361).unwrap();
     let noise = Normal::new(0.0, sigma.max(1e-300)).unwrap();
-    let o = world_from_sensor.translation();
-    let ranges = (0..361)
-        .map(|i| {
-            let a = world_from_sensor.theta() + g.angle_min + i as f64 * g.angle_increment;
-            let d = glm_fit::Vector2::new(a.cos(), a.sin());
-            let mut best = f64::INFINITY;
-            for (p, q) in walls {
-                let e = q - p;
-                let den = d.x * (-e.y) - d.y * (-e.x);
-                if den.abs() < 1e-12 {
-                    continue;
-                }
-                let w = p.coords - o;
-                let t = (w.x * (-e.y) - w.y * (-e.x)) / den;
-                let s = (d.x * w.y - d.y * w.x) / den;
-                if t > 1e-9 && (0.0..=1.0).contains(&s) && t < best {
-                    best = t;
-                }
-            }
-            if best < g.range_max {
-                let r = best + if sigma > 0.0 { noise.sample(rng) } else { 0.0 };
+    let ranges = world
+        .cast_fan(&world_from_sensor, &fan)
+        .into_iter()
+        .map(|hit| match hit {
+            Some(h) if h.distance > 1e-9 && h.distance < g.range_max => {
+                let r = h.distance + if sigma > 0.0 { noise.sample(rng) } else { 0.0 };
                 r.min(g.range_max - 1e-6)
-            } else {
-                g.range_max
             }
+            _ => g.range_max,
         })
         .collect();
     Scan::new(g, ranges).unwrap()
