@@ -9,7 +9,8 @@
 //!
 //! # Statistics and results
 //! - [`MethodAccumulator`] → [`MethodResult`], [`WallResult`]; [`Results`] is the
-//!   `results.json` file (docs/formats.md).
+//!   benchmark's part of the `results.json` file, [`ResultsFile`] the whole file
+//!   (docs/formats.md).
 //!
 //! # Running
 //! - [`dataset_from_simulation`], [`walls_of`], [`scan_from_sim`]: datasets from glm-sim
@@ -40,7 +41,7 @@ mod visibility;
 
 pub use error::EvalError;
 pub use glm_fit::{scan_rng, scan_seed};
-pub use results::{MethodAccumulator, MethodResult, Results, WallResult};
+pub use results::{MethodAccumulator, MethodResult, Results, ResultsFile, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
 pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};

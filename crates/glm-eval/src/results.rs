@@ -1,7 +1,81 @@
 //! The `results.json` schema (docs/formats.md, "Evaluation results") and the per-method
 //! accumulation of scan scores into it (SPEC §4, tables 3.1, 5.3, 5.4).
+use crate::slam::SlamRow;
 use crate::{EvalError, ScanScore};
 use serde::{Deserialize, Serialize};
+
+/// The whole `results.json` file: the benchmark's [`Results`] (absent when only
+/// `glm-eval slam` wrote it) and the rows of `glm-eval slam` under `"slam"`
+/// (docs/formats.md). Other top-level keys are ignored on reading.
+///
+/// ```
+/// use glm_eval::{Results, ResultsFile};
+/// let r = Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
+/// let f = ResultsFile { benchmark: Some(r.clone()), slam: vec![] };
+/// let text = f.to_json().unwrap();
+/// assert_eq!(text, r.to_json().unwrap());
+/// assert_eq!(ResultsFile::from_json(&text).unwrap(), f);
+/// assert_eq!(ResultsFile::from_json("{}").unwrap(), ResultsFile::default());
+/// assert!(ResultsFile::from_json(r#"{"seed": 1}"#).is_err()); // half a benchmark
+/// ```
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ResultsFile {
+    /// The benchmark's results, if it ran.
+    #[serde(flatten)]
+    pub benchmark: Option<Results>,
+    /// The rows of `glm-eval slam`, in the order they were written.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub slam: Vec<SlamRow>,
+}
+
+impl ResultsFile {
+    /// Parses `results.json` text.
+    pub fn from_json(text: &str) -> Result<ResultsFile, EvalError> {
+        let json = |e: serde_json::Error| EvalError::Json(e.to_string());
+        let file: ResultsFile = serde_json::from_str(text).map_err(json)?;
+        if file.benchmark.is_none() {
+            // A flattened `Option` reads as `None` whatever the fields hold: when any
+            // benchmark field is present, parse them for the error it hides.
+            #[derive(Deserialize)]
+            struct Fields {
+                seed: Option<serde::de::IgnoredAny>,
+                scans: Option<serde::de::IgnoredAny>,
+                world: Option<serde::de::IgnoredAny>,
+                methods: Option<serde::de::IgnoredAny>,
+            }
+            let f: Fields = serde_json::from_str(text).map_err(json)?;
+            if f.seed.is_some() || f.scans.is_some() || f.world.is_some() || f.methods.is_some() {
+                Results::from_json(text)?;
+            }
+        }
+        Ok(file)
+    }
+
+    /// Pretty JSON text (ends with a newline).
+    pub fn to_json(&self) -> Result<String, EvalError> {
+        let mut s =
+            serde_json::to_string_pretty(self).map_err(|e| EvalError::Json(e.to_string()))?;
+        s.push('\n');
+        Ok(s)
+    }
+
+    /// Adds `rows`, each replacing an existing row of the same dataset and matcher.
+    ///
+    /// ```
+    /// # let row = |m: &str| glm_eval::slam::SlamRow { dataset: "d".into(), matcher: m.into(), guess: "odometry".into(), scans: 2, rpe_trans_mean_m: 0.0, rpe_trans_std_m: 0.0, rpe_rot_mean_deg: 0.0, rpe_rot_std_deg: 0.0, rpe_all_trans_mean_m: 0.0, rpe_all_rot_mean_deg: 0.0, ate_m: None, mean_ms: 0.0, max_ms: 0.0, extract_mean_ms: 0.0, failures: 0, success_rate: 1.0, rotation_slope: f64::NAN };
+    /// let mut f = glm_eval::ResultsFile::default();
+    /// f.put_slam_rows(&[row("icp"), row("glm")]);
+    /// f.put_slam_rows(&[row("icp")]);
+    /// assert_eq!(f.slam.iter().map(|r| r.matcher.as_str()).collect::<Vec<_>>(), ["glm", "icp"]);
+    /// ```
+    pub fn put_slam_rows(&mut self, rows: &[SlamRow]) {
+        for r in rows {
+            self.slam
+                .retain(|v| v.dataset != r.dataset || v.matcher != r.matcher);
+            self.slam.push(r.clone());
+        }
+    }
+}
 
 /// Everything one benchmark run measured: the `results.json` file. Top-level keys
 /// other than these (the `"slam"` rows of `glm-eval slam`) are ignored on reading;
@@ -41,30 +115,26 @@ impl Results {
     /// The JSON text of these results with the `"slam"` rows of an existing
     /// `results.json` (`existing`, if any) carried over, so that the benchmark and
     /// `glm-eval slam` can share one file. Without such rows this is [`Results::to_json`].
+    /// An `existing` text that is not a [`ResultsFile`] is an error.
     ///
     /// ```
     /// let r = glm_eval::Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
-    /// let merged = r.to_json_keeping_slam(Some(r#"{"slam": [{"dataset": "intel"}], "seed": 9}"#)).unwrap();
+    /// let merged = r.to_json_keeping_slam(Some(r#"{"slam": [], "seed": 9, "scans": 0, "world": "x", "methods": []}"#)).unwrap();
     /// let v: serde_json::Value = serde_json::from_str(&merged).unwrap();
     /// assert_eq!(v["seed"], 1);
-    /// assert_eq!(v["slam"][0]["dataset"], "intel");
     /// assert_eq!(r.to_json_keeping_slam(None).unwrap(), r.to_json().unwrap());
+    /// assert!(r.to_json_keeping_slam(Some("[1]")).is_err());
     /// ```
     pub fn to_json_keeping_slam(&self, existing: Option<&str>) -> Result<String, EvalError> {
-        let slam = existing
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(t).ok())
-            .and_then(|v| v.get("slam").cloned());
-        let Some(slam) = slam else {
-            return self.to_json();
+        let slam = match existing {
+            Some(t) => ResultsFile::from_json(t)?.slam,
+            None => Vec::new(),
         };
-        let json = |e: serde_json::Error| EvalError::Json(e.to_string());
-        let mut v = serde_json::to_value(self).map_err(json)?;
-        if let Some(o) = v.as_object_mut() {
-            o.insert("slam".into(), slam);
+        ResultsFile {
+            benchmark: Some(self.clone()),
+            slam,
         }
-        let mut s = serde_json::to_string_pretty(&v).map_err(json)?;
-        s.push('\n');
-        Ok(s)
+        .to_json()
     }
 
     /// Parses `results.json` text.

@@ -18,6 +18,7 @@ use std::time::Instant;
 
 /// One row of `"slam"` in results.json.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct SlamRow {
     /// Dataset name (`benchmark`, `intel-corrected`, …; a beam-step variant adds
     /// ` step=180/(n-1)` or ` step=180/n`).
@@ -54,8 +55,15 @@ pub struct SlamRow {
     pub success_rate: f64,
     /// Least-squares slope (through the origin) of estimated against reference
     /// rotation between consecutive scans, over the successful pairs (1 when the
-    /// beam step is right; a step wrong by a factor k gives about k).
+    /// beam step is right; a step wrong by a factor k gives about k). NaN (`null` in
+    /// JSON) when no pair succeeded with a rotation.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rotation_slope: f64,
+}
+
+/// JSON writes NaN as `null`: read it back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// A dataset ready for mapping: scans with their lines and reference poses.

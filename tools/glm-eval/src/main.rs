@@ -12,6 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+mod names;
 mod slam;
 mod tune;
 
@@ -72,7 +73,7 @@ struct BenchArgs {
     scans: Option<usize>,
     /// Comma-separated registry names (default: every registered extractor).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
-    methods: Option<Vec<String>>,
+    methods: Option<Vec<names::ExtractorName>>,
     /// World file (glm-sim JSON) instead of the embedded benchmark world.
     #[arg(long, value_name = "W.json", requires = "trajectory")]
     world: Option<PathBuf>,
@@ -208,11 +209,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         data.truncate(n);
     }
     let names: Vec<String> = match &a.methods {
-        Some(m) => m
-            .iter()
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .collect(),
+        Some(m) => m.iter().map(|n| n.0.to_string()).collect(),
         // Every registered extractor, in the registry's order: the methods of thesis
         // tables 3.1 and 5.4 (the order of issue 6), then the WSAC-GE ablations.
         None => glm_extract::names().iter().map(|n| n.to_string()).collect(),
@@ -325,7 +322,17 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     // Outputs.
     let results_path = a.out.join("results.json");
     let existing = std::fs::read_to_string(&results_path).ok();
-    let results_text = results.to_json_keeping_slam(existing.as_deref())?;
+    let results_text = match results.to_json_keeping_slam(existing.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            // An unreadable old file is replaced, as before; say that its rows go.
+            tracing::warn!(
+                "{}: {e}; it is overwritten without its slam rows",
+                results_path.display()
+            );
+            results.to_json()?
+        }
+    };
     write_atomic(&results_path, &results_text)?;
     write_atomic(
         &a.out.join("report.md"),

@@ -13,8 +13,10 @@
 //!   bearing, hence every rotation, by n/(n−1)).
 //! - One SVG per dataset and matcher (points grey, lines black, trajectory), and the
 //!   rows appended to `results.json` under `"slam"` (docs/formats.md).
+use crate::names::{ExtractorName, MatcherName};
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use glm_eval::ResultsFile;
 use glm_eval::report::write_atomic;
 use glm_eval::slam::{SlamDataset, SlamRow, map_figure, run_matcher};
 use glm_extract::{Extractor, Scan, extractor};
@@ -29,7 +31,7 @@ use std::path::{Path, PathBuf};
 pub struct SlamArgs {
     /// Comma-separated matcher names (default: every registered matcher).
     #[arg(long, value_name = "M,…", value_delimiter = ',')]
-    pub matcher: Option<Vec<String>>,
+    pub matcher: Option<Vec<MatcherName>>,
     /// One CARMEN log instead of every available dataset.
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
@@ -38,7 +40,7 @@ pub struct SlamArgs {
     pub out: PathBuf,
     /// Line extractor (glm-extract registry name) for the GLMs.
     #[arg(long, value_name = "NAME", default_value = "wsac-ge")]
-    pub extractor: String,
+    pub extractor: ExtractorName,
     /// Use only the first N scans of each dataset.
     #[arg(long, value_name = "N")]
     pub scans: Option<usize>,
@@ -151,26 +153,12 @@ fn slug(s: &str) -> String {
 
 /// Appends (replacing rows with the same dataset and matcher) to `results.json`.
 fn append_results(path: &Path, rows: &[SlamRow]) -> Result<()> {
-    let mut doc: serde_json::Value = match std::fs::read_to_string(path) {
-        Ok(t) => serde_json::from_str(&t).with_context(|| format!("parsing {path:?}"))?,
-        Err(_) => serde_json::json!({}),
+    let mut file = match std::fs::read_to_string(path) {
+        Ok(t) => ResultsFile::from_json(&t).with_context(|| format!("parsing {path:?}"))?,
+        Err(_) => ResultsFile::default(),
     };
-    let obj = doc
-        .as_object_mut()
-        .context("results.json is not a JSON object")?;
-    let mut existing: Vec<serde_json::Value> = obj
-        .get("slam")
-        .and_then(|v| v.as_array().cloned())
-        .unwrap_or_default();
-    for r in rows {
-        existing.retain(|v| {
-            v.get("dataset").and_then(|d| d.as_str()) != Some(&r.dataset)
-                || v.get("matcher").and_then(|d| d.as_str()) != Some(&r.matcher)
-        });
-        existing.push(serde_json::to_value(r)?);
-    }
-    obj.insert("slam".into(), serde_json::Value::Array(existing));
-    write_atomic(path, &serde_json::to_string_pretty(&doc)?)?;
+    file.put_slam_rows(rows);
+    write_atomic(path, &file.to_json()?)?;
     Ok(())
 }
 
@@ -184,7 +172,7 @@ fn log_name(path: &Path) -> String {
 /// `glm-eval slam`.
 pub fn run(args: &SlamArgs) -> Result<()> {
     let matchers: Vec<String> = match &args.matcher {
-        Some(m) => m.clone(),
+        Some(m) => m.iter().map(|n| n.0.to_string()).collect(),
         None => MATCHER_NAMES.iter().map(|s| s.to_string()).collect(),
     };
     for m in &matchers {
@@ -192,7 +180,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     }
     // One extractor for every dataset, made before any log is read: a mistyped name
     // is refused (the error lists the registry) rather than replaced by another.
-    let ex = extractor(&args.extractor).context("--extractor")?;
+    let ex = extractor(args.extractor.0).context("--extractor")?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {:?}", args.out))?;
     let mut logs: Vec<PathBuf> = Vec::new();
     let mut datasets: Vec<SlamDataset> = Vec::new();

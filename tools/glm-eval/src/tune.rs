@@ -7,6 +7,7 @@ use glm_eval::report::write_atomic;
 use glm_eval::report::{Table, display_name};
 use glm_eval::{Dataset, MethodResult, dataset_from_simulation, run_method};
 use glm_extract::*;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Arguments of `glm-eval tune`.
@@ -23,7 +24,7 @@ pub struct TuneArgs {
     pub scans: Option<usize>,
     /// Comma-separated methods to tune (default: every tunable method).
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
-    pub methods: Option<Vec<String>>,
+    pub methods: Option<Vec<crate::names::TunableMethod>>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -223,24 +224,64 @@ fn knobs() -> Vec<Knob> {
     ]
 }
 
+/// The methods with a knob, in knob order.
+pub fn tunable_methods() -> Vec<&'static str> {
+    knobs().iter().map(|k| k.method).collect()
+}
+
 /// A tuned method: (method, parameter, chosen value, extractor).
 pub type Tuned = (String, String, f64, Box<dyn Extractor>);
+
+/// One method of `tune.json` (docs/formats.md). Fields are in alphabetical order, the
+/// order the file has always had.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TuneEntry {
+    /// The value chosen.
+    pub chosen: f64,
+    /// The registry default of the parameter.
+    pub default: f64,
+    /// Registry name of the method.
+    pub method: String,
+    /// The parameter swept, with its unit.
+    pub parameter: String,
+    /// The scores at every grid value, in grid order.
+    pub sweep: Vec<SweepPoint>,
+}
+
+/// The scores of one grid value of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepPoint {
+    /// Assertiveness (precision).
+    pub assertiveness: f64,
+    /// F1 of assertiveness and recall.
+    pub f1: f64,
+    /// Mean |Δr| (mm); `null` without a correspondence.
+    pub mean_abs_dr_mm: Option<f64>,
+    /// Recall.
+    pub recall: f64,
+    /// The parameter value.
+    pub value: f64,
+}
 
 /// The extractors a `tune.json` chose: (method, parameter, value, extractor) for every
 /// entry whose method has a knob.
 pub fn tuned_extractors(tune_json: &str) -> Result<Vec<Tuned>> {
-    let v: serde_json::Value = serde_json::from_str(tune_json).context("tune.json")?;
+    let entries: Vec<TuneEntry> = serde_json::from_str(tune_json).context("tune.json")?;
     let all = knobs();
     let mut out = Vec::new();
-    for e in v.as_array().context("tune.json: expected an array")? {
-        let (Some(m), Some(c)) = (e["method"].as_str(), e["chosen"].as_f64()) else {
-            bail!("tune.json: entries need \"method\" and \"chosen\"");
-        };
+    for e in entries {
         let k = all
             .iter()
-            .find(|k| k.method == m)
-            .with_context(|| format!("tune.json: no knob for {m:?}"))?;
-        out.push((m.to_string(), k.parameter.to_string(), c, (k.build)(c)?));
+            .find(|k| k.method == e.method)
+            .with_context(|| format!("tune.json: no knob for {:?}", e.method))?;
+        out.push((
+            e.method,
+            k.parameter.to_string(),
+            e.chosen,
+            (k.build)(e.chosen)?,
+        ));
     }
     Ok(out)
 }
@@ -283,8 +324,8 @@ pub fn run(args: &TuneArgs) -> Result<String> {
             .iter()
             .map(|n| {
                 all.iter()
-                    .find(|k| k.method == n.trim())
-                    .with_context(|| format!("no tuning knob for method {n:?}"))
+                    .find(|k| k.method == n.0)
+                    .with_context(|| format!("no tuning knob for method {:?}", n.0))
             })
             .collect::<Result<_>>()?,
         None => all.iter().collect(),
@@ -303,9 +344,13 @@ pub fn run(args: &TuneArgs) -> Result<String> {
                 .install(|| run_method(e.as_ref(), &data, args.seed, &|| {}))
                 .result;
             bar.inc(1);
-            sweep.push(serde_json::json!({"value": v, "f1": r.f1,
-                "assertiveness": r.assertiveness, "recall": r.recall,
-                "mean_abs_dr_mm": r.mean_abs_dr_mm}));
+            sweep.push(SweepPoint {
+                assertiveness: r.assertiveness,
+                f1: r.f1,
+                mean_abs_dr_mm: r.mean_abs_dr_mm,
+                recall: r.recall,
+                value: v,
+            });
             if (v - k.default).abs() < 1e-12 {
                 at_default = Some(r.clone());
             }
@@ -326,10 +371,13 @@ pub fn run(args: &TuneArgs) -> Result<String> {
             format!("{:.3}", r.f1),
             r.mean_abs_dr_mm.map_or("—".into(), |x| format!("{x:.2}")),
         ]);
-        json.push(
-            serde_json::json!({"method": k.method, "parameter": k.parameter,
-            "default": k.default, "chosen": v, "sweep": sweep}),
-        );
+        json.push(TuneEntry {
+            chosen: v,
+            default: k.default,
+            method: k.method.to_string(),
+            parameter: k.parameter.to_string(),
+            sweep,
+        });
     }
     bar.finish_and_clear();
     let table = Table {

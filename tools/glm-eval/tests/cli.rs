@@ -217,11 +217,12 @@ fn tune_sweeps_on_a_tuning_seed_and_its_choice_can_be_used() {
 fn benchmark_keeps_the_slam_rows_of_an_existing_results_json() {
     let out = tmp("slamrows");
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(
-        out.join("results.json"),
-        r#"{"slam": [{"dataset": "intel", "matcher": "glm"}]}"#,
-    )
-    .unwrap();
+    let row = r#"{"dataset": "intel", "matcher": "glm", "guess": "constant-velocity",
+        "scans": 2, "rpe_trans_mean_m": 0.01, "rpe_trans_std_m": 0.0, "rpe_rot_mean_deg": 0.1,
+        "rpe_rot_std_deg": 0.0, "rpe_all_trans_mean_m": 0.01, "rpe_all_rot_mean_deg": 0.1,
+        "ate_m": null, "mean_ms": 1.0, "max_ms": 1.0, "extract_mean_ms": 0.2, "failures": 0,
+        "success_rate": 1.0, "rotation_slope": null}"#;
+    std::fs::write(out.join("results.json"), format!(r#"{{"slam": [{row}]}}"#)).unwrap();
     let o = bin()
         .args(["--json", "--scans", "2", "--methods", "lt", "--out"])
         .arg(&out)
@@ -235,6 +236,32 @@ fn benchmark_keeps_the_slam_rows_of_an_existing_results_json() {
         glm_eval::Results::from_json(&std::fs::read_to_string(out.join("results.json")).unwrap())
             .unwrap();
     assert_eq!(r.scans, 2);
+    // `slam` adds its rows beside the benchmark's results; both stay.
+    let o = bin()
+        .args(["slam", "--matcher", "icp", "--scans", "3", "--out"])
+        .arg(&out)
+        .args(["--data", "/nonexistent"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("results.json")).unwrap();
+    let f = glm_eval::ResultsFile::from_json(&text).unwrap();
+    assert_eq!(f.benchmark.unwrap().methods[0].name, "lt");
+    let rows: Vec<(&str, &str)> = f
+        .slam
+        .iter()
+        .map(|r| (r.dataset.as_str(), r.matcher.as_str()))
+        .collect();
+    assert_eq!(rows, [("intel", "glm"), ("benchmark", "icp")]);
+    // An unreadable results.json is refused by `slam` (it would lose the file).
+    std::fs::write(out.join("results.json"), "[1]").unwrap();
+    let o = bin()
+        .args(["slam", "--matcher", "icp", "--scans", "3", "--out"])
+        .arg(&out)
+        .args(["--data", "/nonexistent"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&out);
 }
 
