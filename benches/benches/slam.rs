@@ -88,7 +88,7 @@ fn keyframes(c: &mut Criterion) {
             ..KeyframeOptions::default()
         };
         g.bench_function(name, |b| {
-            b.iter(|| Keyframe::with_options(black_box(scan), lines, &o))
+            b.iter(|| Keyframe::with_options(black_box(scan), lines, &o).expect("valid options"))
         });
     }
     g.finish();

@@ -50,6 +50,9 @@ pub enum EvalError {
     /// A scan could not be built (its geometry or readings are invalid).
     #[error(transparent)]
     Scan(#[from] glm_extract::ScanError),
+    /// The options of a glm-slam matcher or mapper are invalid.
+    #[error(transparent)]
+    SlamOptions(#[from] glm_slam::OptionsError),
     /// The matcher name is not registered in glm-slam.
     #[error(transparent)]
     UnknownMatcher(#[from] glm_slam::UnknownMatcher),

@@ -151,6 +151,7 @@ impl Dataset {
         visibility: VisibilityOptions,
     ) -> Result<Dataset, EvalError> {
         let scorer = Scorer::new(walls, score)?;
+        visibility.validate()?;
         for (i, c) in cases.iter_mut().enumerate() {
             let walls = scorer.walls_in_sensor(&c.world_from_sensor);
             c.visible = visible_walls(&walls, c.scan.angles(), &c.beams, &visibility).map_err(

@@ -109,7 +109,9 @@ impl Default for ScoreOptions {
 }
 
 impl ScoreOptions {
-    /// Checks that every threshold is finite and non-negative (and the overlap ≤ 1).
+    /// Checks that every threshold is finite and non-negative (and the overlap ≤ 1),
+    /// and that the similarity's scales are finite and positive and its threshold in
+    /// [0, 1] (`similarity.c_alpha`, `similarity.c_r`, `similarity.min_similarity`).
     ///
     /// ```
     /// let o = glm_eval::ScoreOptions { max_d_r: f64::NAN, ..Default::default() };
@@ -133,6 +135,21 @@ impl ScoreOptions {
             return Err(EvalError::BadOption {
                 field: "min_overlap",
                 reason: "must be at most 1",
+            });
+        }
+        let s = &self.similarity;
+        for (v, field) in [(s.c_alpha, "similarity.c_alpha"), (s.c_r, "similarity.c_r")] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(EvalError::BadOption {
+                    field,
+                    reason: "must be finite and positive",
+                });
+            }
+        }
+        if !(0.0..=1.0).contains(&s.min_similarity) {
+            return Err(EvalError::BadOption {
+                field: "similarity.min_similarity",
+                reason: "must lie in [0, 1]",
             });
         }
         Ok(())

@@ -157,7 +157,7 @@ pub fn run_matcher(
         motion_model: MotionModel::ConstantVelocity,
         ..MapperOptions::default()
     };
-    let mut mapper = Mapper::new(m, opts);
+    let mut mapper = Mapper::new(m, opts)?;
     let mut times = Vec::with_capacity(d.scans.len());
     for (i, (scan, lines)) in d.scans.iter().enumerate() {
         let odom = d.odometry.as_ref().map(|o| o[i]);

@@ -32,6 +32,31 @@ impl Default for VisibilityOptions {
     }
 }
 
+impl VisibilityOptions {
+    /// Checks `min_readings` ≥ 1 and `min_length` finite and non-negative.
+    ///
+    /// ```
+    /// let o = glm_eval::VisibilityOptions { min_readings: 0, ..Default::default() };
+    /// assert!(o.validate().unwrap_err().to_string().contains("min_readings"));
+    /// assert!(glm_eval::VisibilityOptions::default().validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), EvalError> {
+        if self.min_readings == 0 {
+            return Err(EvalError::BadOption {
+                field: "min_readings",
+                reason: "must be at least 1",
+            });
+        }
+        if !(self.min_length.is_finite() && self.min_length >= 0.0) {
+            return Err(EvalError::BadOption {
+                field: "min_length",
+                reason: "must be finite and non-negative",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The truth of one beam: whether its reading is a case-C (normal) reading and the
 /// label of the wall the beam truly hits (none when it hits nothing).
 ///
@@ -90,6 +115,7 @@ pub fn visible_walls(
     beams: &[BeamTruth],
     options: &VisibilityOptions,
 ) -> Result<Vec<u32>, EvalError> {
+    options.validate()?;
     if angles.len() != beams.len() {
         return Err(EvalError::TruthLength {
             scan: 0,

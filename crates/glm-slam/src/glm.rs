@@ -5,6 +5,7 @@ use crate::keyframe::NO_LINE;
 use crate::matcher::{
     Step, check_inputs, converged, enough_pairs, iterate, nearest_pairs, pose_change, robust_scale,
 };
+use crate::options::{OptionsError, loss, non_negative, positive};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Pose2, RobustLoss};
 
@@ -62,6 +63,36 @@ impl Default for GlmOptions {
 pub struct GlmMatcher {
     /// The options.
     pub options: GlmOptions,
+}
+
+impl GlmOptions {
+    /// Checks every field (a loss with a positive k, `sigma_floor` positive, the re-association distances non-negative); errors name the field.
+    ///
+    /// ```
+    /// let mut o = glm_slam::GlmOptions::default();
+    /// o.local.max_iterations = 0;
+    /// assert_eq!(o.validate().unwrap_err().field, "local.max_iterations");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.local.validate().map_err(|e| e.within("local"))?;
+        loss("loss", &self.loss)?;
+        positive("sigma_floor", self.sigma_floor)?;
+        non_negative("reassociate_translation", self.reassociate_translation)?;
+        non_negative("reassociate_rotation", self.reassociate_rotation)
+    }
+}
+
+impl GlmMatcher {
+    /// A matcher with `options`, after [`GlmOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{GlmMatcher, GlmOptions, ScanMatcher};
+    /// assert_eq!(GlmMatcher::new(GlmOptions::default()).unwrap().name(), "glm");
+    /// ```
+    pub fn new(options: GlmOptions) -> Result<GlmMatcher, OptionsError> {
+        options.validate()?;
+        Ok(GlmMatcher { options })
+    }
 }
 
 impl ScanMatcher for GlmMatcher {

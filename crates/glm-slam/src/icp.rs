@@ -1,6 +1,7 @@
 //! `icp`: point-to-point ICP with a distance gate and trimming (SPEC §5, thesis alg. 2;
 //! Besl & McKay 1992, Zhang 1994).
 use crate::matcher::{Step, check_inputs, enough_pairs, iterate, nearest_pairs, trim_limit};
+use crate::options::{OptionsError, fraction};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToPoint, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -53,6 +54,33 @@ impl Default for IcpOptions {
 pub struct Icp {
     /// The options.
     pub options: IcpOptions,
+}
+
+impl IcpOptions {
+    /// Checks every field (`trim` in (0, 1]); errors name the field.
+    ///
+    /// ```
+    /// let mut o = glm_slam::IcpOptions::default();
+    /// o.local.max_iterations = 0;
+    /// assert_eq!(o.validate().unwrap_err().field, "local.max_iterations");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.local.validate().map_err(|e| e.within("local"))?;
+        fraction("trim", self.trim)
+    }
+}
+
+impl Icp {
+    /// A matcher with `options`, after [`IcpOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Icp, IcpOptions, ScanMatcher};
+    /// assert_eq!(Icp::new(IcpOptions::default()).unwrap().name(), "icp");
+    /// ```
+    pub fn new(options: IcpOptions) -> Result<Icp, OptionsError> {
+        options.validate()?;
+        Ok(Icp { options })
+    }
 }
 
 impl ScanMatcher for Icp {

@@ -1,6 +1,7 @@
 //! A scan prepared for matching: its valid points, their nearest-neighbour index,
 //! local tangent normals, and its GLM (SPEC §5).
 use crate::nn::{BearingIndex, KdIndex, NearestNeighbour, NnKind};
+use crate::options::{OptionsError, at_least, positive};
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Line, Moments, Point2, Segment};
 
@@ -31,6 +32,19 @@ impl Default for KeyframeOptions {
             normal_half_window: 2,
             normal_max_distance: 0.25,
         }
+    }
+}
+
+impl KeyframeOptions {
+    /// Checks `normal_half_window` ≥ 1 and `normal_max_distance` positive.
+    ///
+    /// ```
+    /// let o = glm_slam::KeyframeOptions { normal_half_window: 0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "normal_half_window");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        at_least("normal_half_window", self.normal_half_window, 1)?;
+        positive("normal_max_distance", self.normal_max_distance)
     }
 }
 
@@ -74,7 +88,7 @@ pub struct Keyframe {
 impl Keyframe {
     /// A keyframe of `scan` with its line map (use an empty map when there is none).
     pub fn new(scan: &Scan, lines: &LineMap) -> Keyframe {
-        Keyframe::with_options(scan, lines, &KeyframeOptions::default())
+        Keyframe::build(scan, lines, &KeyframeOptions::default())
     }
 
     /// A keyframe without lines (enough for `icp`, `tangent`, `pca-lorentz`).
@@ -87,8 +101,25 @@ impl Keyframe {
         Keyframe::new(scan, &LineMap::new())
     }
 
-    /// A keyframe with explicit options.
-    pub fn with_options(scan: &Scan, lines: &LineMap, opts: &KeyframeOptions) -> Keyframe {
+    /// A keyframe with explicit options, after [`KeyframeOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Keyframe, KeyframeOptions};
+    /// let s = glm_extract::Scan::from_points(&[glm_fit::Point2::new(1.0, 0.0)]).unwrap();
+    /// let bad = KeyframeOptions { normal_max_distance: f64::NAN, ..Default::default() };
+    /// assert!(Keyframe::with_options(&s, &Default::default(), &bad).is_err());
+    /// ```
+    pub fn with_options(
+        scan: &Scan,
+        lines: &LineMap,
+        opts: &KeyframeOptions,
+    ) -> Result<Keyframe, OptionsError> {
+        opts.validate()?;
+        Ok(Keyframe::build(scan, lines, opts))
+    }
+
+    /// [`Keyframe::with_options`] with options already validated.
+    pub(crate) fn build(scan: &Scan, lines: &LineMap, opts: &KeyframeOptions) -> Keyframe {
         let valid = scan.valid_indices();
         let n = valid.len();
         let mut x = Vec::with_capacity(n);

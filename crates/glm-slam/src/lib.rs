@@ -25,6 +25,11 @@
 //! - [`Mapper`] ([`MapperOptions`], [`MotionModel`]): chain registration, trajectory,
 //!   decimated point map, global line map ([`GlobalLine`]).
 //!
+//! # Options
+//! Every options struct has `validate()`, and every matcher and the mapper a
+//! fallible constructor (`Icp::new`, …, `Mapper::new`): an invalid value is an
+//! [`OptionsError`] naming the field.
+//!
 //! # Metrics
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
@@ -57,6 +62,7 @@ mod mapper;
 mod matcher;
 mod metrics;
 mod nn;
+mod options;
 mod pca_lorentz;
 mod registry;
 mod solve;
@@ -71,6 +77,7 @@ pub use mapper::{GlobalLine, Mapper, MapperOptions, MapperStep, MotionModel};
 pub use matcher::{Alignment, LocalOptions, ScanMatcher};
 pub use metrics::{PoseError, ate, mean_std, relative, rpe};
 pub use nn::{BearingIndex, KdIndex, NearestNeighbour, NnKind};
+pub use options::OptionsError;
 pub use pca_lorentz::{PcaLorentz, PcaLorentzOptions};
 pub use registry::{MATCHER_NAMES, UnknownMatcher, matcher};
 pub use solve::{PointToLine, PointToPoint};

@@ -3,6 +3,7 @@
 //! GLMs, scored by line consensus, then refined by a local matcher (`lines+glm`,
 //! `lines+icp`, …).
 use crate::matcher::pose_change;
+use crate::options::{OptionsError, at_least, non_negative, positive};
 use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
 use glm_fit::{Line, LineSimilarity, Pose2, wrap_angle};
 use std::f64::consts::PI;
@@ -58,6 +59,31 @@ impl Default for LineInitOptions {
             screen_distance: 0.2,
             candidates: 5,
         }
+    }
+}
+
+impl LineInitOptions {
+    /// Checks every field: at least 2 current and 2 reference lines (a hypothesis
+    /// needs a pair), at least one screened hypothesis and one candidate, angles and
+    /// distances finite (tolerances, limits and the screening distance positive,
+    /// `min_segment_length` and `min_pair_angle` non-negative).
+    ///
+    /// ```
+    /// let o = glm_slam::LineInitOptions { candidates: 0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "candidates");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        at_least("max_current_lines", self.max_current_lines, 2)?;
+        at_least("max_reference_lines", self.max_reference_lines, 2)?;
+        non_negative("min_segment_length", self.min_segment_length)?;
+        non_negative("min_pair_angle", self.min_pair_angle)?;
+        positive("angle_tolerance", self.angle_tolerance)?;
+        positive("distance_tolerance", self.distance_tolerance)?;
+        positive("max_translation", self.max_translation)?;
+        positive("max_rotation", self.max_rotation)?;
+        at_least("screened", self.screened, 1)?;
+        positive("screen_distance", self.screen_distance)?;
+        at_least("candidates", self.candidates, 1)
     }
 }
 
@@ -250,7 +276,7 @@ fn consensus(refs: &[RefLine], current: &Keyframe, pose: &Pose2, opts: &LineInit
 ///
 /// ```
 /// use glm_slam::{GlmMatcher, LineInitOptions, LinesThen, ScanMatcher};
-/// let m = LinesThen::new(Box::new(GlmMatcher::default()), LineInitOptions::default());
+/// let m = LinesThen::new(Box::new(GlmMatcher::default()), LineInitOptions::default()).unwrap();
 /// assert_eq!(m.name(), "lines+glm");
 /// ```
 pub struct LinesThen {
@@ -261,8 +287,23 @@ pub struct LinesThen {
 }
 
 impl LinesThen {
-    /// `lines+<local>`.
-    pub fn new(local: Box<dyn ScanMatcher>, options: LineInitOptions) -> LinesThen {
+    /// `lines+<local>`, after [`LineInitOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Icp, LineInitOptions, LinesThen};
+    /// let bad = LineInitOptions { screen_distance: 0.0, ..Default::default() };
+    /// assert!(LinesThen::new(Box::new(Icp::default()), bad).is_err());
+    /// ```
+    pub fn new(
+        local: Box<dyn ScanMatcher>,
+        options: LineInitOptions,
+    ) -> Result<LinesThen, OptionsError> {
+        options.validate()?;
+        Ok(LinesThen::build(local, options))
+    }
+
+    /// [`LinesThen::new`] with options already validated.
+    pub(crate) fn build(local: Box<dyn ScanMatcher>, options: LineInitOptions) -> LinesThen {
         LinesThen {
             name: format!("lines+{}", local.name()),
             local,

@@ -2,6 +2,7 @@
 //! scan fixes the world frame; each next scan is aligned to the previous one starting
 //! from odometry (or a constant-velocity guess), the relative motions are composed,
 //! and the scan's points and lines are added to the global maps.
+use crate::options::{OptionsError, non_negative, positive, similarity, unit};
 use crate::{Alignment, Keyframe, KeyframeOptions, MatchError, ScanMatcher};
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Line, LineSimilarity, Moments, Point2, Pose2, Segment};
@@ -60,6 +61,24 @@ impl Default for MapperOptions {
     }
 }
 
+impl MapperOptions {
+    /// Checks every field: `point_resolution` positive, `line_similarity` (scales
+    /// positive, threshold in [0, 1]), `max_line_gap` non-negative,
+    /// `min_inlier_ratio` in [0, 1], and the keyframe options.
+    ///
+    /// ```
+    /// let o = glm_slam::MapperOptions { min_inlier_ratio: 1.5, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "min_inlier_ratio");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        positive("point_resolution", self.point_resolution)?;
+        similarity("line_similarity", &self.line_similarity)?;
+        non_negative("max_line_gap", self.max_line_gap)?;
+        unit("min_inlier_ratio", self.min_inlier_ratio)?;
+        self.keyframe.validate().map_err(|e| e.within("keyframe"))
+    }
+}
+
 /// A line of the global map: world frame, fitted to all the points of the scan lines
 /// merged into it.
 #[derive(Debug, Clone)]
@@ -105,7 +124,7 @@ pub struct MapperStep {
 /// let mut lines = LineMap::new();
 /// lines.push_fitted(&scan, 0..50, 0.01).unwrap();
 /// lines.push_fitted(&scan, 50..100, 0.01).unwrap();
-/// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default());
+/// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default()).unwrap();
 /// m.add(&scan, &lines, None);
 /// let step = m.add(&scan, &lines, None);
 /// assert!(step.accepted);
@@ -128,9 +147,19 @@ pub struct Mapper {
 }
 
 impl Mapper {
-    /// A mapper registering with `matcher`.
-    pub fn new(matcher: Box<dyn ScanMatcher>, options: MapperOptions) -> Mapper {
-        Mapper {
+    /// A mapper registering with `matcher`, after [`MapperOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Mapper, MapperOptions, matcher};
+    /// let bad = MapperOptions { point_resolution: 0.0, ..Default::default() };
+    /// assert!(Mapper::new(matcher("icp").unwrap(), bad).is_err());
+    /// ```
+    pub fn new(
+        matcher: Box<dyn ScanMatcher>,
+        options: MapperOptions,
+    ) -> Result<Mapper, OptionsError> {
+        options.validate()?;
+        Ok(Mapper {
             matcher,
             options,
             trajectory: Vec::new(),
@@ -142,13 +171,13 @@ impl Mapper {
             lines: Vec::new(),
             failures: 0,
             line_points: Vec::new(),
-        }
+        })
     }
 
     /// Registers the next scan with its line map and, when the log has it, its
     /// odometry pose (`odom_from_robot`; only differences between scans are used).
     pub fn add(&mut self, scan: &Scan, lines: &LineMap, odometry: Option<Pose2>) -> MapperStep {
-        let kf = Keyframe::with_options(scan, lines, &self.options.keyframe);
+        let kf = Keyframe::build(scan, lines, &self.options.keyframe);
         let index = self.trajectory.len();
         let odometry = odometry.filter(|o| o.is_finite());
         let mut step = MapperStep {
@@ -302,7 +331,7 @@ impl Mapper {
     /// let mut lines = LineMap::new();
     /// lines.push_fitted(&scan, 0..50, 0.01).unwrap();
     /// lines.push_fitted(&scan, 50..100, 0.01).unwrap();
-    /// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default());
+    /// let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default()).unwrap();
     /// m.add(&scan, &lines, None);
     /// assert_eq!(m.confirmed_lines().count(), 0);
     /// m.add(&scan, &lines, None);

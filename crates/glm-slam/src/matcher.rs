@@ -1,5 +1,6 @@
 //! The scan-matcher trait, its result, and what the local matchers share: options,
 //! the association step, the iteration loop and the final assessment (SPEC §5).
+use crate::options::{OptionsError, at_least, non_negative, positive, unit};
 use crate::{Keyframe, MatchError, PointToLine};
 use glm_fit::{Pose2, Vector2};
 use nalgebra::Matrix3;
@@ -123,6 +124,25 @@ impl Default for LocalOptions {
             inlier_distance: 0.1,
             degenerate_ratio: 0.02,
         }
+    }
+}
+
+impl LocalOptions {
+    /// Checks every field: at least one iteration; `gate` and `inlier_distance`
+    /// positive; tolerances non-negative; `degenerate_ratio` in [0, 1]
+    /// (`min_correspondences` takes any value: fewer than 3 count as 3).
+    ///
+    /// ```
+    /// let o = glm_slam::LocalOptions { gate: -1.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "gate");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        at_least("max_iterations", self.max_iterations, 1)?;
+        positive("gate", self.gate)?;
+        non_negative("tolerance_translation", self.tolerance_translation)?;
+        non_negative("tolerance_rotation", self.tolerance_rotation)?;
+        positive("inlier_distance", self.inlier_distance)?;
+        unit("degenerate_ratio", self.degenerate_ratio)
     }
 }
 

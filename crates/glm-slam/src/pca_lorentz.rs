@@ -2,6 +2,7 @@
 //! neighbours and a Lorentzian (Cauchy) IRLS, the thesis's predecessor (SPEC §5;
 //! Arellano 2005).
 use crate::matcher::{Step, TangentPair, check_inputs, iterate, robust_scale, tangent_pairs};
+use crate::options::{OptionsError, at_least, loss, positive};
 use crate::{Alignment, KdIndex, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::{Moments, Pose2, RobustLoss};
 
@@ -50,6 +51,35 @@ impl Default for PcaLorentzOptions {
 pub struct PcaLorentz {
     /// The options.
     pub options: PcaLorentzOptions,
+}
+
+impl PcaLorentzOptions {
+    /// Checks every field (at least 2 `neighbours`, a loss with a positive k, `sigma_floor` positive); errors name the field.
+    ///
+    /// ```
+    /// let mut o = glm_slam::PcaLorentzOptions::default();
+    /// o.local.max_iterations = 0;
+    /// assert_eq!(o.validate().unwrap_err().field, "local.max_iterations");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.local.validate().map_err(|e| e.within("local"))?;
+        at_least("neighbours", self.neighbours, 2)?;
+        loss("loss", &self.loss)?;
+        positive("sigma_floor", self.sigma_floor)
+    }
+}
+
+impl PcaLorentz {
+    /// A matcher with `options`, after [`PcaLorentzOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{PcaLorentz, PcaLorentzOptions, ScanMatcher};
+    /// assert_eq!(PcaLorentz::new(PcaLorentzOptions::default()).unwrap().name(), "pca-lorentz");
+    /// ```
+    pub fn new(options: PcaLorentzOptions) -> Result<PcaLorentz, OptionsError> {
+        options.validate()?;
+        Ok(PcaLorentz { options })
+    }
 }
 
 impl ScanMatcher for PcaLorentz {

@@ -39,7 +39,7 @@ pub fn matcher(name: &str) -> Result<Box<dyn ScanMatcher>, UnknownMatcher> {
     };
     if let Some(rest) = name.strip_prefix("lines+") {
         if let Some(m) = local(rest) {
-            return Ok(Box::new(LinesThen::new(m, LineInitOptions::default())));
+            return Ok(Box::new(LinesThen::build(m, LineInitOptions::default())));
         }
     } else if let Some(m) = local(name) {
         return Ok(m);

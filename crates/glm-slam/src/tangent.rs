@@ -1,5 +1,6 @@
 //! `tangent`: point-to-tangent ICP (SPEC §5; Chen & Medioni 1991).
 use crate::matcher::{Step, TangentPair, check_inputs, iterate, tangent_pairs, trim_limit};
+use crate::options::{OptionsError, fraction};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, PointToLine, ScanMatcher};
 use glm_fit::Pose2;
 
@@ -39,6 +40,33 @@ impl Default for TangentOptions {
 pub struct Tangent {
     /// The options.
     pub options: TangentOptions,
+}
+
+impl TangentOptions {
+    /// Checks every field (`trim` in (0, 1]); errors name the field.
+    ///
+    /// ```
+    /// let mut o = glm_slam::TangentOptions::default();
+    /// o.local.max_iterations = 0;
+    /// assert_eq!(o.validate().unwrap_err().field, "local.max_iterations");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.local.validate().map_err(|e| e.within("local"))?;
+        fraction("trim", self.trim)
+    }
+}
+
+impl Tangent {
+    /// A matcher with `options`, after [`TangentOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Tangent, TangentOptions, ScanMatcher};
+    /// assert_eq!(Tangent::new(TangentOptions::default()).unwrap().name(), "tangent");
+    /// ```
+    pub fn new(options: TangentOptions) -> Result<Tangent, OptionsError> {
+        options.validate()?;
+        Ok(Tangent { options })
+    }
 }
 
 impl ScanMatcher for Tangent {

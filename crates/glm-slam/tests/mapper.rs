@@ -33,7 +33,7 @@ fn mapper_on_50_scans_stays_within_5_cm_ate() {
     let dead_reckoning = ate(&odom, &truth).unwrap();
     let mut rng = rng_from_seed(9);
     for name in ["glm", "lines+glm"] {
-        let mut m = Mapper::new(matcher(name).unwrap(), MapperOptions::default());
+        let mut m = Mapper::new(matcher(name).unwrap(), MapperOptions::default()).unwrap();
         for (t, o) in truth.iter().zip(&odom) {
             let scan = cast(&walls, *t, 0.01, &mut rng);
             m.add(&scan, &lines_of(&scan), Some(*o));
@@ -66,7 +66,7 @@ fn mapper_without_odometry_uses_constant_velocity() {
         motion_model: MotionModel::ConstantVelocity,
         ..MapperOptions::default()
     };
-    let mut m = Mapper::new(matcher("glm").unwrap(), opts);
+    let mut m = Mapper::new(matcher("glm").unwrap(), opts).unwrap();
     for (i, t) in truth.iter().enumerate() {
         let scan = cast(&walls, *t, 0.01, &mut rng);
         let step = m.add(&scan, &lines_of(&scan), None);

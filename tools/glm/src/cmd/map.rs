@@ -72,7 +72,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         motion_model: MotionModel::ConstantVelocity,
         ..MapperOptions::default()
     };
-    let mut mapper = Mapper::new(matcher, opts);
+    let mut mapper = Mapper::new(matcher, opts)?;
     let bar = progress(ctx, "mapping");
     let mut poses = Vec::new();
     let mut align_ms = 0.0;
