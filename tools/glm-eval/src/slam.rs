@@ -22,7 +22,7 @@ use glm_eval::slam::{SlamDataset, SlamRow, map_figure, run_matcher};
 use glm_extract::{Extractor, Scan, extractor};
 use glm_fit::Pose2;
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep};
-use glm_slam::{MATCHER_NAMES, Mapper, matcher};
+use glm_slam::{MATCHER_NAMES, Mapper};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -175,9 +175,6 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         Some(m) => m.iter().map(|n| n.0.to_string()).collect(),
         None => MATCHER_NAMES.iter().map(|s| s.to_string()).collect(),
     };
-    for m in &matchers {
-        matcher(m)?;
-    }
     // One extractor for every dataset, made before any log is read: a mistyped name
     // is refused (the error lists the registry) rather than replaced by another.
     let ex = extractor(args.extractor.0).context("--extractor")?;

@@ -191,6 +191,17 @@ fn tune_sweeps_on_a_tuning_seed_and_its_choice_can_be_used() {
             .unwrap()
             .contains("seed 1001")
     );
+    // Only methods with a tuning knob are accepted (clap lists them).
+    let o = bin()
+        .args(["tune", "--methods", "wsac-ge/window"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("wsac-ge/window") && err.contains("ransac+clus"),
+        "{err}"
+    );
     // The benchmark seed is refused for tuning.
     let o = bin()
         .args(["tune", "--seed", &glm_sim::BENCHMARK_SEED.to_string()])
