@@ -1,16 +1,17 @@
 //! Sequential RANSAC with SLD (SPEC §2.4, §1.3 [alg. 4–5]).
 //!
 //! On the remaining valid points: draw random pairs, keep the line through the pair
-//! with the most points within `t` (adaptive number of trials, eq. 2.29, via
-//! [`glm_fit::adaptive_trial_count`]); refit the winner by TLS on its inliers and
+//! with the most points within `t` (adaptive number of trials, eq. 2.29: glm-fit's
+//! [`SampleConsensus`](glm_fit::SampleConsensus) with
+//! [`RansacCost`](glm_fit::RansacCost)); refit the winner by TLS on its inliers and
 //! re-collect them; cut them into segments with SLD; accept the segments with enough
 //! points; remove the inliers; repeat until the best consensus is below
 //! `PostOptions::min_points`.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
-use glm_fit::NormalLine;
-use glm_fit::{GlmRng, Line, adaptive_trial_count};
-use rand::RngExt;
+use glm_fit::{
+    GlmRng, NormalLine, Point2, RansacCost, Refinement, SampleConsensus, Trials, UniformPairs,
+};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::ops::Range;
@@ -79,8 +80,7 @@ impl SequentialRansac {
 #[derive(Debug, Default)]
 struct Scratch {
     rem: Vec<usize>,
-    rx: Vec<f64>,
-    ry: Vec<f64>,
+    pts: Vec<Point2>,
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
     cands: Cands,
@@ -88,14 +88,6 @@ struct Scratch {
 
 thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::default();
-}
-
-#[inline]
-fn count_within(rx: &[f64], ry: &[f64], c: f64, s: f64, r: f64, t: f64) -> usize {
-    rx.iter()
-        .zip(ry)
-        .map(|(&x, &y)| usize::from((x * c + y * s - r).abs() <= t))
-        .sum()
 }
 
 impl Extractor for SequentialRansac {
@@ -111,43 +103,28 @@ impl Extractor for SequentialRansac {
             s.rem.clear();
             s.rem.extend_from_slice(scan.valid_indices());
             let min_points = o.post.min_points.max(2);
+            let consensus = SampleConsensus {
+                cost: RansacCost { threshold: o.t },
+                selector: UniformPairs,
+                trials: Trials::Adaptive {
+                    probability: o.probability,
+                    min_trials: 1,
+                    max_trials: o.max_trials,
+                },
+                refinement: Refinement::None,
+            };
             for _ in 0..o.max_lines {
                 let n = s.rem.len();
                 if n < min_points {
                     break;
                 }
-                s.rx.clear();
-                s.ry.clear();
-                s.rx.extend(s.rem.iter().map(|&i| x[i]));
-                s.ry.extend(s.rem.iter().map(|&i| y[i]));
-                let (mut best, mut best_line) = (0usize, None);
-                let mut trials = o.max_trials;
-                let mut j = 0;
-                while j < trials {
-                    j += 1;
-                    let a = rng.random_range(0..n);
-                    let mut b = rng.random_range(0..n - 1);
-                    if b >= a {
-                        b += 1;
-                    }
-                    let Ok(line) = Line::through_points(scan.point(s.rem[a]), scan.point(s.rem[b]))
-                    else {
-                        continue;
-                    };
-                    let (sn, c) = line.alpha().sin_cos();
-                    let k = count_within(&s.rx, &s.ry, c, sn, line.r(), o.t);
-                    if k > best {
-                        best = k;
-                        best_line = Some(line);
-                        let eps = 1.0 - best as f64 / n as f64;
-                        let m = adaptive_trial_count(o.probability, eps, 2).ceil();
-                        if m.is_finite() && (m as usize) < trials {
-                            trials = m as usize;
-                        }
-                    }
-                }
-                let Some(mut line) = best_line else { break };
-                if best < min_points {
+                s.pts.clear();
+                s.pts.extend(s.rem.iter().map(|&i| scan.point(i)));
+                let Ok(best) = consensus.search(&s.pts, None, rng, &mut ()) else {
+                    break;
+                };
+                let mut line = best.line;
+                if best.evaluation.inliers < min_points {
                     break;
                 }
                 for _ in 0..2 {
