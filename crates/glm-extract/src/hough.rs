@@ -8,8 +8,7 @@
 //! the strongest cell has fewer than `min_votes` votes.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
-use glm_fit::NormalLine;
-use glm_fit::{GlmRng, Line};
+use glm_fit::{GlmRng, HoughAccumulator, NormalLine};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::ops::Range;
@@ -82,9 +81,7 @@ impl HoughExtractor {
 
 #[derive(Debug, Default)]
 struct Scratch {
-    cos_sin: Vec<(f64, f64)>,
-    table_step: f64,
-    acc: Vec<u16>,
+    acc: HoughAccumulator,
     alive: Vec<bool>,
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
@@ -96,30 +93,6 @@ thread_local! {
 }
 
 /// Adds `delta` (±1) to the cells point (x, y) votes for.
-#[inline]
-fn vote(
-    acc: &mut [u16],
-    cos_sin: &[(f64, f64)],
-    n_r: usize,
-    inv_dr: f64,
-    x: f64,
-    y: f64,
-    add: bool,
-) {
-    for (k, &(c, s)) in cos_sin.iter().enumerate() {
-        let r = (x * c + y * s) * inv_dr;
-        if r > -0.5 {
-            let b = ((r + 0.5) as usize).min(n_r - 1);
-            let cell = &mut acc[k * n_r + b];
-            *cell = if add {
-                cell.saturating_add(1)
-            } else {
-                cell.saturating_sub(1)
-            };
-        }
-    }
-}
-
 impl Extractor for HoughExtractor {
     fn name(&self) -> &str {
         "ht"
@@ -131,48 +104,30 @@ impl Extractor for HoughExtractor {
             s.cands.clear();
             let v = scan.valid_indices();
             let (x, y) = (scan.x(), scan.y());
-            let ok = o.alpha_resolution > 0.0
-                && o.alpha_resolution.is_finite()
-                && o.r_resolution > 0.0
-                && o.r_resolution.is_finite();
-            if v.len() < 2 || !ok {
-                finalize(scan, &mut s.cands, &o.post, out);
-                return;
-            }
-            let n_alpha =
-                ((std::f64::consts::TAU / o.alpha_resolution).round() as usize).clamp(4, 100_000);
-            let step = std::f64::consts::TAU / n_alpha as f64;
-            if s.cos_sin.len() != n_alpha || s.table_step != step {
-                s.cos_sin.clear();
-                s.cos_sin.extend((0..n_alpha).map(|k| {
-                    let (sn, c) = (k as f64 * step).sin_cos();
-                    (c, sn)
-                }));
-                s.table_step = step;
-            }
             let r_max = v
                 .iter()
                 .map(|&i| (x[i] * x[i] + y[i] * y[i]).sqrt())
                 .fold(0.0, f64::max);
-            let inv_dr = 1.0 / o.r_resolution;
-            let n_r = ((r_max * inv_dr) as usize + 2).min(1 << 20);
-            s.acc.clear();
-            s.acc.resize(n_alpha * n_r, 0);
+            let ok = s
+                .acc
+                .reset(o.alpha_resolution, o.r_resolution, r_max)
+                .is_ok();
+            if v.len() < 2 || !ok {
+                finalize(scan, &mut s.cands, &o.post, out);
+                return;
+            }
             s.alive.clear();
             s.alive.resize(scan.len(), false);
             for &i in v {
                 s.alive[i] = true;
-                vote(&mut s.acc, &s.cos_sin, n_r, inv_dr, x[i], y[i], true);
+                s.acc.vote(x[i], y[i]);
             }
             for _ in 0..o.max_peaks {
-                // Two vectorisable passes: the maximum, then its first cell.
-                let votes = s.acc.iter().copied().max().unwrap_or(0);
-                let best = s.acc.iter().position(|&n| n == votes).unwrap_or(0);
+                let (best, votes) = s.acc.peak();
                 if u32::from(votes) < o.min_votes.max(2) {
                     break;
                 }
-                let (k, b) = (best / n_r, best % n_r);
-                let mut line = Line::new(k as f64 * step, b as f64 * o.r_resolution);
+                let mut line = s.acc.cell_line(best);
                 let mut band = o.r_resolution;
                 // Collect, refit, re-collect.
                 for _ in 0..3 {
@@ -192,7 +147,7 @@ impl Extractor for HoughExtractor {
                 let nf = NormalLine::of(&line);
                 s.members.retain(|&i| nf.distance(x[i], y[i]) <= o.t);
                 if s.members.is_empty() {
-                    s.acc[best] = 0;
+                    s.acc.clear_cell(best);
                     continue;
                 }
                 s.segs.clear();
@@ -204,11 +159,11 @@ impl Extractor for HoughExtractor {
                 }
                 for &i in &s.members {
                     s.alive[i] = false;
-                    vote(&mut s.acc, &s.cos_sin, n_r, inv_dr, x[i], y[i], false);
+                    s.acc.unvote(x[i], y[i]);
                 }
-                if s.acc[best] >= votes {
+                if s.acc.votes(best) >= votes {
                     // The peak's own voters were not members: never revisit it.
-                    s.acc[best] = 0;
+                    s.acc.clear_cell(best);
                 }
             }
             finalize(scan, &mut s.cands, &o.post, out);

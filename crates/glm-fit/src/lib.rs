@@ -42,7 +42,9 @@
 //!
 //! ## Other robust estimators (SPEC §1.2)
 //! - [`Lqs`] / [`Lms`]: least quantile / median of squares by random 2-point samples.
-//! - [`Hough`]: single-line Hough transform with TLS refinement.
+//! - [`Hough`]: single-line Hough transform with TLS refinement;
+//!   [`HoughAccumulator`]: a reusable full-turn (α, r) accumulator with vote removal,
+//!   for extracting many lines.
 //!
 //! ## Random sample consensus (SPEC §1.3)
 //! - [`SampleConsensus`]: the generic engine of thesis alg. 6 with pluggable
@@ -72,7 +74,7 @@ pub use estimators::consensus::{
     ConsensusCost, ConsensusOutcome, Evaluation, LINE_SAMPLE_SIZE, NearbyPairs, Refinement,
     SampleConsensus, SampleSelector, Trials, UniformPairs, adaptive_trial_count,
 };
-pub use estimators::hough::Hough;
+pub use estimators::hough::{Hough, HoughAccumulator};
 pub use estimators::irls::{Irls, IrlsOutcome, IrlsStart, MAD_TO_SIGMA, Scale};
 pub use estimators::loss::{CAUCHY_K, HUBER_K, RobustLoss, TUKEY_K, tukey_weight};
 pub use estimators::lqs::{Lms, Lqs, LqsCost, LqsState};

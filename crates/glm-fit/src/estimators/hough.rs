@@ -172,3 +172,163 @@ impl LineEstimator for Hough {
         })
     }
 }
+
+/// A reusable (α, r) vote accumulator for extracting many lines from one scan (SPEC
+/// §2.4, thesis §3.5.4): α over a full turn in `n_α` steps, r ≥ 0 from the origin
+/// (the sensor) in cells of `r_resolution`; each point votes once per α in the cell
+/// of `r = x cos α + y sin α` (skipped where r < −½ cell). Votes can be withdrawn
+/// ([`HoughAccumulator::unvote`]), so a multi-line extractor peaks, removes the
+/// points of the line it took, and peaks again. Reuse one accumulator across scans:
+/// [`HoughAccumulator::reset`] keeps its buffers (and its cos/sin table while the
+/// angular resolution stays the same), so a warmed accumulator does not allocate.
+///
+/// ```
+/// use glm_fit::HoughAccumulator;
+/// let mut acc = HoughAccumulator::default();
+/// acc.reset(1f64.to_radians(), 0.02, 3.0).unwrap();
+/// for i in 0..20 {
+///     acc.vote(2.0, -0.5 + 0.05 * i as f64); // the wall x = 2
+/// }
+/// let (cell, votes) = acc.peak();
+/// assert_eq!(votes, 20);
+/// let line = acc.cell_line(cell);
+/// assert!(line.alpha().abs() < 1e-9 && (line.r() - 2.0).abs() < 1e-9);
+/// assert!(acc.reset(0.0, 0.02, 3.0).is_err());
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct HoughAccumulator {
+    cos_sin: Vec<(f64, f64)>,
+    step: f64,
+    n_r: usize,
+    r_resolution: f64,
+    inv_dr: f64,
+    acc: Vec<u16>,
+}
+
+impl HoughAccumulator {
+    /// Empties the accumulator for angular resolution `alpha_resolution` (rad, in
+    /// (0, 2π], rounded to a whole number of steps per turn, 4 to 100 000) and
+    /// `r_resolution` (m, > 0), for points at most `r_max` (m, ≥ 0) from the origin.
+    pub fn reset(
+        &mut self,
+        alpha_resolution: f64,
+        r_resolution: f64,
+        r_max: f64,
+    ) -> Result<(), FitError> {
+        use std::f64::consts::TAU;
+        if !(alpha_resolution.is_finite() && alpha_resolution > 0.0) {
+            return Err(FitError::InvalidOption {
+                name: "alpha_resolution",
+                reason: "must be finite and > 0",
+            });
+        }
+        check_positive("r_resolution", r_resolution)?;
+        if !(r_max.is_finite() && r_max >= 0.0) {
+            return Err(FitError::InvalidOption {
+                name: "r_max",
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        let n_alpha = ((TAU / alpha_resolution).round() as usize).clamp(4, 100_000);
+        let step = TAU / n_alpha as f64;
+        if self.cos_sin.len() != n_alpha || self.step != step {
+            self.cos_sin.clear();
+            self.cos_sin.extend((0..n_alpha).map(|k| {
+                let (sn, c) = (k as f64 * step).sin_cos();
+                (c, sn)
+            }));
+            self.step = step;
+        }
+        self.r_resolution = r_resolution;
+        self.inv_dr = 1.0 / r_resolution;
+        self.n_r = ((r_max * self.inv_dr) as usize + 2).min(1 << 20);
+        self.acc.clear();
+        self.acc.resize(n_alpha * self.n_r, 0);
+        Ok(())
+    }
+
+    #[inline]
+    fn cast(&mut self, x: f64, y: f64, add: bool) {
+        let (n_r, inv_dr) = (self.n_r, self.inv_dr);
+        for (k, &(c, s)) in self.cos_sin.iter().enumerate() {
+            let r = (x * c + y * s) * inv_dr;
+            if r > -0.5 {
+                let b = ((r + 0.5) as usize).min(n_r - 1);
+                let cell = &mut self.acc[k * n_r + b];
+                *cell = if add {
+                    cell.saturating_add(1)
+                } else {
+                    cell.saturating_sub(1)
+                };
+            }
+        }
+    }
+
+    /// Adds the votes of the point (x, y) (saturating at 65 535 per cell).
+    #[inline]
+    pub fn vote(&mut self, x: f64, y: f64) {
+        self.cast(x, y, true);
+    }
+
+    /// Withdraws the votes of a point added before.
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// acc.reset(0.1, 0.05, 2.0).unwrap();
+    /// acc.vote(1.0, 0.0);
+    /// acc.unvote(1.0, 0.0);
+    /// assert_eq!(acc.peak().1, 0);
+    /// ```
+    #[inline]
+    pub fn unvote(&mut self, x: f64, y: f64) {
+        self.cast(x, y, false);
+    }
+
+    /// The first cell with the most votes, and its votes (cell 0 with no votes).
+    pub fn peak(&self) -> (usize, u16) {
+        // Two vectorisable passes: the maximum, then its first cell.
+        let votes = self.acc.iter().copied().max().unwrap_or(0);
+        let best = self.acc.iter().position(|&n| n == votes).unwrap_or(0);
+        (best, votes)
+    }
+
+    /// The votes of `cell`.
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// acc.reset(0.1, 0.05, 2.0).unwrap();
+    /// acc.vote(1.0, 0.0);
+    /// assert_eq!(acc.votes(acc.peak().0), 1);
+    /// ```
+    pub fn votes(&self, cell: usize) -> u16 {
+        self.acc[cell]
+    }
+
+    /// Sets the votes of `cell` to 0 (a peak that gave no line is not revisited).
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// acc.reset(0.1, 0.05, 2.0).unwrap();
+    /// acc.vote(1.0, 0.0);
+    /// let (cell, _) = acc.peak();
+    /// acc.clear_cell(cell);
+    /// assert_eq!(acc.votes(cell), 0);
+    /// ```
+    pub fn clear_cell(&mut self, cell: usize) {
+        self.acc[cell] = 0;
+    }
+
+    /// The line at the centre of `cell`: α = k · step, r = b · r_resolution.
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// acc.reset(std::f64::consts::FRAC_PI_2, 0.5, 2.0).unwrap();
+    /// acc.vote(0.0, 1.0); // y = 1: α = 90°, r = 1
+    /// let l = acc.cell_line(acc.peak().0);
+    /// assert!((l.alpha() - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && l.r() == 1.0);
+    /// ```
+    pub fn cell_line(&self, cell: usize) -> Line {
+        let (k, b) = (cell / self.n_r, cell % self.n_r);
+        Line::new(k as f64 * self.step, b as f64 * self.r_resolution)
+    }
+}
