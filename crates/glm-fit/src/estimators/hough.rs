@@ -323,7 +323,9 @@ impl HoughAccumulator {
     /// ```
     /// let mut acc = glm_fit::HoughAccumulator::default();
     /// acc.reset(std::f64::consts::FRAC_PI_2, 0.5, 2.0).unwrap();
-    /// acc.vote(0.0, 1.0); // y = 1: α = 90°, r = 1
+    /// for x in [-0.9, 0.0, 0.9] {
+    ///     acc.vote(x, 1.0); // y = 1: α = 90°, r = 1
+    /// }
     /// let l = acc.cell_line(acc.peak().0);
     /// assert!((l.alpha() - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && l.r() == 1.0);
     /// ```
