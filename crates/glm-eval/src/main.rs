@@ -461,27 +461,15 @@ mod glm_eval_params {
             "lt" => format!("{:#?}", LineTracking::default()),
             "iepf" => format!("{:#?}", Iepf::default()),
             "rlf" => format!("{:#?}", Rlf::default()),
-            "lt+clus" => format!(
-                "{:#?}",
-                Clus::new(LineTracking::default(), Default::default())
-            ),
+            "lt+clus" => format!("{:#?}", Clus::<LineTracking>::default()),
             "smsm" => format!("{:#?}", Smsm::default()),
             "ht" => format!("{:#?}", HoughExtractor::default()),
-            "ht+clus" => format!(
-                "{:#?}",
-                Clus::new(HoughExtractor::default(), Default::default())
-            ),
+            "ht+clus" => format!("{:#?}", Clus::<HoughExtractor>::default()),
             "em" => format!("{:#?}", EmExtractor::default()),
-            "em+clus" => format!(
-                "{:#?}",
-                Clus::new(EmExtractor::default(), Default::default())
-            ),
+            "em+clus" => format!("{:#?}", Clus::<EmExtractor>::default()),
             "ransac" => format!("{:#?}", SequentialRansac::default()),
             "ransac+clus" => {
-                format!(
-                    "{:#?}",
-                    Clus::new(SequentialRansac::default(), Default::default())
-                )
+                format!("{:#?}", Clus::<SequentialRansac>::default())
             }
             "wsac" => format!("{:#?}", Wsac::default()),
             "wsac-ge" => format!("{:#?}", WsacGe::default()),

@@ -55,7 +55,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(LineTracking::new(LtOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -68,9 +68,9 @@ fn knobs() -> Vec<Knob> {
                     LineTracking::new(LtOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -82,7 +82,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Iepf::new(IepfOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -94,7 +94,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Rlf::new(IepfOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -106,7 +106,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Smsm::new(SmsmOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -118,7 +118,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(HoughExtractor::new(HoughOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -131,9 +131,9 @@ fn knobs() -> Vec<Knob> {
                     HoughExtractor::new(HoughOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -145,7 +145,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(EmExtractor::new(EmOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -158,9 +158,9 @@ fn knobs() -> Vec<Knob> {
                     EmExtractor::new(EmOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -172,7 +172,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(SequentialRansac::new(RansacOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -185,9 +185,9 @@ fn knobs() -> Vec<Knob> {
                     SequentialRansac::new(RansacOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {

@@ -6,7 +6,7 @@
 //! onto the merged line, are at most `max_gap` apart: collinear walls on both sides of
 //! a door stay two lines. Merging repeats until no pair qualifies.
 use crate::post::{moments_of, with_scratch};
-use crate::{Extractor, LineMap, Scan};
+use crate::{Extractor, LineMap, OptionsError, Scan};
 use glm_fit::{GlmRng, Line, LineSimilarity, Segment};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -47,31 +47,66 @@ impl Default for ClusOptions {
 /// use glm_extract::{Clus, Extractor, Iepf, Scan};
 /// use glm_fit::Point2;
 /// let pts: Vec<_> = (0..40).map(|i| Point2::new(0.1 * i as f64, 1.0)).collect();
-/// let e = Clus::new(Iepf::default(), Default::default());
+/// let e = Clus::new(Iepf::default(), Default::default()).unwrap();
 /// assert_eq!(e.name(), "iepf+clus");
 /// assert_eq!(e.extract(&Scan::from_points(&pts).unwrap(), &mut glm_fit::rng_from_seed(0)).len(), 1);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Clus<E> {
-    /// The wrapped extractor.
-    pub inner: E,
-    /// The options.
-    pub options: ClusOptions,
+    inner: E,
+    options: ClusOptions,
     name: String,
 }
 
 impl<E: Extractor> Clus<E> {
-    /// Wraps `inner`; the name is the inner name followed by `+clus`.
+    /// Wraps `inner` with validated `options` ([`ClusOptions::validate`]); the name
+    /// is the inner name followed by `+clus`.
     ///
     /// ```
-    /// let e = glm_extract::Clus::new(glm_extract::LineTracking::default(), Default::default());
-    /// assert_eq!(e.options.max_gap, 0.5);
+    /// use glm_extract::{Clus, ClusOptions, Extractor, LineTracking};
+    /// let e = Clus::new(LineTracking::default(), ClusOptions::default()).unwrap();
+    /// assert_eq!((e.name(), e.options().max_gap), ("lt+clus", 0.5));
+    /// let bad = ClusOptions { max_gap: f64::NAN, ..Default::default() };
+    /// assert!(Clus::new(LineTracking::default(), bad).is_err());
     /// ```
-    pub fn new(inner: E, options: ClusOptions) -> Self {
+    pub fn new(inner: E, options: ClusOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        let name = format!("{}+clus", inner.name());
+        Ok(Clus {
+            inner,
+            options,
+            name,
+        })
+    }
+
+    /// The wrapped extractor.
+    ///
+    /// ```
+    /// use glm_extract::{Clus, Extractor, HoughExtractor};
+    /// assert_eq!(Clus::<HoughExtractor>::default().inner().name(), "ht");
+    /// ```
+    pub fn inner(&self) -> &E {
+        &self.inner
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::Clus::<glm_extract::Iepf>::default().options().max_gap, 0.5);
+    /// ```
+    pub fn options(&self) -> &ClusOptions {
+        &self.options
+    }
+}
+
+impl<E: Extractor + Default> Default for Clus<E> {
+    /// The default inner extractor with the default options.
+    fn default() -> Self {
+        let inner = E::default();
         let name = format!("{}+clus", inner.name());
         Clus {
             inner,
-            options,
+            options: ClusOptions::default(),
             name,
         }
     }

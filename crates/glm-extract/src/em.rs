@@ -11,7 +11,7 @@
 //! its most likely line when within `t` of it; SLD cuts each line's members into
 //! segments and the shared clean-up follows.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
-use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan, split_segments};
 use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line, LineSimilarity, Moments};
 use serde::{Deserialize, Serialize};
@@ -81,18 +81,30 @@ impl Default for EmOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct EmExtractor {
     /// The options.
-    pub options: EmOptions,
+    options: EmOptions,
 }
 
 impl EmExtractor {
-    /// The EM extractor with `options`.
+    /// EmExtractor with `options`, validated ([`EmOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::EmExtractor::new(Default::default());
-    /// assert_eq!(e.options.sigma, 0.02);
+    /// use glm_extract::{EmExtractor, EmOptions};
+    /// let e = EmExtractor::new(EmOptions::default()).unwrap();
+    /// assert_eq!(e.options().sigma, 0.02);
+    /// assert!(EmExtractor::new(EmOptions { sigma: 0.0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: EmOptions) -> Self {
-        EmExtractor { options }
+    pub fn new(options: EmOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(EmExtractor { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::EmExtractor::default().options().sigma, 0.02);
+    /// ```
+    pub fn options(&self) -> &EmOptions {
+        &self.options
     }
 }
 

@@ -7,7 +7,7 @@
 //! the segments with enough points; remove the members (and their votes); stop when
 //! the strongest cell has fewer than `min_votes` votes.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
-use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan, split_segments};
 use glm_fit::{GlmRng, HoughAccumulator, NormalLine};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -64,18 +64,30 @@ impl Default for HoughOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HoughExtractor {
     /// The options.
-    pub options: HoughOptions,
+    options: HoughOptions,
 }
 
 impl HoughExtractor {
-    /// The Hough extractor with `options`.
+    /// HoughExtractor with `options`, validated ([`HoughOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::HoughExtractor::new(Default::default());
-    /// assert_eq!(e.options.t, 0.05);
+    /// use glm_extract::{HoughExtractor, HoughOptions};
+    /// let e = HoughExtractor::new(HoughOptions::default()).unwrap();
+    /// assert_eq!(e.options().t, 0.05);
+    /// assert!(HoughExtractor::new(HoughOptions { r_resolution: 0.0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: HoughOptions) -> Self {
-        HoughExtractor { options }
+    pub fn new(options: HoughOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(HoughExtractor { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::HoughExtractor::default().options().t, 0.05);
+    /// ```
+    pub fn options(&self) -> &HoughOptions {
+        &self.options
     }
 }
 

@@ -20,7 +20,7 @@
 //!    are removed and the line refitted; then the shared clean-up of
 //!    [`PostOptions`] gives each split point to the closer line.
 use crate::post::{Acc, Cands, finalize, with_scratch};
-use crate::{Extractor, LineMap, PostOptions, Scan};
+use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan};
 use glm_fit::{GlmRng, LineSimilarity};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -92,18 +92,30 @@ impl Default for IepfOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Iepf {
     /// The options.
-    pub options: IepfOptions,
+    options: IepfOptions,
 }
 
 impl Iepf {
-    /// IEPF with `options`.
+    /// Iepf with `options`, validated ([`IepfOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::Iepf::new(glm_extract::IepfOptions { t: 0.02, ..Default::default() });
-    /// assert_eq!(e.options.t, 0.02);
+    /// use glm_extract::{Iepf, IepfOptions};
+    /// let e = Iepf::new(IepfOptions { t: 0.02, ..Default::default() }).unwrap();
+    /// assert_eq!(e.options().t, 0.02);
+    /// assert!(Iepf::new(IepfOptions { t: 0.0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: IepfOptions) -> Self {
-        Iepf { options }
+    pub fn new(options: IepfOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(Iepf { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::Iepf::default().options().t, 0.05);
+    /// ```
+    pub fn options(&self) -> &IepfOptions {
+        &self.options
     }
 }
 

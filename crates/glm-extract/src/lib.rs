@@ -35,6 +35,7 @@ mod hough;
 mod iepf;
 mod linemap;
 mod lt;
+mod options;
 mod post;
 mod ransac;
 mod registry;
@@ -56,14 +57,15 @@ pub use hough::{HoughExtractor, HoughOptions};
 pub use iepf::{Iepf, IepfOptions};
 pub use linemap::{LineMap, MapLine};
 pub use lt::{LineTracking, LtOptions};
+pub use options::OptionsError;
 pub use post::PostOptions;
 pub use ransac::{RansacOptions, SequentialRansac};
-pub use registry::{UnknownExtractor, extractor, names};
+pub use registry::{RegistryError, extractor, names};
 pub use rlf::Rlf;
 pub use scan::{Scan, ScanError, ScanGeometry};
 pub use sld::{SldOptions, split_segments};
 pub use smsm::{Smsm, SmsmOptions};
 pub use wsac::{
     GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, Wsac, WsacCommon, WsacGe,
-    WsacGeOptions, WsacOptions, WsacOptionsError,
+    WsacGeOptions, WsacOptions,
 };

@@ -6,7 +6,7 @@
 //! starts at that point. Optionally (`max_outliers`) a few outlying points are
 //! skipped before the line is closed. The shared clean-up of [`PostOptions`] follows.
 use crate::post::{Acc, Cands, finalize, with_scratch};
-use crate::{Extractor, LineMap, PostOptions, Scan};
+use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan};
 use glm_fit::GlmRng;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -63,18 +63,30 @@ impl Default for LtOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LineTracking {
     /// The options.
-    pub options: LtOptions,
+    options: LtOptions,
 }
 
 impl LineTracking {
-    /// Line tracking with `options`.
+    /// LineTracking with `options`, validated ([`LtOptions::validate`]).
     ///
     /// ```
-    /// let lt = glm_extract::LineTracking::new(glm_extract::LtOptions { t: 0.03, ..Default::default() });
-    /// assert_eq!(lt.options.t, 0.03);
+    /// use glm_extract::{LineTracking, LtOptions};
+    /// let lt = LineTracking::new(LtOptions { t: 0.03, ..Default::default() }).unwrap();
+    /// assert_eq!(lt.options().t, 0.03);
+    /// assert!(LineTracking::new(LtOptions { t: -1.0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: LtOptions) -> Self {
-        LineTracking { options }
+    pub fn new(options: LtOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(LineTracking { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::LineTracking::default().options().t, 0.05);
+    /// ```
+    pub fn options(&self) -> &LtOptions {
+        &self.options
     }
 }
 

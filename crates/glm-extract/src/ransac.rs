@@ -8,7 +8,7 @@
 //! points; remove the inliers; repeat until the best consensus is below
 //! `PostOptions::min_points`.
 use crate::post::{Cands, finalize, moments_of, with_scratch};
-use crate::{Extractor, LineMap, PostOptions, Scan, split_segments};
+use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan, split_segments};
 use glm_fit::{
     GlmRng, NormalLine, Point2, RansacCost, Refinement, SampleConsensus, Trials, UniformPairs,
 };
@@ -62,18 +62,30 @@ impl Default for RansacOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SequentialRansac {
     /// The options.
-    pub options: RansacOptions,
+    options: RansacOptions,
 }
 
 impl SequentialRansac {
-    /// Sequential RANSAC with `options`.
+    /// SequentialRansac with `options`, validated ([`RansacOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::SequentialRansac::new(Default::default());
-    /// assert_eq!(e.options.t, 0.05);
+    /// use glm_extract::{SequentialRansac, RansacOptions};
+    /// let e = SequentialRansac::new(RansacOptions::default()).unwrap();
+    /// assert_eq!(e.options().t, 0.05);
+    /// assert!(SequentialRansac::new(RansacOptions { max_trials: 0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: RansacOptions) -> Self {
-        SequentialRansac { options }
+    pub fn new(options: RansacOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(SequentialRansac { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::SequentialRansac::default().options().t, 0.05);
+    /// ```
+    pub fn options(&self) -> &RansacOptions {
+        &self.options
     }
 }
 

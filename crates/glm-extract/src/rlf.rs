@@ -2,7 +2,7 @@
 //! of the set instead of the chord. When the fit is worst at an end point the set is
 //! split where the chord is worst, so every split makes progress.
 use crate::iepf::{Reference, Scratch, extract_split};
-use crate::{Extractor, IepfOptions, LineMap, Scan};
+use crate::{Extractor, IepfOptions, LineMap, OptionsError, Scan};
 use glm_fit::GlmRng;
 use std::cell::RefCell;
 
@@ -19,18 +19,30 @@ use std::cell::RefCell;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Rlf {
     /// The options.
-    pub options: IepfOptions,
+    options: IepfOptions,
 }
 
 impl Rlf {
-    /// RLF with `options`.
+    /// Rlf with `options`, validated ([`IepfOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::Rlf::new(Default::default());
-    /// assert_eq!(e.options.t, 0.05);
+    /// use glm_extract::{Rlf, IepfOptions};
+    /// let e = Rlf::new(IepfOptions::default()).unwrap();
+    /// assert_eq!(e.options().t, 0.05);
+    /// assert!(Rlf::new(IepfOptions { max_spread: 0.0, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: IepfOptions) -> Self {
-        Rlf { options }
+    pub fn new(options: IepfOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(Rlf { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::Rlf::default().options().t, 0.05);
+    /// ```
+    pub fn options(&self) -> &IepfOptions {
+        &self.options
     }
 }
 

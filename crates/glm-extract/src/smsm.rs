@@ -15,7 +15,9 @@
 //!    wall) and refit; then the shared clean-up of [`PostOptions`].
 use crate::iepf::{Reference, SplitScratch, merge_similar, reject_outliers, split_run};
 use crate::post::{finalize, with_scratch};
-use crate::{AnyBreakpoints, BreakpointDetector, Extractor, LineMap, PostOptions, Scan};
+use crate::{
+    AnyBreakpoints, BreakpointDetector, Extractor, LineMap, OptionsError, PostOptions, Scan,
+};
 use glm_fit::{GlmRng, LineSimilarity};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -82,18 +84,30 @@ impl Default for SmsmOptions {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Smsm {
     /// The options.
-    pub options: SmsmOptions,
+    options: SmsmOptions,
 }
 
 impl Smsm {
-    /// SMSM with `options`.
+    /// Smsm with `options`, validated ([`SmsmOptions::validate`]).
     ///
     /// ```
-    /// let e = glm_extract::Smsm::new(Default::default());
-    /// assert_eq!(e.options.min_group, 2);
+    /// use glm_extract::{Smsm, SmsmOptions};
+    /// let e = Smsm::new(SmsmOptions::default()).unwrap();
+    /// assert_eq!(e.options().min_group, 2);
+    /// assert!(Smsm::new(SmsmOptions { t: f64::NAN, ..Default::default() }).is_err());
     /// ```
-    pub fn new(options: SmsmOptions) -> Self {
-        Smsm { options }
+    pub fn new(options: SmsmOptions) -> Result<Self, OptionsError> {
+        options.validate()?;
+        Ok(Smsm { options })
+    }
+
+    /// The options.
+    ///
+    /// ```
+    /// assert_eq!(glm_extract::Smsm::default().options().min_group, 2);
+    /// ```
+    pub fn options(&self) -> &SmsmOptions {
+        &self.options
     }
 }
 

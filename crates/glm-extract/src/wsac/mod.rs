@@ -23,37 +23,4 @@ pub use options::{WsacCommon, WsacOptions};
 pub use refine::{RefineOptions, RefineScale};
 pub use window::Wsac;
 
-use thiserror::Error;
-
-/// Why a set of WSAC or WSAC-GE options was refused.
-///
-/// ```
-/// use glm_extract::{Wsac, WsacOptions, WsacOptionsError};
-/// let mut o = WsacOptions::default();
-/// o.common.sigma = -1.0;
-/// let e = Wsac::new(o).unwrap_err();
-/// assert!(matches!(e, WsacOptionsError::Invalid { name: "sigma", .. }));
-/// ```
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum WsacOptionsError {
-    /// A parameter is outside its domain.
-    #[error("invalid option {name}: {why}")]
-    Invalid {
-        /// The option's field name.
-        name: &'static str,
-        /// What it must satisfy.
-        why: &'static str,
-    },
-}
-
-pub(crate) fn check(
-    ok: bool,
-    name: &'static str,
-    why: &'static str,
-) -> Result<(), WsacOptionsError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(WsacOptionsError::Invalid { name, why })
-    }
-}
+pub(crate) use crate::options::check;

@@ -1,5 +1,6 @@
 //! Options of WSAC (SPEC §2.5) and the part WSAC-GE (SPEC §2.6) shares with it.
-use super::{RefineOptions, WsacOptionsError, check};
+use super::{RefineOptions, check};
+use crate::OptionsError;
 use crate::SldOptions;
 use glm_fit::TUKEY_K;
 use serde::{Deserialize, Serialize};
@@ -107,15 +108,14 @@ impl Default for WsacCommon {
 }
 
 impl WsacCommon {
-    /// Checks every parameter's domain; the error names the field (`common.` is not
-    /// prefixed).
+    /// Checks every parameter's domain.
     ///
     /// ```
     /// let mut c = glm_extract::WsacCommon::default();
     /// c.passes = 0;
-    /// assert!(c.validate().unwrap_err().to_string().contains("passes"));
+    /// assert_eq!(c.validate().unwrap_err().field(), "passes");
     /// ```
-    pub fn validate(&self) -> Result<(), WsacOptionsError> {
+    pub fn validate(&self) -> Result<(), OptionsError> {
         let pos = |v: f64| v.is_finite() && v > 0.0;
         check(pos(self.sigma), "sigma", "finite and positive")?;
         check(pos(self.tukey_k), "tukey_k", "finite and positive")?;
@@ -146,12 +146,8 @@ impl WsacCommon {
             "step_sigmas",
             "positive (∞ disables)",
         )?;
-        check(
-            self.refine.tolerance.is_finite() && self.refine.tolerance >= 0.0,
-            "refine.tolerance",
-            "finite and non-negative",
-        )?;
-        check(!self.sld.max_gap.is_nan(), "sld.max_gap", "not NaN")
+        self.refine.validate().map_err(|e| e.within("refine"))?;
+        self.sld.validate().map_err(|e| e.within("sld"))
     }
 }
 
@@ -221,8 +217,8 @@ impl WsacOptions {
     /// o.window = 1;
     /// assert!(o.validate().is_err());
     /// ```
-    pub fn validate(&self) -> Result<(), WsacOptionsError> {
-        self.common.validate()?;
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.common.validate().map_err(|e| e.within("common"))?;
         check(self.window >= 2, "window", "at least 2 points")?;
         check(self.trials >= 1, "trials", "at least 1")?;
         check(

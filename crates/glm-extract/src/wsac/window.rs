@@ -4,7 +4,8 @@ use super::segments::{
     aligned, cut_see_through, cut_segments, flag_steps, piece_ends, precise, push_piece,
     push_pieces, tukey_unit,
 };
-use super::{RefineOptions, RefineScale, WsacOptions, WsacOptionsError};
+use super::{RefineOptions, RefineScale, WsacOptions};
+use crate::OptionsError;
 use crate::post::dist;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::GlmRng;
@@ -71,7 +72,7 @@ impl Wsac {
     /// let w = glm_extract::Wsac::new(glm_extract::WsacOptions::default()).unwrap();
     /// assert_eq!(w.options().window, 10);
     /// ```
-    pub fn new(options: WsacOptions) -> Result<Wsac, WsacOptionsError> {
+    pub fn new(options: WsacOptions) -> Result<Wsac, OptionsError> {
         Wsac::named("wsac", options)
     }
 
@@ -82,7 +83,7 @@ impl Wsac {
     /// let w = Wsac::named("wsac/t20", WsacOptions { window: 20, ..Default::default() }).unwrap();
     /// assert_eq!(w.name(), "wsac/t20");
     /// ```
-    pub fn named(name: &str, options: WsacOptions) -> Result<Wsac, WsacOptionsError> {
+    pub fn named(name: &str, options: WsacOptions) -> Result<Wsac, OptionsError> {
         options.validate()?;
         Ok(Wsac {
             options,

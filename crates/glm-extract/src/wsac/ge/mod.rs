@@ -17,9 +17,9 @@ mod search;
 pub use hypotheses::Hypotheses;
 pub use options::WsacGeOptions;
 
-use super::WsacOptionsError;
 use super::bits::BitSet;
 use super::refine::Refined;
+use crate::OptionsError;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::NormalLine;
 use glm_fit::{GlmRng, Line};
@@ -158,7 +158,7 @@ impl WsacGe {
     /// let g = glm_extract::WsacGe::new(glm_extract::WsacGeOptions::default()).unwrap();
     /// assert!(g.options().penalty);
     /// ```
-    pub fn new(options: WsacGeOptions) -> Result<WsacGe, WsacOptionsError> {
+    pub fn new(options: WsacGeOptions) -> Result<WsacGe, OptionsError> {
         WsacGe::named("wsac-ge", options)
     }
 
@@ -169,7 +169,7 @@ impl WsacGe {
     /// let g = WsacGe::named("wsac-ge/no-penalty", WsacGeOptions { penalty: false, ..Default::default() }).unwrap();
     /// assert_eq!(g.name(), "wsac-ge/no-penalty");
     /// ```
-    pub fn named(name: &str, options: WsacGeOptions) -> Result<WsacGe, WsacOptionsError> {
+    pub fn named(name: &str, options: WsacGeOptions) -> Result<WsacGe, OptionsError> {
         options.validate()?;
         Ok(WsacGe {
             options,

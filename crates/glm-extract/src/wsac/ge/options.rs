@@ -1,6 +1,7 @@
 //! Options of WSAC-GE (SPEC §2.6).
 use super::Hypotheses;
-use crate::wsac::{WsacCommon, WsacOptionsError, check};
+use crate::OptionsError;
+use crate::wsac::{WsacCommon, check};
 use glm_fit::LineSimilarity;
 use serde::{Deserialize, Serialize};
 
@@ -119,9 +120,9 @@ impl WsacGeOptions {
     /// o.penalty_factor = 1.5;
     /// assert!(o.validate().is_err());
     /// ```
-    pub fn validate(&self) -> Result<(), WsacOptionsError> {
+    pub fn validate(&self) -> Result<(), OptionsError> {
         let pos = |v: f64| v.is_finite() && v > 0.0;
-        self.common.validate()?;
+        self.common.validate().map_err(|e| e.within("common"))?;
         check(
             self.t_c.is_finite() && self.t_c >= 0.0,
             "t_c",
