@@ -1,6 +1,22 @@
 //! Laser scans, breakpoint detectors and multi-line extractors: the baselines of the
 //! thesis comparison, WSAC and WSAC-GE (SPEC §2).
 //!
+//! # Quick start
+//! Ranges and the scan's angle geometry in, lines out:
+//!
+//! ```
+//! use glm_extract::{Extractor, Scan, ScanGeometry, WsacGe, rng_from_seed};
+//! // A SICK LMS scan (361 beams, −90°…+90°) of a wall 2 m ahead: r = 2 / cos φ.
+//! let ranges = (0..361).map(|i| 2.0 / (-90.0 + 0.5 * i as f64).to_radians().cos()).collect();
+//! let scan = Scan::new(ScanGeometry::sick_lms(), ranges)?;
+//! let map = WsacGe::default().extract(&scan, &mut rng_from_seed(7));
+//! assert!(map.lines().iter().any(|l| (l.line.r() - 2.0).abs() < 1e-6));
+//! # Ok::<(), glm_extract::ScanError>(())
+//! ```
+//!
+//! Every extractor takes the project's RNG ([`GlmRng`], made by [`rng_from_seed`];
+//! the same seed gives the same map) and is also available by name ([`extractor`]).
+//!
 //! # Data
 //! - [`Scan`], [`ScanGeometry`]: a range image shaped like ROS `LaserScan`, with
 //!   per-reading validity and cached Cartesian points (SPEC §2.1).
@@ -53,6 +69,9 @@ pub use breakpoint::{AnyBreakpoints, BreakpointDetector};
 pub use clus::{Clus, ClusOptions};
 pub use em::{EmExtractor, EmOptions};
 pub use extractor::Extractor;
+/// The RNG every random extractor takes, and its constructor (from glm-fit), so that
+/// one crate suffices to extract lines.
+pub use glm_fit::{GlmRng, rng_from_seed};
 pub use hough::{HoughExtractor, HoughOptions};
 pub use iepf::{Iepf, IepfOptions};
 pub use linemap::{LineMap, MapLine};
