@@ -56,7 +56,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(LineTracking::new(LtOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -69,9 +69,9 @@ fn knobs() -> Vec<Knob> {
                     LineTracking::new(LtOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -83,7 +83,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Iepf::new(IepfOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -95,7 +95,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Rlf::new(IepfOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -107,7 +107,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(Smsm::new(SmsmOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -119,7 +119,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(HoughExtractor::new(HoughOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -132,9 +132,9 @@ fn knobs() -> Vec<Knob> {
                     HoughExtractor::new(HoughOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -146,7 +146,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(EmExtractor::new(EmOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -159,9 +159,9 @@ fn knobs() -> Vec<Knob> {
                     EmExtractor::new(EmOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
@@ -173,7 +173,7 @@ fn knobs() -> Vec<Knob> {
                 boxed(SequentialRansac::new(RansacOptions {
                     t,
                     ..Default::default()
-                }))
+                })?)
             },
         },
         Knob {
@@ -186,9 +186,9 @@ fn knobs() -> Vec<Knob> {
                     SequentialRansac::new(RansacOptions {
                         t,
                         ..Default::default()
-                    }),
+                    })?,
                     Default::default(),
-                ))
+                )?)
             },
         },
         Knob {
