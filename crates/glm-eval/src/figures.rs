@@ -4,11 +4,11 @@
 //!
 //! Panels are drawn in the sensor frame, the sensor looking up the page (x forward =
 //! up, y left = left).
-use crate::report::{Figure, escape};
+use crate::report::Figure;
 use crate::{Dataset, LabelledWall, MethodRun, Results, seen_parts};
 use glm_extract::LineMap;
 use glm_fit::Point2;
-use std::fmt::Write;
+use glm_io::{SvgAttrs, SvgDoc};
 
 /// An axis-aligned box of the sensor frame (m).
 ///
@@ -125,21 +125,21 @@ pub fn scan_figure(
     let rows = panels.len().div_ceil(cols);
     let w = cols as f64 * PANEL;
     let h = rows as f64 * (PANEL + 24.0) + 28.0;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" \
-         viewBox=\"0 0 {w:.0} {h:.0}\" font-family=\"sans-serif\" font-size=\"13\">"
+    let mut doc = SvgDoc::new(
+        w,
+        h,
+        SvgAttrs::new()
+            .attr("font-family", "sans-serif")
+            .font_size(13.0),
     );
-    let _ = writeln!(
-        s,
-        "<rect width=\"{w:.0}\" height=\"{h:.0}\" fill=\"white\"/><text x=\"8\" y=\"18\" \
-         font-size=\"14\" font-weight=\"bold\">{}</text>",
-        escape(title)
+    doc.rect((0.0, 0.0), w, h, &SvgAttrs::new().fill("white"));
+    doc.text(
+        (8.0, 18.0),
+        title,
+        &SvgAttrs::new().font_size(14.0).attr("font-weight", "bold"),
     );
     let Some(case) = data.cases().get(index) else {
-        s += "</svg>\n";
-        return s;
+        return doc.finish();
     };
     let scan = case.scan();
     let walls = data.scorer().walls_in_sensor(case.world_from_sensor());
@@ -157,15 +157,13 @@ pub fn scan_figure(
                 oy + 20.0 + (side - dv * scale) / 2.0 + (view.x1 - q.x) * scale,
             )
         };
-        let _ = writeln!(
-            s,
-            "<g><text x=\"{:.1}\" y=\"{:.1}\">{}</text><rect x=\"{:.1}\" y=\"{:.1}\" \
-             width=\"{side:.1}\" height=\"{side:.1}\" fill=\"none\" stroke=\"#ccc\"/>",
-            ox,
-            oy + 14.0,
-            escape(&p.title),
-            ox,
-            oy + 20.0
+        doc.group(&SvgAttrs::new());
+        doc.text((ox, oy + 14.0), &p.title, &SvgAttrs::new());
+        doc.rect(
+            (ox, oy + 20.0),
+            side,
+            side,
+            &SvgAttrs::new().fill("none").stroke("#ccc"),
         );
         let inside = |q: &Point2| view.contains(q);
         let unassoc: Vec<usize> = p.map.map(|m| m.unassociated().to_vec()).unwrap_or_default();
@@ -173,39 +171,32 @@ pub fn scan_figure(
             if !inside(&q) {
                 continue;
             }
-            let (x, y) = to(&q);
             let is_un = p.map.is_some() && unassoc.binary_search(&i).is_ok();
             let (r, c) = if is_un {
                 (2.0, "#e08000")
             } else {
                 (1.3, "#999")
             };
-            let _ = writeln!(
-                s,
-                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r}\" fill=\"{c}\"/>"
-            );
+            doc.circle(to(&q), r, &SvgAttrs::new().fill(c));
         }
         match p.map {
             None => {
                 for wseg in &ideal {
                     line(
-                        &mut s,
+                        &mut doc,
                         &to,
                         &view,
                         wseg.segment().start(),
                         wseg.segment().end(),
                         "#000",
-                        2.5,
                     );
                     let m = wseg.segment().midpoint();
                     if inside(&m) {
                         let (x, y) = to(&m);
-                        let _ = writeln!(
-                            s,
-                            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" fill=\"#444\">{}</text>",
-                            x + 4.0,
-                            y - 4.0,
-                            wseg.label()
+                        doc.text(
+                            (x + 4.0, y - 4.0),
+                            &wseg.label().to_string(),
+                            &SvgAttrs::new().font_size(11.0).fill("#444"),
                         );
                     }
                 }
@@ -216,41 +207,33 @@ pub fn scan_figure(
                     let ok = score.matches.iter().any(|c| c.line == k);
                     let colour = if ok { "#1f5fbf" } else { "#d02020" };
                     line(
-                        &mut s,
+                        &mut doc,
                         &to,
                         &view,
                         l.segment.start(),
                         l.segment.end(),
                         colour,
-                        2.5,
                     );
                     for q in [l.segment.start(), l.segment.end()] {
                         if inside(&q) {
-                            let (x, y) = to(&q);
-                            let _ = writeln!(
-                                s,
-                                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"2.5\" fill=\"{colour}\"/>"
-                            );
+                            doc.circle(to(&q), 2.5, &SvgAttrs::new().fill(colour));
                         }
                     }
                 }
             }
         }
-        // The sensor, if in view.
+        // The sensor, if in view: a triangle pointing up the page.
         let o = Point2::origin();
         if inside(&o) {
             let (x, y) = to(&o);
-            let _ = writeln!(
-                s,
-                "<path d=\"M{:.1},{:.1} l-5,10 l10,0 z\" fill=\"#2a2\"/>",
-                x,
-                y - 6.0
+            doc.polygon(
+                [(x, y - 6.0), (x - 5.0, y + 4.0), (x + 5.0, y + 4.0)],
+                &SvgAttrs::new().fill("#2a2"),
             );
         }
-        let _ = writeln!(s, "</g>");
+        doc.end_group();
     }
-    s += "</svg>\n";
-    s
+    doc.finish()
 }
 
 /// Clips segment a–b to `view` (Liang–Barsky); `None` when it lies wholly outside.
@@ -279,26 +262,25 @@ fn clip(view: &Rect, a: Point2, b: Point2) -> Option<(Point2, Point2)> {
     (t0 <= t1).then(|| (a + d * t0, a + d * t1))
 }
 
-/// Appends a segment clipped to `view`; segments wholly outside are skipped.
-#[allow(clippy::too_many_arguments)]
+/// Draws a 2.5 px segment clipped to `view`; segments wholly outside are skipped.
 fn line(
-    s: &mut String,
+    doc: &mut SvgDoc,
     to: &dyn Fn(&Point2) -> (f64, f64),
     view: &Rect,
     a: Point2,
     b: Point2,
     colour: &str,
-    width: f64,
 ) {
     let Some((a, b)) = clip(view, a, b) else {
         return;
     };
-    let (x0, y0) = to(&a);
-    let (x1, y1) = to(&b);
-    let _ = writeln!(
-        s,
-        "<line x1=\"{x0:.1}\" y1=\"{y0:.1}\" x2=\"{x1:.1}\" y2=\"{y1:.1}\" stroke=\"{colour}\" \
-         stroke-width=\"{width}\" stroke-linecap=\"round\"/>"
+    doc.line(
+        to(&a),
+        to(&b),
+        &SvgAttrs::new()
+            .stroke(colour)
+            .stroke_width(2.5)
+            .round_caps(),
     );
 }
 
@@ -412,30 +394,38 @@ pub fn per_wall_chart(results: &Results, methods: &[&str]) -> String {
     let colours = ["#d08020", "#2070c0", "#20a040", "#a040a0", "#808080"];
     let (w, h, left, bottom) = (60.0 + labels.len().max(1) as f64 * 26.0, 300.0, 44.0, 40.0);
     let plot_h = h - bottom - 40.0;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" \
-         viewBox=\"0 0 {w:.0} {h:.0}\" font-family=\"sans-serif\" font-size=\"11\">\
-         <rect width=\"{w:.0}\" height=\"{h:.0}\" fill=\"white\"/>\
-         <text x=\"8\" y=\"16\" font-size=\"13\" font-weight=\"bold\">mean abs Δr per wall [mm] \
-         (max {max:.1})</text>"
+    let mut doc = SvgDoc::new(
+        w,
+        h,
+        SvgAttrs::new()
+            .attr("font-family", "sans-serif")
+            .font_size(11.0),
+    );
+    doc.rect((0.0, 0.0), w, h, &SvgAttrs::new().fill("white"));
+    doc.text(
+        (8.0, 16.0),
+        &format!("mean abs Δr per wall [mm] (max {max:.1})"),
+        &SvgAttrs::new().font_size(13.0).attr("font-weight", "bold"),
     );
     for (k, m) in ms.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "<rect x=\"{:.0}\" y=\"22\" width=\"10\" height=\"10\" fill=\"{}\"/><text x=\"{:.0}\" y=\"31\">{}</text>",
-            left + k as f64 * 110.0,
-            colours[k % colours.len()],
-            left + 14.0 + k as f64 * 110.0,
-            escape(&crate::report::display_name(&m.name))
+        let x = left + k as f64 * 110.0;
+        doc.rect(
+            (x, 22.0),
+            10.0,
+            10.0,
+            &SvgAttrs::new().fill(colours[k % colours.len()]),
+        );
+        doc.text(
+            (x + 14.0, 31.0),
+            &crate::report::display_name(&m.name),
+            &SvgAttrs::new(),
         );
     }
     let base = h - bottom;
-    let _ = writeln!(
-        s,
-        "<line x1=\"{left}\" y1=\"{base}\" x2=\"{:.0}\" y2=\"{base}\" stroke=\"#000\"/>",
-        w - 10.0
+    doc.line(
+        (left, base),
+        (w - 10.0, base),
+        &SvgAttrs::new().stroke("#000"),
     );
     let bw = 22.0 / ms.len().max(1) as f64;
     for (j, label) in labels.iter().enumerate() {
@@ -443,24 +433,21 @@ pub fn per_wall_chart(results: &Results, methods: &[&str]) -> String {
         for (k, m) in ms.iter().enumerate() {
             if let Some(v) = m.per_wall.get(j).and_then(|p| p.mean_abs_dr_mm) {
                 let bh = v / max * plot_h;
-                let _ = writeln!(
-                    s,
-                    "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{bw:.1}\" height=\"{bh:.1}\" fill=\"{}\"/>",
-                    x + k as f64 * bw,
-                    base - bh,
-                    colours[k % colours.len()]
+                doc.rect(
+                    (x + k as f64 * bw, base - bh),
+                    bw,
+                    bh,
+                    &SvgAttrs::new().fill(colours[k % colours.len()]),
                 );
             }
         }
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{:.0}\" text-anchor=\"middle\">{label}</text>",
-            x + 11.0,
-            base + 14.0
+        doc.text(
+            (x + 11.0, base + 14.0),
+            &label.to_string(),
+            &SvgAttrs::new().attr("text-anchor", "middle"),
         );
     }
-    s += "</svg>\n";
-    s
+    doc.finish()
 }
 
 /// The fig. 5.3 figures of a run: the scan where `methods` disagree most, whole and

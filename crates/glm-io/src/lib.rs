@@ -25,7 +25,8 @@
 //! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
-//!   [`map_svg`], [`SvgStyle`].
+//!   [`map_svg`], [`SvgStyle`]; the SVG writer they use: [`SvgDoc`], [`SvgAttrs`],
+//!   [`Frame`], [`svg_escape`].
 //!
 //! # Errors
 //! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`].
@@ -62,4 +63,6 @@ pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_top
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
 pub use scan_json::LaserScanJsonReader;
 pub use scan_out::{ScanFormat, ScanWriter};
-pub use svg::{PALETTE, SvgFigure, SvgStyle, map_svg, scan_svg};
+pub use svg::{
+    Frame, PALETTE, SvgAttrs, SvgDoc, SvgFigure, SvgStyle, map_svg, scan_svg, svg_escape,
+};

@@ -169,12 +169,14 @@ impl LineMapWriter {
         source: &str,
     ) -> Result<LineMapWriter, WriteError> {
         let mut file = AtomicFile::create(path)?;
+        // JSON string literals (quoted and escaped) of the two names.
+        let quote = |v: &str| serde_json::to_string(v).unwrap_or_else(|_| "\"\"".into());
         let r = match format {
             LineMapFormat::Json => write!(
                 file,
                 "{{\"format\":\"glm-lines\",\"version\":1,\"method\":{},\"source\":{},\"frame\":\"sensor\",\"scans\":[",
-                serde_json::Value::from(method),
-                serde_json::Value::from(source)
+                quote(method),
+                quote(source)
             ),
             LineMapFormat::Csv => writeln!(
                 file,

@@ -26,7 +26,6 @@
 //! Scans are produced in memory; `.dat` range images are read and written by glm-io
 //! (`glm_io::write_dat_shot`, `glm_io::DatShotReader`).
 //! - `truth.json`: [`Truth`], [`TruthScan`], [`TruthWall`], [`PoseRecord`].
-//! - SVG figures: [`render_svg`], [`SvgOptions`], [`SvgScan`].
 //! ## Errors
 //! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`SimError`].
 #![warn(missing_docs)]
@@ -36,7 +35,6 @@ mod error;
 mod laser;
 mod robot;
 mod simulate;
-mod svg;
 mod trajectory;
 mod truth;
 mod world;
@@ -49,7 +47,6 @@ pub use error::{LaserError, SimError, TrajectoryError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use robot::{OdometryNoise, Robot};
 pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};
-pub use svg::{SvgOptions, SvgScan, render_svg};
 pub use trajectory::{Action, Command, Plan, Trajectory};
 pub use truth::{PoseRecord, Truth, TruthScan, TruthWall};
 pub use world::{BeamFan, Hit, Wall, World};

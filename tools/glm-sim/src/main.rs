@@ -6,11 +6,14 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use glm_fit::Point2;
 use glm_io::{DatFormat, DatShotReader};
-use glm_sim::{BENCHMARK_SEED, Laser, SvgOptions, SvgScan, Trajectory, Truth, World};
+use glm_sim::{BENCHMARK_SEED, Laser, Trajectory, Truth, World};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
+use svg::{SvgOptions, SvgScan};
+
+mod svg;
 
 #[derive(Parser)]
 #[command(
@@ -205,7 +208,7 @@ fn simulate_to_dir(
         ),
         ..SvgOptions::default()
     };
-    let svg = glm_sim::render_svg(world, &path, svg_scan.as_ref(), &options);
+    let svg = svg::render_svg(world, &path, svg_scan.as_ref(), &options);
     write_atomic(&out.join("world.svg"), svg.as_bytes())?;
     Ok(())
 }
@@ -268,6 +271,6 @@ fn render(world: &Path, truth: Option<&Path>, scan: Option<usize>, out: &Path) -
         title,
         ..SvgOptions::default()
     };
-    let svg = glm_sim::render_svg(&w, &path, svg_scan.as_ref(), &options);
+    let svg = svg::render_svg(&w, &path, svg_scan.as_ref(), &options);
     write_atomic(out, svg.as_bytes())
 }

@@ -1,12 +1,17 @@
-//! SVG figures of scans and maps. Coordinates are metres in whatever frame the caller
-//! names (the sensor frame for [`scan_svg`], the world frame for [`map_svg`]); the
-//! figure is scaled to [`SvgStyle::width_px`] with y pointing up and a 1 m scale bar.
+//! SVG output. [`SvgDoc`] is the one SVG writer of the workspace (a small document
+//! builder used by glm-sim's and glm-eval's figures too); [`SvgFigure`] draws scans
+//! and maps with it. Figure coordinates are metres in whatever frame the caller names
+//! (the sensor frame for [`scan_svg`], the world frame for [`map_svg`]); the figure is
+//! scaled to [`SvgStyle::width_px`] with y pointing up and a 1 m scale bar.
 use crate::atomic::write_atomic;
 use crate::error::WriteError;
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Point2, Pose2};
-use std::fmt::Write as _;
 use std::path::Path;
+
+mod doc;
+
+pub use doc::{Frame, SvgAttrs, SvgDoc, escape as svg_escape};
 
 /// Drawing options (sizes in pixels of the output image).
 ///
@@ -209,61 +214,41 @@ impl SvgFigure {
         // Room for the caption above the drawing.
         let top = st.margin_px + if self.title.is_some() { 18.0 } else { 0.0 };
         let height = (y1 - y0) * scale + top + st.margin_px;
-        let px = |p: &Point2| (st.margin_px + (p.x - x0) * scale, top + (y1 - p.y) * scale);
-        let mut s = String::with_capacity(1 << 16);
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{height:.0}" viewBox="0 0 {w:.0} {height:.0}">"#,
-            w = st.width_px
-        );
-        let _ = writeln!(
-            s,
-            r#"<rect width="100%" height="100%" fill="{}"/>"#,
-            st.background
-        );
+        let frame = Frame {
+            x0,
+            y1,
+            scale,
+            left: st.margin_px,
+            top,
+        };
+        let px = |p: &Point2| frame.px(*p);
+        let mut doc = SvgDoc::new(st.width_px, height, SvgAttrs::new());
+        doc.background(&st.background);
         let mut palette = PALETTE.iter().cycle();
         for it in &self.items {
             match it {
                 Item::Points { pts, color, radius } => {
-                    if pts.is_empty() {
-                        continue;
+                    if !pts.is_empty() {
+                        doc.dots(pts.iter().map(px), 2.0 * radius, color);
                     }
-                    let _ = write!(
-                        s,
-                        r#"<path fill="none" stroke="{color}" stroke-width="{:.2}" stroke-linecap="round" d=""#,
-                        2.0 * radius
-                    );
-                    for p in pts {
-                        let (x, y) = px(p);
-                        let _ = write!(s, "M{x:.1} {y:.1}h0");
-                    }
-                    s.push_str("\"/>\n");
                 }
                 Item::Segments { segs, color, width } => {
                     for (a, b) in segs {
                         let c = color
                             .as_deref()
                             .unwrap_or_else(|| palette.next().copied().unwrap_or("black"));
-                        let ((ax, ay), (bx, by)) = (px(a), px(b));
-                        let _ = writeln!(
-                            s,
-                            r#"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="{c}" stroke-width="{width:.2}" stroke-linecap="round"/>"#
-                        );
+                        let attrs = SvgAttrs::new().stroke(c).stroke_width(*width).round_caps();
+                        doc.line(px(a), px(b), &attrs);
                     }
                 }
                 Item::Polyline { pts, color, width } => {
-                    if pts.len() < 2 {
-                        continue;
+                    if pts.len() >= 2 {
+                        let attrs = SvgAttrs::new()
+                            .fill("none")
+                            .stroke(color)
+                            .stroke_width(*width);
+                        doc.polyline(pts.iter().map(px), &attrs);
                     }
-                    let _ = write!(
-                        s,
-                        r#"<polyline fill="none" stroke="{color}" stroke-width="{width:.2}" points=""#
-                    );
-                    for p in pts {
-                        let (x, y) = px(p);
-                        let _ = write!(s, "{x:.1},{y:.1} ");
-                    }
-                    s.push_str("\"/>\n");
                 }
                 Item::Pose { pose, color } => {
                     let (cx, cy) = px(&Point2::new(pose.x(), pose.y()));
@@ -271,41 +256,33 @@ impl SvgFigure {
                     // Screen y points down: a world angle θ is −θ on screen.
                     let (sn, cs) = (-pose.theta()).sin_cos();
                     let corner = |u: f64, v: f64| (cx + cs * u - sn * v, cy + sn * u + cs * v);
-                    let (a, b, c) = (
+                    let corners = [
                         corner(k, 0.0),
                         corner(-0.5 * k, 0.5 * k),
                         corner(-0.5 * k, -0.5 * k),
-                    );
-                    let _ = writeln!(
-                        s,
-                        r#"<polygon points="{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" fill="{color}" fill-opacity="0.8"/>"#,
-                        a.0, a.1, b.0, b.1, c.0, c.1
-                    );
+                    ];
+                    let attrs = SvgAttrs::new().fill(color).attr("fill-opacity", 0.8);
+                    doc.polygon(corners, &attrs);
                 }
             }
         }
         // 1 m scale bar, bottom left.
         let (bx, by) = (st.margin_px, height - 0.5 * st.margin_px);
-        let _ = writeln!(
-            s,
-            r#"<line x1="{bx:.1}" y1="{by:.1}" x2="{:.1}" y2="{by:.1}" stroke="black" stroke-width="2"/><text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="11">1 m</text>"#,
-            bx + scale,
-            bx + scale + 4.0,
-            by + 4.0
+        doc.line(
+            (bx, by),
+            (bx + scale, by),
+            &SvgAttrs::new().stroke("black").stroke_width(2.0),
+        );
+        let font = SvgAttrs::new().attr("font-family", "sans-serif");
+        doc.text(
+            (bx + scale + 4.0, by + 4.0),
+            "1 m",
+            &font.clone().font_size(11.0),
         );
         if let Some(t) = &self.title {
-            let esc = t
-                .replace('&', "&amp;")
-                .replace('<', "&lt;")
-                .replace('>', "&gt;");
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="13">{esc}</text>"#,
-                st.margin_px, st.margin_px
-            );
+            doc.text((st.margin_px, st.margin_px), t, &font.font_size(13.0));
         }
-        s.push_str("</svg>\n");
-        s
+        doc.finish()
     }
 
     /// Writes the figure atomically.
