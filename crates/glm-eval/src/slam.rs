@@ -18,7 +18,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glm_extract::{Extractor, LineMap, Scan, extractor};
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure, SvgStyle};
+use glm_io::{CarmenOptions, CarmenReader, FlaserStep, SvgFigure};
 use glm_slam::{
     MATCHER_NAMES, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative,
 };
@@ -274,7 +274,7 @@ fn run_one(d: &Prepared, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
 
 /// The SVG of a map: points grey, lines black, trajectory orange (thesis fig. 5.7/5.8).
 pub fn map_figure(mapper: &Mapper, title: &str) -> String {
-    let mut fig = SvgFigure::new(SvgStyle::default());
+    let mut fig = SvgFigure::default();
     fig.title(title);
     fig.points(mapper.points().iter().copied(), "#9a9a9a");
     let segs: Vec<(Point2, Point2)> = mapper

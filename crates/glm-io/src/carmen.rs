@@ -13,7 +13,7 @@
 //! except `PARAM robot_front_laser_max`, which sets the no-return range of later
 //! `FLASER` scans unless [`CarmenOptions::range_max`] overrides it.
 use crate::ReadError;
-use crate::error::ReadErrorKind;
+use crate::error::{Location, OptionError, ReadErrorKind, check_ranges};
 use crate::log::{LogScan, MAX_BEAMS};
 use crate::source::{Lines, parse_f64};
 use glm_extract::{Scan, ScanGeometry};
@@ -100,6 +100,31 @@ impl CarmenOptions {
     pub const DEFAULT_RANGE_MAX: f64 = 50.0;
 }
 
+impl CarmenOptions {
+    /// Checks the options: `angle_min` finite, `fov` in (0, 2π], a fixed `step`
+    /// finite and non-zero, `range_min` finite and ≥ 0, `range_max` (when set) above it.
+    ///
+    /// ```
+    /// let o = glm_io::CarmenOptions { fov: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "fov");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        let bad = |field, reason| Err(OptionError { field, reason });
+        if !self.angle_min.is_finite() {
+            return bad("angle_min", "not finite");
+        }
+        if !(self.fov.is_finite() && self.fov > 0.0 && self.fov <= std::f64::consts::TAU + 1e-9) {
+            return bad("fov", "must be in (0, 2π]");
+        }
+        if let FlaserStep::Radians(s) = self.step
+            && !(s.is_finite() && s != 0.0)
+        {
+            return bad("step", "must be finite and non-zero");
+        }
+        check_ranges(self.range_min, self.range_max.unwrap_or(f64::INFINITY))
+    }
+}
+
 impl Default for CarmenOptions {
     fn default() -> Self {
         CarmenOptions {
@@ -162,6 +187,9 @@ struct Parser {
 impl CarmenReader {
     /// Opens a CARMEN log, plain or gzipped (detected by content).
     pub fn open(path: &Path, options: CarmenOptions) -> Result<CarmenReader, ReadError> {
+        options
+            .validate()
+            .map_err(|e| ReadError::new(path, Location::File, e.into()))?;
         Ok(CarmenReader {
             lines: Lines::open(path)?,
             parser: Parser {

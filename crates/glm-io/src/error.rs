@@ -85,6 +85,9 @@ pub enum ReadErrorKind {
     /// The MCAP container could not be read.
     #[error("mcap: {0}")]
     Mcap(String),
+    /// A reader option is invalid.
+    #[error(transparent)]
+    InvalidOption(#[from] OptionError),
     /// The requested topic is not in the bag or MCAP file.
     #[error("no LaserScan topic {wanted}; LaserScan topics present: [{available}]")]
     MissingTopic {
@@ -157,6 +160,43 @@ pub enum WriteError {
     /// The data cannot be represented in the target format.
     #[error("cannot write: {0}")]
     Invalid(String),
+    /// A writer option is invalid.
+    #[error(transparent)]
+    InvalidOption(#[from] OptionError),
+}
+
+/// An invalid option: which field of which options struct, and why.
+///
+/// ```
+/// let o = glm_io::CsvOptions { range_min: -1.0, ..Default::default() };
+/// let e = o.validate().unwrap_err();
+/// assert_eq!((e.field, e.to_string().as_str()), ("range_min", "invalid option range_min: must be finite and >= 0"));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[error("invalid option {field}: {reason}")]
+pub struct OptionError {
+    /// The field, as named in its struct.
+    pub field: &'static str,
+    /// What is wrong with it.
+    pub reason: &'static str,
+}
+
+/// Checks a range window: `range_min` finite and ≥ 0, `range_max` above it (may be
+/// +inf, not NaN).
+pub(crate) fn check_ranges(range_min: f64, range_max: f64) -> Result<(), OptionError> {
+    if !(range_min.is_finite() && range_min >= 0.0) {
+        return Err(OptionError {
+            field: "range_min",
+            reason: "must be finite and >= 0",
+        });
+    }
+    if range_max.is_nan() || range_max <= range_min {
+        return Err(OptionError {
+            field: "range_max",
+            reason: "must be > range_min",
+        });
+    }
+    Ok(())
 }
 
 /// Why a `.dat` shot could not be read or written ([`crate::DatShotReader`],
@@ -197,6 +237,9 @@ pub enum DatError {
     /// The reader was asked for zero beams per shot.
     #[error("beams per shot must be at least 1")]
     ZeroBeams,
+    /// The writer's [`crate::DatFormat`] is invalid.
+    #[error(transparent)]
+    Format(#[from] OptionError),
     /// The scans to write do not have one angle per range.
     #[error("{angles} angles for {ranges} ranges")]
     LengthMismatch {

@@ -29,7 +29,8 @@
 //!   [`Frame`], [`svg_escape`].
 //!
 //! # Errors
-//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`].
+//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`];
+//! every options struct has a `validate()` whose [`OptionError`] names the field.
 #![warn(missing_docs)]
 
 mod atomic;
@@ -55,7 +56,7 @@ pub use csm::CsmReader;
 pub use dat::{
     DatFormat, DatOptions, DatReader, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot,
 };
-pub use error::{DatError, Location, ReadError, ReadErrorKind, WriteError};
+pub use error::{DatError, Location, OptionError, ReadError, ReadErrorKind, WriteError};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};

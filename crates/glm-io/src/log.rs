@@ -4,7 +4,7 @@ use crate::carmen::{CarmenOptions, CarmenReader};
 use crate::cdr::LaserScanMsg;
 use crate::csm::CsmReader;
 use crate::dat::{DatOptions, DatReader};
-use crate::error::{Location, ReadError, ReadErrorKind};
+use crate::error::{Location, OptionError, ReadError, ReadErrorKind};
 use crate::mcap_file::{MCAP_MAGIC, McapReader};
 use crate::rosbag2::Ros2BagReader;
 use crate::scan_csv::{CsvOptions, CsvReader};
@@ -286,6 +286,23 @@ pub struct ReadOptions {
     pub topic: Option<String>,
 }
 
+impl ReadOptions {
+    /// Checks every reader's options ([`CarmenOptions::validate`],
+    /// [`DatOptions::validate`], [`CsvOptions::validate`]).
+    ///
+    /// ```
+    /// let mut o = glm_io::ReadOptions::default();
+    /// assert!(o.validate().is_ok());
+    /// o.csv.range_max = f64::NAN;
+    /// assert_eq!(o.validate().unwrap_err().field, "range_max");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        self.carmen.validate()?;
+        self.dat.validate()?;
+        self.csv.validate()
+    }
+}
+
 /// Detects the format of `path` from its content: magic bytes (MCAP, SQLite, gzip —
 /// then the decompressed text), a bag directory or `metadata.yaml`, and the first
 /// lines of text (JSON keys, CARMEN record names, CSV separators, bare numbers).
@@ -454,6 +471,9 @@ impl Iterator for LogReader {
 /// # Ok::<(), glm_io::ReadError>(())
 /// ```
 pub fn open_log(path: &Path, options: &ReadOptions) -> Result<LogReader, ReadError> {
+    options
+        .validate()
+        .map_err(|e| ReadError::new(path, Location::File, e.into()))?;
     let format = match options.format {
         Some(f) => f,
         None => detect_format(path)?,

@@ -11,7 +11,7 @@
 //! header, two columns are [`CsvOptions::columns`] and three are `scan` plus those two.
 //! The separator is `,`, `;` or tab (from the first line). Empty fields and `nan` are
 //! NaN; `inf`/`-inf` are out of range/too close.
-use crate::error::{Location, ReadError, ReadErrorKind};
+use crate::error::{Location, OptionError, ReadError, ReadErrorKind, check_ranges};
 use crate::log::{LogScan, MAX_BEAMS, ScanCounter};
 use crate::source::open_text;
 use glm_extract::{Scan, ScanGeometry};
@@ -64,6 +64,13 @@ pub struct CsvOptions {
     pub range_min: f64,
     /// No-return range, metres, unless a `range_max` column says. Default +inf.
     pub range_max: f64,
+}
+
+impl CsvOptions {
+    /// Checks the range window (`range_min` finite and ≥ 0, `range_max` above it).
+    pub fn validate(&self) -> Result<(), OptionError> {
+        check_ranges(self.range_min, self.range_max)
+    }
 }
 
 impl Default for CsvOptions {
@@ -202,6 +209,9 @@ fn field(rec: &csv::StringRecord, col: Option<usize>, what: &str) -> Result<Opti
 impl CsvReader {
     /// Opens a CSV file (plain or gzipped).
     pub fn open(path: &Path, options: CsvOptions) -> Result<CsvReader, ReadError> {
+        options
+            .validate()
+            .map_err(|e| ReadError::new(path, Location::File, e.into()))?;
         let mut text = open_text(path)?;
         let head = text
             .fill_buf()

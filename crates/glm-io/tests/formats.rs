@@ -470,3 +470,60 @@ fn bag_with_mcap_storage_and_compressed_bags() {
     let e = open_log(&d.0, &ReadOptions::default()).err().unwrap();
     assert!(e.to_string().contains("compressed"), "{e}");
 }
+
+#[test]
+fn invalid_options_are_errors_naming_the_field() {
+    let dir = TempDir::new("options");
+    let dat = dir.file("a.dat", b"0 0 0\n-90 1000 0 2000\n");
+    let csv = dir.file("a.csv", b"angle,range\n0,1\n0.1,1\n");
+    let log = dir.file("a.log", b"FLASER 3 1.0 1.0 1.0 0 0 0 0 0 0 1.5 h 1.5\n");
+    let field_of = |e: ReadError| match e.kind() {
+        ReadErrorKind::InvalidOption(o) => o.field,
+        other => panic!("not an option error: {other}"),
+    };
+    let bad_dat = DatOptions {
+        range_max: -1.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        field_of(DatReader::open(&dat, bad_dat).err().unwrap()),
+        "range_max"
+    );
+    let bad_csv = CsvOptions {
+        range_min: f64::NAN,
+        ..Default::default()
+    };
+    assert_eq!(
+        field_of(CsvReader::open(&csv, bad_csv).err().unwrap()),
+        "range_min"
+    );
+    let bad_carmen = CarmenOptions {
+        step: FlaserStep::Radians(0.0),
+        ..Default::default()
+    };
+    let e = CarmenReader::open(&log, bad_carmen).err().unwrap();
+    assert!(e.to_string().contains("invalid option step"), "{e}");
+    // open_log checks every reader's options, whatever the format.
+    let mut o = ReadOptions::default();
+    o.dat.beams = Some(0);
+    assert_eq!(field_of(open_log(&csv, &o).err().unwrap()), "beams");
+    assert!(open_log(&csv, &ReadOptions::default()).is_ok());
+    // Writers: the .dat format and the SVG style.
+    let f = DatFormat {
+        angle_decimals: 40,
+        ..Default::default()
+    };
+    let e = write_dat_shot(&mut Vec::new(), &Pose2::identity(), &[0.0], &[1.0], &f).unwrap_err();
+    assert!(matches!(
+        e,
+        DatError::Format(OptionError {
+            field: "angle_decimals",
+            ..
+        })
+    ));
+    let style = SvgStyle {
+        line_width_px: f64::INFINITY,
+        ..Default::default()
+    };
+    assert_eq!(SvgFigure::new(style).err().unwrap().field, "line_width_px");
+}

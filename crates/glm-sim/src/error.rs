@@ -66,6 +66,17 @@ pub enum TrajectoryError {
     Json(String),
 }
 
+/// Why a `truth.json` could not be read.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TruthError {
+    /// The JSON text is malformed or does not have the truth shape.
+    #[error("bad truth JSON: {0}")]
+    Json(String),
+    /// Its laser is invalid.
+    #[error(transparent)]
+    Laser(#[from] LaserError),
+}
+
 /// Why a simulation could not run.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimError {

@@ -27,7 +27,7 @@
 //! (`glm_io::write_dat_shot`, `glm_io::DatShotReader`).
 //! - `truth.json`: [`Truth`], [`TruthScan`], [`TruthWall`], [`PoseRecord`].
 //! ## Errors
-//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`SimError`].
+//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`TruthError`], [`SimError`].
 #![warn(missing_docs)]
 
 mod benchmark;
@@ -43,7 +43,7 @@ pub use benchmark::{
     BENCHMARK_SEED, Benchmark, OFFICE_TRAJECTORY_JSON, OFFICE_WORLD_JSON, RECESSED_DOOR,
     SHORT_WALLS, UNSEEN_WALLS, benchmark,
 };
-pub use error::{LaserError, SimError, TrajectoryError, WorldError};
+pub use error::{LaserError, SimError, TrajectoryError, TruthError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use robot::{OdometryNoise, Robot};
 pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};

@@ -6,6 +6,7 @@
 //! - a step of length d (forward d > 0, backward d < 0) is measured as
 //!   `d + N(0, σ_d²)` with a heading change of `N(0, σ_θ²)`;
 //! - a turn by a (counter-clockwise positive) is measured as `a + N(0, σ_θ²)`.
+use crate::TrajectoryError;
 use glm_fit::{GlmRng, Pose2};
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
@@ -37,6 +38,25 @@ impl Default for OdometryNoise {
 }
 
 impl OdometryNoise {
+    /// Checks both deviations are finite and ≥ 0; the error names the field.
+    ///
+    /// ```
+    /// let n = glm_sim::OdometryNoise { sigma_d: -1.0, ..Default::default() };
+    /// assert!(n.validate().unwrap_err().to_string().contains("sigma_d"));
+    /// ```
+    pub fn validate(&self) -> Result<(), TrajectoryError> {
+        let ok = |v: f64| v.is_finite() && v >= 0.0;
+        for (field, v) in [("sigma_d", self.sigma_d), ("sigma_theta", self.sigma_theta)] {
+            if !ok(v) {
+                return Err(TrajectoryError::Invalid {
+                    field,
+                    reason: "must be finite and >= 0",
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// No noise: odometry equals the true pose.
     ///
     /// ```
@@ -56,7 +76,7 @@ impl OdometryNoise {
 /// use glm_fit::Pose2;
 /// use glm_sim::{OdometryNoise, Robot};
 /// let mut rng = glm_fit::rng_from_seed(3);
-/// let mut robot = Robot::new(Pose2::new(1.0, 2.0, 0.0), OdometryNoise::none());
+/// let mut robot = Robot::new(Pose2::new(1.0, 2.0, 0.0), OdometryNoise::none()).unwrap();
 /// robot.step(0.5, &mut rng);
 /// robot.turn(std::f64::consts::FRAC_PI_2, &mut rng);
 /// robot.step(1.0, &mut rng);
@@ -71,13 +91,21 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// A robot at `start` (true pose and odometry both start there).
-    pub fn new(start: Pose2, noise: OdometryNoise) -> Robot {
-        Robot {
+    /// A robot at `start` (true pose and odometry both start there). Fails when
+    /// `start` is not finite or the noise is invalid ([`OdometryNoise::validate`]).
+    pub fn new(start: Pose2, noise: OdometryNoise) -> Result<Robot, TrajectoryError> {
+        if !start.is_finite() {
+            return Err(TrajectoryError::Invalid {
+                field: "start",
+                reason: "not finite",
+            });
+        }
+        noise.validate()?;
+        Ok(Robot {
             pose: start,
             odometry: start,
             noise,
-        }
+        })
     }
 
     /// The true pose, `world_from_robot`.
@@ -119,7 +147,18 @@ mod tests {
             sigma_d: 0.01,
             sigma_theta: 0.01,
         };
-        let mut r = Robot::new(Pose2::new(0.0, 0.0, 0.0), noise);
+        let mut r = Robot::new(Pose2::new(0.0, 0.0, 0.0), noise).unwrap();
+        assert!(Robot::new(Pose2::new(f64::NAN, 0.0, 0.0), noise).is_err());
+        assert!(
+            Robot::new(
+                Pose2::identity(),
+                OdometryNoise {
+                    sigma_d: f64::NAN,
+                    sigma_theta: 0.0
+                }
+            )
+            .is_err()
+        );
         for _ in 0..100 {
             r.step(0.1, &mut rng);
         }

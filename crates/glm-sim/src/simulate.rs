@@ -95,12 +95,7 @@ impl<'w> Simulator<'w> {
     /// A simulator for a world and a validated laser.
     pub fn new(world: &'w World, laser: Laser) -> Result<Simulator<'w>, SimError> {
         laser.validate()?;
-        let fan = BeamFan::new(laser.angle_min, laser.resolution, laser.beam_count()).ok_or(
-            crate::LaserError::Invalid {
-                field: "resolution",
-                reason: "no beams",
-            },
-        )?;
+        let fan = BeamFan::new(laser.angle_min, laser.resolution, laser.beam_count())?;
         Ok(Simulator {
             world,
             laser,
@@ -220,7 +215,7 @@ pub fn simulate_with_rng(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<SimScan>, SimError> {
     let mut sim = Simulator::new(world, *laser)?;
-    let mut robot = Robot::new(trajectory.start(), trajectory.odometry());
+    let mut robot = Robot::new(trajectory.start(), trajectory.odometry())?;
     let commands = trajectory.commands();
     let total = crate::trajectory::fire_count(&commands);
     let mut scans = Vec::with_capacity(total);

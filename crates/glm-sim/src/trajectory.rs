@@ -167,13 +167,7 @@ impl Trajectory {
                 }
             }
         }
-        let ok = |v: f64| v.is_finite() && v >= 0.0;
-        if !ok(odometry.sigma_d) {
-            return bad("sigma_d", "must be finite and >= 0");
-        }
-        if !ok(odometry.sigma_theta) {
-            return bad("sigma_theta", "must be finite and >= 0");
-        }
+        odometry.validate()?;
         let t = Trajectory {
             start,
             plan,

@@ -8,7 +8,7 @@
 //!  "scans": [{"pose": {"x", "y", "theta"}, "odometry": {"x", "y", "theta"},
 //!             "cases": "CCABC…", "hit": [3, 3, -1, …]}]}
 //! ```
-use crate::{Case, Laser, Simulation, World};
+use crate::{Case, Laser, Simulation, TruthError, World};
 use glm_fit::Pose2;
 use serde::{Deserialize, Serialize};
 
@@ -168,9 +168,15 @@ impl Truth {
         s
     }
 
-    /// Parses `truth.json`.
-    pub fn from_json(text: &str) -> Result<Truth, serde_json::Error> {
-        serde_json::from_str(text)
+    /// Parses `truth.json` and validates its laser.
+    ///
+    /// ```
+    /// assert!(glm_sim::Truth::from_json("{}").unwrap_err().to_string().starts_with("bad truth JSON"));
+    /// ```
+    pub fn from_json(text: &str) -> Result<Truth, TruthError> {
+        let t: Truth = serde_json::from_str(text).map_err(|e| TruthError::Json(e.to_string()))?;
+        t.laser.validate()?;
+        Ok(t)
     }
 
     /// The walls as a [`World`] (names are not part of `truth.json`).

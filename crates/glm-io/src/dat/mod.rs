@@ -11,7 +11,7 @@ mod shot;
 
 pub use shot::{DatFormat, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot};
 
-use crate::error::{DatError, Location, ReadError, ReadErrorKind};
+use crate::error::{DatError, Location, OptionError, ReadError, ReadErrorKind, check_ranges};
 use crate::log::LogScan;
 use crate::source::open_text;
 use glm_extract::{Scan, ScanGeometry};
@@ -32,6 +32,25 @@ pub struct DatOptions {
     pub range_min: f64,
     /// No-return range, metres. Default 32 (SICK LMS209-S02 of the thesis).
     pub range_max: f64,
+}
+
+impl DatOptions {
+    /// Checks the options: `beams` not 0, `range_min` finite and ≥ 0, `range_max`
+    /// above it.
+    ///
+    /// ```
+    /// let o = glm_io::DatOptions { beams: Some(0), ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "beams");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        if self.beams == Some(0) {
+            return Err(OptionError {
+                field: "beams",
+                reason: "must be at least 1",
+            });
+        }
+        check_ranges(self.range_min, self.range_max)
+    }
 }
 
 impl Default for DatOptions {
@@ -72,6 +91,9 @@ impl DatReader {
     /// # Ok::<(), glm_io::ReadError>(())
     /// ```
     pub fn open(path: &Path, options: DatOptions) -> Result<DatReader, ReadError> {
+        options
+            .validate()
+            .map_err(|e| ReadError::new(path, Location::File, e.into()))?;
         let beams = match options.beams {
             Some(n) => n,
             None => detect_beams_per_shot(open_text(path)?).ok_or_else(|| {

@@ -18,7 +18,7 @@
 //! The reader ([`DatShotReader`]) streams over any `impl BufRead`, accepts blank lines,
 //! CRLF, tabs and trailing spaces, and reports malformed input with the 1-based line
 //! number. Values are converted to SI (metres, radians).
-use crate::DatError;
+use crate::{DatError, OptionError};
 use glm_fit::Pose2;
 use std::io::{BufRead, Write};
 
@@ -37,6 +37,29 @@ pub struct DatFormat {
     pub angle_decimals: usize,
     /// `angle range` pairs per line (at least 1). Default 5.
     pub pairs_per_line: usize,
+}
+
+impl DatFormat {
+    /// Checks the format: at most 17 decimals (more than an `f64` holds), at least one
+    /// pair per line.
+    ///
+    /// ```
+    /// let f = glm_io::DatFormat { pairs_per_line: 0, ..Default::default() };
+    /// assert_eq!(f.validate().unwrap_err().field, "pairs_per_line");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        let bad = |field, reason| Err(OptionError { field, reason });
+        if self.length_decimals > 17 {
+            return bad("length_decimals", "must be at most 17");
+        }
+        if self.angle_decimals > 17 {
+            return bad("angle_decimals", "must be at most 17");
+        }
+        if self.pairs_per_line == 0 {
+            return bad("pairs_per_line", "must be at least 1");
+        }
+        Ok(())
+    }
 }
 
 impl Default for DatFormat {
@@ -84,6 +107,7 @@ pub fn write_dat_shot<W: Write>(
     ranges: &[f64],
     format: &DatFormat,
 ) -> Result<(), DatError> {
+    format.validate()?;
     if angles.len() != ranges.len() {
         return Err(DatError::LengthMismatch {
             angles: angles.len(),
@@ -99,7 +123,7 @@ pub fn write_dat_shot<W: Write>(
         clean(pose.y() * 1000.0, ld),
         clean(pose.theta().to_degrees(), ad)
     )?;
-    let per = format.pairs_per_line.max(1);
+    let per = format.pairs_per_line;
     for (i, (a, r)) in angles.iter().zip(ranges).enumerate() {
         if i % per != 0 {
             out.write_all(b" ")?;

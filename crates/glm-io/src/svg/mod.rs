@@ -4,7 +4,7 @@
 //! (the sensor frame for [`scan_svg`], the world frame for [`map_svg`]); the figure is
 //! scaled to [`SvgStyle::width_px`] with y pointing up and a 1 m scale bar.
 use crate::atomic::write_atomic;
-use crate::error::WriteError;
+use crate::error::{OptionError, WriteError};
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Point2, Pose2};
 use std::path::Path;
@@ -33,6 +33,37 @@ pub struct SvgStyle {
     pub pose_size_px: f64,
     /// Background colour. Default `"white"`.
     pub background: String,
+}
+
+impl SvgStyle {
+    /// Checks every size is finite and ≥ 0 (the width > 0); the error names the field.
+    ///
+    /// ```
+    /// let s = glm_io::SvgStyle { width_px: 0.0, ..Default::default() };
+    /// assert_eq!(s.validate().unwrap_err().field, "width_px");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        if !(self.width_px.is_finite() && self.width_px > 0.0) {
+            return Err(OptionError {
+                field: "width_px",
+                reason: "must be finite and > 0",
+            });
+        }
+        for (field, v) in [
+            ("margin_px", self.margin_px),
+            ("point_radius_px", self.point_radius_px),
+            ("line_width_px", self.line_width_px),
+            ("pose_size_px", self.pose_size_px),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(OptionError {
+                    field,
+                    reason: "must be finite and >= 0",
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for SvgStyle {
@@ -79,17 +110,19 @@ enum Item {
     },
 }
 
-/// A figure under construction: layers drawn in the order they are added.
+/// A figure under construction: layers drawn in the order they are added
+/// ([`Default`]: an empty figure with the default style).
 ///
 /// ```
 /// use glm_fit::{Point2, Pose2};
-/// let mut fig = glm_io::SvgFigure::new(glm_io::SvgStyle::default());
+/// let mut fig = glm_io::SvgFigure::new(glm_io::SvgStyle::default()).unwrap();
 /// fig.points([Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)], "#444")
 ///     .segments([(Point2::new(0.0, 0.0), Point2::new(2.0, 0.0))], Some("#1f77b4"))
 ///     .pose(Pose2::new(1.0, 0.5, 0.3), "#d62728");
 /// let svg = fig.render();
 /// assert!(svg.starts_with("<svg") && svg.contains("<line") && svg.contains("<polygon"));
 /// ```
+#[derive(Default)]
 pub struct SvgFigure {
     style: SvgStyle,
     items: Vec<Item>,
@@ -101,13 +134,14 @@ fn finite(p: &Point2) -> bool {
 }
 
 impl SvgFigure {
-    /// An empty figure.
-    pub fn new(style: SvgStyle) -> SvgFigure {
-        SvgFigure {
+    /// An empty figure; fails when the style is invalid ([`SvgStyle::validate`]).
+    pub fn new(style: SvgStyle) -> Result<SvgFigure, OptionError> {
+        style.validate()?;
+        Ok(SvgFigure {
             style,
             items: Vec::new(),
             title: None,
-        }
+        })
     }
 
     /// Sets a caption drawn at the top left.
@@ -304,11 +338,11 @@ impl SvgFigure {
 /// let mut map = LineMap::new();
 /// map.push_fitted(&scan, 0..8, 0.01).unwrap();
 /// map.finish(&scan);
-/// let svg = glm_io::scan_svg(&scan, &map, &Default::default()).render();
+/// let svg = glm_io::scan_svg(&scan, &map, &Default::default()).unwrap().render();
 /// assert_eq!(svg.matches("<line").count(), 2); // one segment + the scale bar
 /// ```
-pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
-    let mut fig = SvgFigure::new(style.clone());
+pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> Result<SvgFigure, OptionError> {
+    let mut fig = SvgFigure::new(style.clone())?;
     let unassoc = map.unassociated();
     let supported = scan
         .valid_points()
@@ -318,7 +352,7 @@ pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
     fig.segments(map.segments(), None);
     fig.points(unassoc.iter().map(|&i| scan.point(i)), "#d62728");
     fig.pose(Pose2::identity(), "#000000");
-    fig
+    Ok(fig)
 }
 
 /// A figure of a map in the world frame: points (grey), line segments (one colour
@@ -328,7 +362,7 @@ pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
 /// use glm_fit::{Point2, Pose2};
 /// let traj = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(1.0, 0.0, 0.0)];
 /// let seg = [(Point2::new(0.0, 1.0), Point2::new(3.0, 1.0))];
-/// let svg = glm_io::map_svg(&[Point2::new(0.5, 1.0)], &seg, &traj, &Default::default()).render();
+/// let svg = glm_io::map_svg(&[Point2::new(0.5, 1.0)], &seg, &traj, &Default::default()).unwrap().render();
 /// assert!(svg.contains("<polyline"));
 /// ```
 pub fn map_svg(
@@ -336,13 +370,13 @@ pub fn map_svg(
     segments: &[(Point2, Point2)],
     trajectory: &[Pose2],
     style: &SvgStyle,
-) -> SvgFigure {
-    let mut fig = SvgFigure::new(style.clone());
+) -> Result<SvgFigure, OptionError> {
+    let mut fig = SvgFigure::new(style.clone())?;
     fig.points(points.iter().copied(), "#999999");
     fig.segments(segments.iter().copied(), None);
     fig.trajectory(trajectory, "#ff7f0e");
     if let Some(last) = trajectory.last() {
         fig.pose(*last, "#000000");
     }
-    fig
+    Ok(fig)
 }

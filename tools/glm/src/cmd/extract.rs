@@ -121,7 +121,7 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
             w.write(&scan_lines(&s, &map))?;
         }
         if let Some(svg) = &args.svg {
-            let mut fig = scan_svg(&s.scan, &map, &SvgStyle::default());
+            let mut fig = scan_svg(&s.scan, &map, &SvgStyle::default())?;
             fig.title(&format!(
                 "{} · scan {k} · {}: {} lines, {} unassociated points",
                 file_name(file),
@@ -183,7 +183,7 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
                 file.display()
             );
         }
-        let mut fig = f.into_svg(scans);
+        let mut fig = f.into_svg(scans)?;
         fig.title(&format!(
             "{} · {} scans · {}: {lines} lines",
             file_name(file),
@@ -289,7 +289,7 @@ impl MapFigure {
         );
     }
 
-    fn into_svg(self, _scans: usize) -> SvgFigure {
+    fn into_svg(self, _scans: usize) -> Result<SvgFigure, glm_io::OptionError> {
         let total: usize = self.scan_points.iter().map(Vec::len).sum();
         let stride = total.div_ceil(MAP_SVG_POINTS).max(1);
         let points: Vec<Point2> = self

@@ -98,7 +98,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         bail!("{}: no scans", args.file.display());
     }
     if let Some(path) = &args.svg {
-        let mut fig = SvgFigure::new(SvgStyle::default());
+        let mut fig = SvgFigure::new(SvgStyle::default())?;
         fig.title(&format!(
             "{} · {} scans · {}",
             args.file.display(),
