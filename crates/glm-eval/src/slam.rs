@@ -11,7 +11,7 @@
 use crate::EvalError;
 use glm_extract::{Extractor, LineMap, Scan};
 use glm_fit::{Point2, Pose2, rng_from_seed};
-use glm_io::{SvgFigure, SvgStyle};
+use glm_io::SvgFigure;
 use glm_slam::{Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -218,7 +218,7 @@ pub fn run_matcher(
 
 /// The SVG of a map: points grey, lines black, trajectory orange (thesis fig. 5.7/5.8).
 pub fn map_figure(mapper: &Mapper, title: &str) -> String {
-    let mut fig = SvgFigure::new(SvgStyle::default());
+    let mut fig = SvgFigure::default();
     fig.title(title);
     fig.points(mapper.points().iter().copied(), "#9a9a9a");
     let segs: Vec<(Point2, Point2)> = mapper

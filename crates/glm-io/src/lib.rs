@@ -25,10 +25,12 @@
 //! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
-//!   [`map_svg`], [`SvgStyle`].
+//!   [`map_svg`], [`SvgStyle`]; the SVG writer they use: [`SvgDoc`], [`SvgAttrs`],
+//!   [`Frame`], [`svg_escape`].
 //!
 //! # Errors
-//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`].
+//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`];
+//! every options struct has a `validate()` whose [`OptionError`] names the field.
 #![warn(missing_docs)]
 
 mod atomic;
@@ -54,7 +56,7 @@ pub use csm::CsmReader;
 pub use dat::{
     DatFormat, DatOptions, DatReader, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot,
 };
-pub use error::{DatError, Location, ReadError, ReadErrorKind, WriteError};
+pub use error::{DatError, Location, OptionError, ReadError, ReadErrorKind, WriteError};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};
@@ -62,4 +64,6 @@ pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_top
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
 pub use scan_json::LaserScanJsonReader;
 pub use scan_out::{ScanFormat, ScanWriter};
-pub use svg::{PALETTE, SvgFigure, SvgStyle, map_svg, scan_svg};
+pub use svg::{
+    Frame, PALETTE, SvgAttrs, SvgDoc, SvgFigure, SvgStyle, map_svg, scan_svg, svg_escape,
+};

@@ -1,12 +1,17 @@
-//! SVG figures of scans and maps. Coordinates are metres in whatever frame the caller
-//! names (the sensor frame for [`scan_svg`], the world frame for [`map_svg`]); the
-//! figure is scaled to [`SvgStyle::width_px`] with y pointing up and a 1 m scale bar.
+//! SVG output. [`SvgDoc`] is the one SVG writer of the workspace (a small document
+//! builder used by glm-sim's and glm-eval's figures too); [`SvgFigure`] draws scans
+//! and maps with it. Figure coordinates are metres in whatever frame the caller names
+//! (the sensor frame for [`scan_svg`], the world frame for [`map_svg`]); the figure is
+//! scaled to [`SvgStyle::width_px`] with y pointing up and a 1 m scale bar.
 use crate::atomic::write_atomic;
-use crate::error::WriteError;
+use crate::error::{OptionError, WriteError};
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Point2, Pose2};
-use std::fmt::Write as _;
 use std::path::Path;
+
+mod doc;
+
+pub use doc::{Frame, SvgAttrs, SvgDoc, escape as svg_escape};
 
 /// Drawing options (sizes in pixels of the output image).
 ///
@@ -28,6 +33,37 @@ pub struct SvgStyle {
     pub pose_size_px: f64,
     /// Background colour. Default `"white"`.
     pub background: String,
+}
+
+impl SvgStyle {
+    /// Checks every size is finite and ≥ 0 (the width > 0); the error names the field.
+    ///
+    /// ```
+    /// let s = glm_io::SvgStyle { width_px: 0.0, ..Default::default() };
+    /// assert_eq!(s.validate().unwrap_err().field, "width_px");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionError> {
+        if !(self.width_px.is_finite() && self.width_px > 0.0) {
+            return Err(OptionError {
+                field: "width_px",
+                reason: "must be finite and > 0",
+            });
+        }
+        for (field, v) in [
+            ("margin_px", self.margin_px),
+            ("point_radius_px", self.point_radius_px),
+            ("line_width_px", self.line_width_px),
+            ("pose_size_px", self.pose_size_px),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(OptionError {
+                    field,
+                    reason: "must be finite and >= 0",
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for SvgStyle {
@@ -74,17 +110,19 @@ enum Item {
     },
 }
 
-/// A figure under construction: layers drawn in the order they are added.
+/// A figure under construction: layers drawn in the order they are added
+/// ([`Default`]: an empty figure with the default style).
 ///
 /// ```
 /// use glm_fit::{Point2, Pose2};
-/// let mut fig = glm_io::SvgFigure::new(glm_io::SvgStyle::default());
+/// let mut fig = glm_io::SvgFigure::new(glm_io::SvgStyle::default()).unwrap();
 /// fig.points([Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)], "#444")
 ///     .segments([(Point2::new(0.0, 0.0), Point2::new(2.0, 0.0))], Some("#1f77b4"))
 ///     .pose(Pose2::new(1.0, 0.5, 0.3), "#d62728");
 /// let svg = fig.render();
 /// assert!(svg.starts_with("<svg") && svg.contains("<line") && svg.contains("<polygon"));
 /// ```
+#[derive(Default)]
 pub struct SvgFigure {
     style: SvgStyle,
     items: Vec<Item>,
@@ -96,13 +134,14 @@ fn finite(p: &Point2) -> bool {
 }
 
 impl SvgFigure {
-    /// An empty figure.
-    pub fn new(style: SvgStyle) -> SvgFigure {
-        SvgFigure {
+    /// An empty figure; fails when the style is invalid ([`SvgStyle::validate`]).
+    pub fn new(style: SvgStyle) -> Result<SvgFigure, OptionError> {
+        style.validate()?;
+        Ok(SvgFigure {
             style,
             items: Vec::new(),
             title: None,
-        }
+        })
     }
 
     /// Sets a caption drawn at the top left.
@@ -209,61 +248,41 @@ impl SvgFigure {
         // Room for the caption above the drawing.
         let top = st.margin_px + if self.title.is_some() { 18.0 } else { 0.0 };
         let height = (y1 - y0) * scale + top + st.margin_px;
-        let px = |p: &Point2| (st.margin_px + (p.x - x0) * scale, top + (y1 - p.y) * scale);
-        let mut s = String::with_capacity(1 << 16);
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{height:.0}" viewBox="0 0 {w:.0} {height:.0}">"#,
-            w = st.width_px
-        );
-        let _ = writeln!(
-            s,
-            r#"<rect width="100%" height="100%" fill="{}"/>"#,
-            st.background
-        );
+        let frame = Frame {
+            x0,
+            y1,
+            scale,
+            left: st.margin_px,
+            top,
+        };
+        let px = |p: &Point2| frame.px(*p);
+        let mut doc = SvgDoc::new(st.width_px, height, SvgAttrs::new());
+        doc.background(&st.background);
         let mut palette = PALETTE.iter().cycle();
         for it in &self.items {
             match it {
                 Item::Points { pts, color, radius } => {
-                    if pts.is_empty() {
-                        continue;
+                    if !pts.is_empty() {
+                        doc.dots(pts.iter().map(px), 2.0 * radius, color);
                     }
-                    let _ = write!(
-                        s,
-                        r#"<path fill="none" stroke="{color}" stroke-width="{:.2}" stroke-linecap="round" d=""#,
-                        2.0 * radius
-                    );
-                    for p in pts {
-                        let (x, y) = px(p);
-                        let _ = write!(s, "M{x:.1} {y:.1}h0");
-                    }
-                    s.push_str("\"/>\n");
                 }
                 Item::Segments { segs, color, width } => {
                     for (a, b) in segs {
                         let c = color
                             .as_deref()
                             .unwrap_or_else(|| palette.next().copied().unwrap_or("black"));
-                        let ((ax, ay), (bx, by)) = (px(a), px(b));
-                        let _ = writeln!(
-                            s,
-                            r#"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="{c}" stroke-width="{width:.2}" stroke-linecap="round"/>"#
-                        );
+                        let attrs = SvgAttrs::new().stroke(c).stroke_width(*width).round_caps();
+                        doc.line(px(a), px(b), &attrs);
                     }
                 }
                 Item::Polyline { pts, color, width } => {
-                    if pts.len() < 2 {
-                        continue;
+                    if pts.len() >= 2 {
+                        let attrs = SvgAttrs::new()
+                            .fill("none")
+                            .stroke(color)
+                            .stroke_width(*width);
+                        doc.polyline(pts.iter().map(px), &attrs);
                     }
-                    let _ = write!(
-                        s,
-                        r#"<polyline fill="none" stroke="{color}" stroke-width="{width:.2}" points=""#
-                    );
-                    for p in pts {
-                        let (x, y) = px(p);
-                        let _ = write!(s, "{x:.1},{y:.1} ");
-                    }
-                    s.push_str("\"/>\n");
                 }
                 Item::Pose { pose, color } => {
                     let (cx, cy) = px(&Point2::new(pose.x(), pose.y()));
@@ -271,41 +290,33 @@ impl SvgFigure {
                     // Screen y points down: a world angle θ is −θ on screen.
                     let (sn, cs) = (-pose.theta()).sin_cos();
                     let corner = |u: f64, v: f64| (cx + cs * u - sn * v, cy + sn * u + cs * v);
-                    let (a, b, c) = (
+                    let corners = [
                         corner(k, 0.0),
                         corner(-0.5 * k, 0.5 * k),
                         corner(-0.5 * k, -0.5 * k),
-                    );
-                    let _ = writeln!(
-                        s,
-                        r#"<polygon points="{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" fill="{color}" fill-opacity="0.8"/>"#,
-                        a.0, a.1, b.0, b.1, c.0, c.1
-                    );
+                    ];
+                    let attrs = SvgAttrs::new().fill(color).attr("fill-opacity", 0.8);
+                    doc.polygon(corners, &attrs);
                 }
             }
         }
         // 1 m scale bar, bottom left.
         let (bx, by) = (st.margin_px, height - 0.5 * st.margin_px);
-        let _ = writeln!(
-            s,
-            r#"<line x1="{bx:.1}" y1="{by:.1}" x2="{:.1}" y2="{by:.1}" stroke="black" stroke-width="2"/><text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="11">1 m</text>"#,
-            bx + scale,
-            bx + scale + 4.0,
-            by + 4.0
+        doc.line(
+            (bx, by),
+            (bx + scale, by),
+            &SvgAttrs::new().stroke("black").stroke_width(2.0),
+        );
+        let font = SvgAttrs::new().attr("font-family", "sans-serif");
+        doc.text(
+            (bx + scale + 4.0, by + 4.0),
+            "1 m",
+            &font.clone().font_size(11.0),
         );
         if let Some(t) = &self.title {
-            let esc = t
-                .replace('&', "&amp;")
-                .replace('<', "&lt;")
-                .replace('>', "&gt;");
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="13">{esc}</text>"#,
-                st.margin_px, st.margin_px
-            );
+            doc.text((st.margin_px, st.margin_px), t, &font.font_size(13.0));
         }
-        s.push_str("</svg>\n");
-        s
+        doc.finish()
     }
 
     /// Writes the figure atomically.
@@ -327,11 +338,11 @@ impl SvgFigure {
 /// let mut map = LineMap::new();
 /// map.push_fitted(&scan, 0..8, 0.01).unwrap();
 /// map.finish(&scan);
-/// let svg = glm_io::scan_svg(&scan, &map, &Default::default()).render();
+/// let svg = glm_io::scan_svg(&scan, &map, &Default::default()).unwrap().render();
 /// assert_eq!(svg.matches("<line").count(), 2); // one segment + the scale bar
 /// ```
-pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
-    let mut fig = SvgFigure::new(style.clone());
+pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> Result<SvgFigure, OptionError> {
+    let mut fig = SvgFigure::new(style.clone())?;
     let unassoc = map.unassociated();
     let supported = scan
         .valid_points()
@@ -341,7 +352,7 @@ pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
     fig.segments(map.segments(), None);
     fig.points(unassoc.iter().map(|&i| scan.point(i)), "#d62728");
     fig.pose(Pose2::identity(), "#000000");
-    fig
+    Ok(fig)
 }
 
 /// A figure of a map in the world frame: points (grey), line segments (one colour
@@ -351,7 +362,7 @@ pub fn scan_svg(scan: &Scan, map: &LineMap, style: &SvgStyle) -> SvgFigure {
 /// use glm_fit::{Point2, Pose2};
 /// let traj = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(1.0, 0.0, 0.0)];
 /// let seg = [(Point2::new(0.0, 1.0), Point2::new(3.0, 1.0))];
-/// let svg = glm_io::map_svg(&[Point2::new(0.5, 1.0)], &seg, &traj, &Default::default()).render();
+/// let svg = glm_io::map_svg(&[Point2::new(0.5, 1.0)], &seg, &traj, &Default::default()).unwrap().render();
 /// assert!(svg.contains("<polyline"));
 /// ```
 pub fn map_svg(
@@ -359,13 +370,13 @@ pub fn map_svg(
     segments: &[(Point2, Point2)],
     trajectory: &[Pose2],
     style: &SvgStyle,
-) -> SvgFigure {
-    let mut fig = SvgFigure::new(style.clone());
+) -> Result<SvgFigure, OptionError> {
+    let mut fig = SvgFigure::new(style.clone())?;
     fig.points(points.iter().copied(), "#999999");
     fig.segments(segments.iter().copied(), None);
     fig.trajectory(trajectory, "#ff7f0e");
     if let Some(last) = trajectory.last() {
         fig.pose(*last, "#000000");
     }
-    fig
+    Ok(fig)
 }
