@@ -1,24 +1,25 @@
 //! Enumerated flag values as clap `ValueEnum`s (glm-io carries no clap): each maps to
-//! the glm-io type it stands for, and `--help` lists the possible values.
+//! the glm-io type it stands for, and `--help` lists the possible values (variant
+//! comments are plain comments so that the help stays one line per flag).
 use clap::ValueEnum;
 use glm_io::{AngleUnit, CsvColumns, LineMapFormat, LogFormat, ScanFormat};
 
 /// `--format`: an input log format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FormatArg {
-    /// Thesis simulator `.dat`.
+    // Thesis simulator `.dat`.
     Dat,
-    /// CARMEN text log (plain or gzipped).
+    // CARMEN text log (plain or gzipped).
     Carmen,
-    /// ROS 2 bag (sqlite3 or mcap storage).
+    // ROS 2 bag (sqlite3 or mcap storage).
     Rosbag2,
-    /// MCAP with ROS 2 LaserScan messages.
+    // MCAP with ROS 2 LaserScan messages.
     Mcap,
-    /// CSV (angle,range or x,y).
+    // CSV (angle,range or x,y).
     Csv,
-    /// LaserScan-shaped JSON.
+    // LaserScan-shaped JSON.
     Json,
-    /// CSM `laser_data` JSON stream.
+    // CSM `laser_data` JSON stream.
     Csm,
 }
 
@@ -39,12 +40,12 @@ impl From<FormatArg> for LogFormat {
 /// `--to`: a scan output format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ScanFormatArg {
-    /// Thesis `.dat`.
+    // Thesis `.dat`.
     Dat,
-    /// LaserScan JSON Lines.
+    // LaserScan JSON Lines.
     #[value(alias = "jsonl")]
     Json,
-    /// One row per beam.
+    // One row per beam.
     Csv,
 }
 
@@ -61,9 +62,9 @@ impl From<ScanFormatArg> for ScanFormat {
 /// `--out-format`: a line map output format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LineMapFormatArg {
-    /// JSON with ROS `LineSegment` field names.
+    // JSON with ROS `LineSegment` field names.
     Json,
-    /// One row per line.
+    // One row per line.
     Csv,
 }
 
@@ -79,10 +80,10 @@ impl From<LineMapFormatArg> for LineMapFormat {
 /// `--angle-unit`: the unit of CSV angles.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AngleUnitArg {
-    /// Radians.
+    // Radians.
     #[value(alias = "radians")]
     Rad,
-    /// Degrees.
+    // Degrees.
     #[value(alias = "degrees")]
     Deg,
 }
@@ -99,9 +100,9 @@ impl From<AngleUnitArg> for AngleUnit {
 /// `--csv-columns`: the columns of a header-less CSV.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColumnsArg {
-    /// `angle,range`.
+    // `angle,range`.
     AngleRange,
-    /// `x,y`.
+    // `x,y`.
     Xy,
 }
 
