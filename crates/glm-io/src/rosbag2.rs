@@ -67,8 +67,8 @@ struct TopicMetadata {
 }
 
 impl BagMetadata {
-    /// Parses the text of `metadata.yaml` (YAML, block or flow style); an error says
-    /// what is malformed or missing.
+    /// Parses the text of `metadata.yaml` (YAML, block or flow style); an error
+    /// ([`ReadErrorKind::Syntax`], one line) says what is malformed or missing and where.
     ///
     /// ```
     /// let m = glm_io::BagMetadata::parse("rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths:\n    - b_0.db3\n  files: []\n").unwrap();
@@ -76,12 +76,13 @@ impl BagMetadata {
     /// assert_eq!(m.files, vec!["b_0.db3"]);
     /// assert!(glm_io::BagMetadata::parse("relative_file_paths: [a.db3]").is_err());
     /// ```
-    pub fn parse(text: &str) -> Result<BagMetadata, String> {
+    pub fn parse(text: &str) -> Result<BagMetadata, ReadErrorKind> {
         // The error's first line says what and where; the rest is a source snippet.
         let doc: MetadataFile = serde_saphyr::from_str(text).map_err(|e| {
             let msg = e.to_string();
             let first = msg.lines().next().unwrap_or_default();
-            first.strip_prefix("error: ").unwrap_or(first).to_string()
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            ReadErrorKind::Syntax(format!("bag metadata: {first}"))
         })?;
         let info = doc.rosbag2_bagfile_information;
         Ok(BagMetadata {
@@ -115,13 +116,8 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
         Some(mp) => {
             let text = std::fs::read_to_string(&mp)
                 .map_err(|e| ReadError::new(&mp, Location::File, ReadErrorKind::Io(e)))?;
-            let meta = BagMetadata::parse(&text).map_err(|e| {
-                ReadError::new(
-                    &mp,
-                    Location::File,
-                    ReadErrorKind::Syntax(format!("bag metadata: {e}")),
-                )
-            })?;
+            let meta =
+                BagMetadata::parse(&text).map_err(|k| ReadError::new(&mp, Location::File, k))?;
             if !meta.compression.is_empty() {
                 return Err(ReadError::new(
                     &mp,
@@ -531,8 +527,8 @@ mod tests {
             "rosbag2_bagfile_information: {relative_file_paths: [a.db3]}",
             "rosbag2_bagfile_information: {storage_identifier: sqlite3, relative_file_paths: a.db3}",
         ] {
-            let e = BagMetadata::parse(text).unwrap_err();
-            assert!(!e.contains('\n'), "one line: {e}");
+            let e = BagMetadata::parse(text).unwrap_err().to_string();
+            assert!(e.starts_with("bag metadata: ") && !e.contains('\n'), "{e}");
         }
     }
 
