@@ -84,6 +84,18 @@ impl Trials {
         }
     }
 
+    /// Checks the trial options; the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::Trials;
+    /// assert!(Trials::Fixed(0).validate().is_err());
+    /// assert!(Trials::Adaptive { probability: 1.0, min_trials: 1, max_trials: 10 }.validate().is_err());
+    /// assert!(Trials::adaptive().validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        self.check().map(|_| ())
+    }
+
     fn check(&self) -> Result<usize, FitError> {
         match *self {
             Trials::Fixed(m) if m >= 1 => Ok(m),
@@ -222,6 +234,11 @@ pub trait ConsensusCost {
     /// Per-fit constants and scratch buffers.
     type State: Default;
 
+    /// Checks the cost's parameters (before any data is seen); `Ok` by default.
+    fn validate(&self) -> Result<(), FitError> {
+        Ok(())
+    }
+
     /// Computes the per-fit constants (called once per fit, after validation).
     fn prepare(
         &self,
@@ -346,6 +363,31 @@ impl<C> SampleConsensus<C, UniformPairs> {
 }
 
 impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
+    /// Checks every option: the trials, the cost's parameters and the refinement;
+    /// the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::{Msac, Trials};
+    /// assert!(Msac::default().validate().is_ok());
+    /// let mut m = Msac::default();
+    /// m.cost.threshold = -1.0;
+    /// assert!(m.validate().is_err());
+    /// m = Msac { trials: Trials::Fixed(0), ..Msac::default() };
+    /// assert!(m.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        self.trials.validate()?;
+        self.cost.validate()?;
+        match self.refinement {
+            Refinement::Irls(irls) => irls.validate(),
+            Refinement::Tls { max_rounds: 0 } => Err(FitError::InvalidOption {
+                name: "refinement.max_rounds",
+                reason: "must be ≥ 1",
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// Runs the trials and returns the best hypothesis, without refinement.
     ///
     /// Allocation-free once `state` has been warmed up by a previous call (reuse it

@@ -59,6 +59,29 @@ impl Default for Hough {
 }
 
 impl Hough {
+    /// Checks every option; the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::Hough;
+    /// assert!(Hough::default().validate().is_ok());
+    /// assert!(Hough { angle_resolution: 0.0, ..Hough::default() }.validate().is_err());
+    /// assert!(Hough { refine_band: Some(-1.0), ..Hough::default() }.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        let da = self.angle_resolution;
+        if !(da.is_finite() && da > 0.0 && da <= PI) {
+            return Err(FitError::InvalidOption {
+                name: "angle_resolution",
+                reason: "must be in (0, π]",
+            });
+        }
+        check_positive("distance_resolution", self.distance_resolution)?;
+        if let Some(band) = self.refine_band {
+            check_positive("refine_band", band)?;
+        }
+        Ok(())
+    }
+
     /// The peak of the accumulator: the centre line of the most voted cell, and its
     /// votes.
     ///
@@ -74,14 +97,8 @@ impl Hough {
         weights: Option<&[f64]>,
     ) -> Result<(Line, f64), FitError> {
         validate_positive(points, weights)?;
+        self.validate()?;
         let (da, dr) = (self.angle_resolution, self.distance_resolution);
-        if !(da.is_finite() && da > 0.0 && da <= PI) {
-            return Err(FitError::InvalidOption {
-                name: "angle_resolution",
-                reason: "must be in (0, π]",
-            });
-        }
-        check_positive("distance_resolution", dr)?;
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
         let (x0, y0, x1, y1) = positive_bounds(points, weights);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));

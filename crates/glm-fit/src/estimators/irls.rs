@@ -213,6 +213,18 @@ impl Irls {
         }
     }
 
+    /// Checks every option; the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::{Irls, Scale};
+    /// assert!(Irls::default().validate().is_ok());
+    /// assert!(Irls { scale: Scale::Known(0.0), ..Irls::tukey() }.validate().is_err());
+    /// assert!(Irls { max_iterations: 0, ..Irls::huber() }.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        self.check()
+    }
+
     fn check(&self) -> Result<(), FitError> {
         // Least squares has no k; every other loss needs a usable one.
         if self.loss != RobustLoss::LeastSquares {

@@ -132,12 +132,7 @@ impl LqsState {
 impl ConsensusCost for LqsCost {
     type State = LqsState;
 
-    fn prepare(
-        &self,
-        points: &[Point2],
-        weights: Option<&[f64]>,
-        state: &mut LqsState,
-    ) -> Result<(), FitError> {
+    fn validate(&self) -> Result<(), FitError> {
         if !(self.quantile > 0.0 && self.quantile <= 1.0) {
             return Err(FitError::InvalidOption {
                 name: "quantile",
@@ -150,6 +145,16 @@ impl ConsensusCost for LqsCost {
                 reason: "must be finite and > 0 (min_band ≥ 0)",
             });
         }
+        Ok(())
+    }
+
+    fn prepare(
+        &self,
+        points: &[Point2],
+        weights: Option<&[f64]>,
+        state: &mut LqsState,
+    ) -> Result<(), FitError> {
+        self.validate()?;
         let n = positive_count(points.len(), weights);
         state.rank = ((self.quantile * n as f64).ceil() as usize).clamp(1, n) - 1;
         let finite = if n > 2 {

@@ -38,6 +38,26 @@ impl Default for Ls {
     }
 }
 
+impl Ls {
+    /// Checks the option; the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::Ls;
+    /// assert!(Ls::default().validate().is_ok());
+    /// assert!(Ls { vertical_tolerance: -1.0 }.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        if self.vertical_tolerance.is_finite() && self.vertical_tolerance >= 0.0 {
+            Ok(())
+        } else {
+            Err(FitError::InvalidOption {
+                name: "vertical_tolerance",
+                reason: "must be finite and ≥ 0",
+            })
+        }
+    }
+}
+
 impl LineEstimator for Ls {
     fn fit(
         &self,
@@ -45,6 +65,7 @@ impl LineEstimator for Ls {
         weights: Option<&[f64]>,
         _rng: &mut GlmRng,
     ) -> Result<LineFit, FitError> {
+        self.validate()?;
         validate_positive(points, weights)?;
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
         // Two passes: weighted means, then central moments.

@@ -130,12 +130,7 @@ fn tails_into(n: usize, p: f64, ln_fact: &mut Vec<f64>, out: &mut Vec<f64>) {
 impl ConsensusCost for MinipranCost {
     type State = MinipranState;
 
-    fn prepare(
-        &self,
-        points: &[Point2],
-        weights: Option<&[f64]>,
-        state: &mut MinipranState,
-    ) -> Result<(), FitError> {
+    fn validate(&self) -> Result<(), FitError> {
         check_positive("threshold", self.threshold)?;
         if self.bands == 0 {
             return Err(FitError::InvalidOption {
@@ -149,6 +144,19 @@ impl ConsensusCost for MinipranCost {
                 reason: "must be in (0, 1]",
             });
         }
+        if let Some(v) = self.window {
+            check_positive("window", v)?;
+        }
+        Ok(())
+    }
+
+    fn prepare(
+        &self,
+        points: &[Point2],
+        weights: Option<&[f64]>,
+        state: &mut MinipranState,
+    ) -> Result<(), FitError> {
+        self.validate()?;
         let window = outlier_window(self.window, points, weights)?;
         let n = positive_count(points.len(), weights);
         // The two sample points lie on their hypothesis by construction.

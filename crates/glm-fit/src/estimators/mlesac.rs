@@ -127,9 +127,17 @@ impl ConsensusCost for MlesacCost {
         weights: Option<&[f64]>,
         state: &mut MlesacState,
     ) -> Result<(), FitError> {
-        check_positive("sigma", self.sigma)?;
+        self.validate()?;
         let window = outlier_window(self.window, points, weights)?;
         state.window = window;
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), FitError> {
+        check_positive("sigma", self.sigma)?;
+        if let Some(v) = self.window {
+            check_positive("window", v)?;
+        }
         Ok(())
     }
 

@@ -54,8 +54,12 @@ impl MsacCost {
 impl ConsensusCost for MsacCost {
     type State = ();
 
-    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+    fn validate(&self) -> Result<(), FitError> {
         check_positive("threshold", self.threshold)
+    }
+
+    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+        self.validate()
     }
 
     #[inline]

@@ -30,8 +30,12 @@ impl Default for RansacCost {
 impl ConsensusCost for RansacCost {
     type State = ();
 
-    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+    fn validate(&self) -> Result<(), FitError> {
         check_positive("threshold", self.threshold)
+    }
+
+    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+        self.validate()
     }
 
     #[inline]

@@ -1,6 +1,6 @@
 //! Similarity of two lines from their polar parameters (SPEC §1.4, thesis app. B,
 //! after Einsele 2001).
-use crate::{Line, wrap_angle};
+use crate::{FitError, Line, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 /// Parameter differences of two lines, taken in whichever of the two equivalent
@@ -69,6 +69,34 @@ impl Default for LineSimilarity {
 }
 
 impl LineSimilarity {
+    /// Checks the parameters: c_α and c_r finite and ≥ 0, a_min in [0, 1]; the error
+    /// names the field.
+    ///
+    /// ```
+    /// use glm_fit::LineSimilarity;
+    /// assert!(LineSimilarity::default().validate().is_ok());
+    /// let bad = LineSimilarity { min_similarity: 1.5, ..Default::default() };
+    /// assert!(bad.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        let weight = |v: f64| v.is_finite() && v >= 0.0;
+        let (name, ok) = if !weight(self.c_alpha) {
+            ("c_alpha", false)
+        } else if !weight(self.c_r) {
+            ("c_r", false)
+        } else {
+            ("min_similarity", (0.0..=1.0).contains(&self.min_similarity))
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(FitError::InvalidOption {
+                name,
+                reason: "c_alpha, c_r finite and ≥ 0; min_similarity in [0, 1]",
+            })
+        }
+    }
+
     /// The weighted squared difference `(c_α Δα)² + (c_r Δr)²` for raw parameters.
     fn cost(&self, d_alpha: f64, d_r: f64) -> f64 {
         (self.c_alpha * d_alpha).powi(2) + (self.c_r * d_r).powi(2)
