@@ -1,8 +1,11 @@
-//! Shared helpers: exact ray casting of small polygon worlds, conversion of glm-sim
-//! scans, and the SPEC §4 correspondence rule.
+//! Shared helpers: noise-free scans of small polygon worlds (glm-sim's ray caster),
+//! conversion of glm-sim scans, and the SPEC §4 correspondence rule (glm-eval's
+//! scorer).
 #![allow(dead_code)]
+use glm_eval::{LabelledWall, ScoreOptions, Scorer};
 use glm_extract::{LineMap, Scan, ScanGeometry};
 use glm_fit::{Line, LineDifference, Point2, Pose2, Segment};
+use glm_sim::{CastRays, World};
 
 /// Every registered baseline name.
 pub const BASELINES: &[&str] = &[
@@ -33,19 +36,6 @@ pub fn wall(ax: f64, ay: f64, bx: f64, by: f64) -> TestWall {
     }
 }
 
-/// Distance along the ray from `o` in direction `d` to segment `w`, if hit.
-fn intersect(o: Point2, d: (f64, f64), w: &TestWall) -> Option<f64> {
-    let (ex, ey) = (w.b.x - w.a.x, w.b.y - w.a.y);
-    let den = d.0 * ey - d.1 * ex;
-    if den.abs() < 1e-15 {
-        return None;
-    }
-    let (px, py) = (w.a.x - o.x, w.a.y - o.y);
-    let t = (px * ey - py * ex) / den;
-    let u = (px * d.1 - py * d.0) / den;
-    (t > 1e-9 && (-1e-12..=1.0 + 1e-12).contains(&u)).then_some(t)
-}
-
 /// A noise-free scan of `walls` from `world_from_sensor`, and the wall hit by each beam.
 pub fn cast(
     walls: &[TestWall],
@@ -54,19 +44,22 @@ pub fn cast(
     n: usize,
 ) -> (Scan, Vec<Option<usize>>) {
     let o = Point2::new(world_from_sensor.x(), world_from_sensor.y());
+    // Wall j has label j: the labels are indices into `walls`.
+    let world = World::new(
+        walls
+            .iter()
+            .enumerate()
+            .map(|(j, w)| glm_sim::Wall::new(j as u32, w.a, w.b))
+            .collect(),
+    )
+    .expect("test walls have positive lengths");
     let mut ranges = Vec::with_capacity(n);
     let mut labels = Vec::with_capacity(n);
     for k in 0..n {
         let phi = world_from_sensor.theta() + g.angle_min + k as f64 * g.angle_increment;
-        let d = (phi.cos(), phi.sin());
-        let mut best: Option<(f64, usize)> = None;
-        for (j, w) in walls.iter().enumerate() {
-            if let Some(t) = intersect(o, d, w)
-                && best.is_none_or(|b| t < b.0)
-            {
-                best = Some((t, j));
-            }
-        }
+        let best = world
+            .cast_ray(o, phi)
+            .map(|h| (h.distance, h.label as usize));
         match best {
             Some((t, j)) if t < g.range_max => {
                 ranges.push(t);
@@ -172,25 +165,18 @@ pub fn assert_exact(
 }
 
 /// SPEC §4: the wall (index into `truth`, sensor frame) an extracted segment
-/// corresponds to, if any: the most similar among those within 5° and 10 cm whose
-/// segment overlaps the extracted one by at least 50 % of its length.
+/// corresponds to, if any: glm-eval's [`Scorer::correspond`], the rule of the
+/// published figures.
 pub fn correspondence(seg: &Segment, truth: &[Segment]) -> Option<usize> {
-    let sim = glm_fit::LineSimilarity::default();
-    let mut best: Option<(usize, f64)> = None;
-    for (j, w) in truth.iter().enumerate() {
-        let (da, dr) = diff(seg.line(), w.line());
-        if da > 5f64.to_radians() || dr > 0.10 {
-            continue;
-        }
-        if seg.overlap_on(w) < 0.5 * seg.length() {
-            continue;
-        }
-        let a = sim.similarity(seg.line(), w.line());
-        if best.is_none_or(|b| a > b.1) {
-            best = Some((j, a));
-        }
-    }
-    best.map(|b| b.0)
+    let scorer = Scorer::new(Vec::new(), ScoreOptions::default()).expect("default options");
+    let walls: Vec<LabelledWall> = truth
+        .iter()
+        .enumerate()
+        .map(|(j, w)| LabelledWall::new(j as u32, *w).expect("finite walls"))
+        .collect();
+    scorer
+        .correspond(&walls, seg)
+        .map(|(label, _, _)| label as usize)
 }
 
 /// A glm-sim scan as a [`Scan`] (beam k at `laser.angle_min + k · resolution`,

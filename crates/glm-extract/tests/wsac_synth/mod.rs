@@ -1,9 +1,11 @@
-//! A small ray-casting simulator (independent of glm-sim), the SPEC §4 correspondence
-//! rule, and scans of glm-sim's benchmark with their truth, for the WSAC tests and the
-//! `wsac_sweep` example.
+//! Scans of small labelled worlds (cast with glm-sim's ray caster, with the SPEC §3
+//! reading cases), the SPEC §4 correspondence rule (glm-eval's [`Scorer`]), and scans
+//! of glm-sim's benchmark with their truth, for the WSAC tests.
 #![allow(dead_code)]
+use glm_eval::{LabelledWall, ScoreOptions, Scorer};
 use glm_extract::{LineMap, Scan, ScanGeometry};
-use glm_fit::{GlmRng, LineSimilarity, Point2, Pose2, Segment};
+use glm_fit::{GlmRng, Point2, Pose2, Segment};
+use glm_sim::{CastRays, World};
 use rand::RngExt;
 use rand_distr::{Distribution, Normal};
 
@@ -48,17 +50,15 @@ pub fn geometry() -> ScanGeometry {
     ScanGeometry::sick_lms()
 }
 
-/// Distance along the ray from `o` in direction `d` to the wall, if hit.
-fn ray_hit(o: Point2, d: (f64, f64), w: &Wall) -> Option<f64> {
-    let (ex, ey) = (w.b.x - w.a.x, w.b.y - w.a.y);
-    let den = d.0 * ey - d.1 * ex;
-    if den.abs() < 1e-15 {
-        return None;
-    }
-    let (ax, ay) = (w.a.x - o.x, w.a.y - o.y);
-    let t = (ax * ey - ay * ex) / den;
-    let u = (ax * d.1 - ay * d.0) / den;
-    (t > 1e-9 && (-1e-12..=1.0 + 1e-12).contains(&u)).then_some(t)
+/// The walls as a glm-sim world (labels must be distinct).
+fn world(walls: &[Wall]) -> World {
+    World::new(
+        walls
+            .iter()
+            .map(|w| glm_sim::Wall::new(w.label as u32, w.a, w.b))
+            .collect(),
+    )
+    .expect("test walls have distinct labels and positive lengths")
 }
 
 /// Simulates one scan from `world_from_sensor`; returns the scan and, per beam, the
@@ -96,17 +96,12 @@ pub fn simulate_with(
     let mut labels = Vec::with_capacity(n);
     let o = world_from_sensor * &Point2::origin();
     let normal = Normal::new(0.0, noise.sigma_r.max(1e-300)).unwrap();
+    let world = world(walls);
     for k in 0..n {
         let phi = g.angle_min + k as f64 * g.angle_increment + world_from_sensor.theta();
-        let d = (phi.cos(), phi.sin());
-        let mut best: Option<(f64, usize)> = None;
-        for w in walls {
-            if let Some(t) = ray_hit(o, d, w)
-                && best.is_none_or(|b| t < b.0)
-            {
-                best = Some((t, w.label));
-            }
-        }
+        let best = world
+            .cast_ray(o, phi)
+            .map(|h| (h.distance, h.label as usize));
         let Some((t, label)) = best.filter(|b| b.0 < g.range_max) else {
             ranges.push(g.range_max);
             labels.push(None);
@@ -173,29 +168,22 @@ pub fn walls_in_sensor(walls: &[Wall], world_from_sensor: &Pose2) -> Vec<(usize,
         .collect()
 }
 
-/// The wall each extracted line corresponds to (SPEC §4: |Δα| ≤ 5°, |Δr| ≤ 10 cm,
-/// ≥ 50 % of the extracted segment overlapping the wall, highest similarity).
+/// The wall each extracted line corresponds to, with |Δr| and |Δα|: glm-eval's
+/// [`Scorer::correspond`], the SPEC §4 rule of the published figures (|Δα| ≤ 5°,
+/// |Δr| ≤ 10 cm, ≥ 50 % of the extracted segment overlapping the wall, highest
+/// similarity).
 pub fn correspond(map: &LineMap, truth: &[(usize, Segment)]) -> Vec<Option<(usize, f64, f64)>> {
-    let sim = LineSimilarity::default();
+    let scorer = Scorer::new(Vec::new(), ScoreOptions::default()).expect("default options");
+    let walls: Vec<LabelledWall> = truth
+        .iter()
+        .map(|(label, w)| LabelledWall::new(*label as u32, *w).expect("finite walls"))
+        .collect();
     map.lines()
         .iter()
         .map(|l| {
-            let mut best: Option<(usize, f64, f64, f64)> = None;
-            for (label, w) in truth {
-                let d = sim.difference(&l.line, w.line());
-                if d.d_alpha.abs() > 5f64.to_radians() || d.d_r.abs() > 0.10 {
-                    continue;
-                }
-                let len = l.segment.length().max(1e-9);
-                if l.segment.overlap_on(w) < 0.5 * len {
-                    continue;
-                }
-                let a = sim.similarity(&l.line, w.line());
-                if best.is_none_or(|b| a > b.3) {
-                    best = Some((*label, d.d_r.abs(), d.d_alpha.abs(), a));
-                }
-            }
-            best.map(|b| (b.0, b.1, b.2))
+            scorer
+                .correspond(&walls, &l.segment)
+                .map(|(label, d, _)| (label as usize, d.d_r.abs(), d.d_alpha.abs()))
         })
         .collect()
 }
