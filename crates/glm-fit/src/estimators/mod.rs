@@ -2,6 +2,7 @@
 pub mod consensus;
 pub mod hough;
 pub mod irls;
+mod irls_sums;
 pub mod loss;
 pub mod lqs;
 pub mod ls;
