@@ -250,28 +250,6 @@ impl Scan {
         Ok(scan)
     }
 
-    /// A scan from one simulated shot of glm-sim (feature `sim`): the shot's beam
-    /// angles (relative to the heading) and ranges, the laser's `max_range` as
-    /// `range_max` (max-range readings, case A, are "no return") and `range_min` 0.
-    ///
-    /// ```
-    /// let b = glm_sim::benchmark();
-    /// let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
-    /// let scan = glm_extract::Scan::from_sim(&sim.scans[0], &b.laser).unwrap();
-    /// assert_eq!(scan.len(), 361);
-    /// assert!((scan.angle(10) - sim.scans[0].angles[10]).abs() < 1e-15);
-    /// ```
-    #[cfg(feature = "sim")]
-    pub fn from_sim(shot: &glm_sim::SimScan, laser: &glm_sim::Laser) -> Result<Scan, ScanError> {
-        let g = ScanGeometry {
-            angle_min: laser.angle_min,
-            angle_increment: laser.resolution,
-            range_min: 0.0,
-            range_max: laser.max_range,
-        };
-        Scan::from_polar(g, shot.angles.clone(), shot.ranges.clone())
-    }
-
     fn build(
         geometry: ScanGeometry,
         ranges: Vec<f64>,

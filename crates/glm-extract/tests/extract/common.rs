@@ -179,14 +179,8 @@ pub fn correspondence(seg: &Segment, truth: &[Segment]) -> Option<usize> {
         .map(|(label, _, _)| label as usize)
 }
 
-/// A glm-sim scan as a [`Scan`] (beam k at `laser.angle_min + k · resolution`,
-/// readings at the maximum range are "no return").
+/// A glm-sim scan as a [`Scan`], through glm-eval's adapter (the one the published
+/// figures use).
 pub fn from_sim(s: &glm_sim::SimScan, laser: &glm_sim::Laser) -> Scan {
-    let g = ScanGeometry {
-        angle_min: laser.angle_min,
-        angle_increment: laser.resolution,
-        range_min: 0.0,
-        range_max: laser.max_range,
-    };
-    Scan::new(g, s.ranges.clone()).unwrap()
+    glm_eval::scan_from_sim(s, laser).unwrap()
 }
