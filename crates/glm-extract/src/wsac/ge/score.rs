@@ -61,6 +61,13 @@ fn inv_d(s: f64, t_c: f64) -> f64 {
     }
 }
 
+/// The mask word of line `j` when `j` is in the first word, else 0 (so that
+/// `usize::MAX`, "skip nothing", clears no bit).
+#[inline]
+fn single_bit(j: usize) -> u64 {
+    if j < 64 { 1u64 << j } else { 0 }
+}
+
 impl MapScore {
     /// Empties the map for `n` points with threshold `t_c`, keeping the buffers.
     pub(crate) fn reset(&mut self, n: usize, t_c: f64) {
@@ -153,6 +160,15 @@ impl MapScore {
     fn column_sum(&self, i: usize, skip: usize) -> f64 {
         let col = &self.w[i * self.cap..(i + 1) * self.cap];
         let mut s = 0.0;
+        if self.words == 1 {
+            // Up to 64 lines (nearly every scan): one word, no slice iteration.
+            let mut m = self.mask[i] & !single_bit(skip);
+            while m != 0 {
+                s += col[m.trailing_zeros() as usize];
+                m &= m - 1;
+            }
+            return s;
+        }
         for b in ones(&self.mask[i * self.words..(i + 1) * self.words]) {
             if b != skip {
                 s += col[b];
@@ -176,6 +192,17 @@ impl MapScore {
     #[inline]
     fn spread(&mut self, i: usize, delta: f64, skip: usize) {
         let col = &self.w[i * self.cap..(i + 1) * self.cap];
+        if self.words == 1 {
+            let m = self.mask[i];
+            let mut mm = m & !single_bit(skip);
+            while mm != 0 {
+                let b = mm.trailing_zeros() as usize;
+                mm &= mm - 1;
+                self.dh[b] += col[b] * delta;
+            }
+            self.touched[0] |= m;
+            return;
+        }
         let m = &self.mask[i * self.words..(i + 1) * self.words];
         for b in ones(m) {
             if b != skip {
@@ -206,7 +233,12 @@ impl MapScore {
             let s = self.s[i];
             let inv_new = inv_d(s + qi, t_c);
             h_new += qi * inv_new;
-            if any(&self.mask[i * self.words..(i + 1) * self.words]) {
+            let has_lines = if self.words == 1 {
+                self.mask[i] != 0
+            } else {
+                any(&self.mask[i * self.words..(i + 1) * self.words])
+            };
+            if has_lines {
                 self.spread(i, inv_new - inv_d(s, t_c), usize::MAX);
             }
         }
@@ -222,11 +254,14 @@ impl MapScore {
         let (word, bit) = (j / 64, 1u64 << (j % 64));
         for &i in &row {
             let i = i as usize;
-            let m = &self.mask[i * self.words..(i + 1) * self.words];
-            let others = m
-                .iter()
-                .enumerate()
-                .any(|(k, &w)| (if k == word { w & !bit } else { w }) != 0);
+            let others = if self.words == 1 {
+                self.mask[i] & !bit != 0
+            } else {
+                self.mask[i * self.words..(i + 1) * self.words]
+                    .iter()
+                    .enumerate()
+                    .any(|(k, &w)| (if k == word { w & !bit } else { w }) != 0)
+            };
             if others {
                 let s_new = self.column_sum(i, j);
                 self.spread(i, inv_d(s_new, t_c) - inv_d(self.s[i], t_c), j);
