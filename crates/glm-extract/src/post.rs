@@ -207,10 +207,14 @@ impl Acc {
 
 /// Moments of the valid readings `set` of `scan`.
 pub(crate) fn moments_of(scan: &Scan, set: &[usize]) -> Moments {
-    match scan.points().with_subset(set) {
-        Ok(points) => Moments::of(&points),
-        Err(_) => Moments::new(),
+    // A plain loop: `set` holds valid reading indices already, so the checked
+    // subset view (one more pass over `set`) is not needed on this hot path.
+    let (x, y) = (scan.x(), scan.y());
+    let mut m = Moments::new();
+    for &i in set {
+        m.add(x[i], y[i], 1.0);
     }
+    m
 }
 
 #[inline]
