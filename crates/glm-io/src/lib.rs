@@ -11,7 +11,8 @@
 //! - CARMEN (`FLASER`, `ROBOTLASER1`, `ODOM`; plain or gzip): [`CarmenReader`],
 //!   [`CarmenOptions`], [`FlaserStep`], [`CarmenRecord`].
 //! - ROS 2 bags (sqlite3): [`Ros2BagReader`], [`bag_topics`], [`BagMetadata`].
-//! - MCAP (ROS 2 LaserScan, CDR): [`McapReader`]; writer [`write_mcap_laser_scans`].
+//! - MCAP (ROS 2 LaserScan in CDR, or `foxglove.LaserScan` in JSON): [`McapReader`];
+//!   writer [`write_mcap_laser_scans`].
 //! - CDR `sensor_msgs/msg/LaserScan`: [`LaserScanMsg`].
 //! - CSV (angle,range or x,y): [`CsvReader`], [`CsvOptions`], [`AngleUnit`], [`CsvColumns`].
 //! - LaserScan-shaped JSON: [`LaserScanJsonReader`].
@@ -24,6 +25,8 @@
 //!   one `.dat` shot: [`write_dat_shot`] with [`DatFormat`].
 //! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
+//! - Foxglove MCAP (scans, line maps, poses, frames): [`FoxgloveMcapWriter`],
+//!   [`scene_update_segments`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
 //!   [`map_svg`], [`SvgStyle`]; the SVG writer they use: [`SvgDoc`], [`SvgAttrs`],
 //!   [`Frame`], [`svg_escape`].
@@ -39,6 +42,7 @@ mod cdr;
 mod csm;
 mod dat;
 mod error;
+mod foxglove;
 mod linemap_out;
 mod log;
 mod mcap_file;
@@ -57,6 +61,10 @@ pub use dat::{
     DatFormat, DatOptions, DatReader, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot,
 };
 pub use error::{DatError, Location, OptionError, ReadError, ReadErrorKind, WriteError};
+pub use foxglove::{
+    DEFAULT_SENSOR_FRAME, FOXGLOVE_LASER_SCAN, FoxgloveMcapWriter, WORLD_FRAME,
+    scene_update_segments,
+};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};

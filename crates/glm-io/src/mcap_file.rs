@@ -1,11 +1,14 @@
-//! MCAP files holding ROS 2 `sensor_msgs/msg/LaserScan` messages in CDR.
+//! MCAP files holding laser scans: ROS 2 `sensor_msgs/msg/LaserScan` in CDR, or
+//! `foxglove.LaserScan` in JSON (as [`crate::FoxgloveMcapWriter`] writes it).
 //!
 //! Messages are read in file order through `mcap::io::MessageReader`, which pulls
 //! bytes incrementally (memory bounded by the largest chunk). A channel is a laser
 //! channel when its schema is named `sensor_msgs/msg/LaserScan` and its message
-//! encoding is `cdr`. The topic is the one given, else the first laser topic met.
+//! encoding is `cdr`, or its schema is `foxglove.LaserScan` and its encoding `json`.
+//! The topic is the one given, else the first laser topic met.
 use crate::cdr::LaserScanMsg;
 use crate::error::{Location, ReadError, ReadErrorKind};
+use crate::foxglove::{FOXGLOVE_LASER_SCAN, laser_scan_from_json};
 use crate::log::LogScan;
 use crate::rosbag2::LASER_SCAN_TYPE;
 use std::collections::BTreeSet;
@@ -94,14 +97,12 @@ impl Iterator for McapReader {
                 Err(e) => return self.fail(at, ReadErrorKind::Mcap(e.to_string())),
             };
             let ch = &msg.channel;
-            let is_laser = ch.message_encoding == "cdr"
-                && ch
-                    .schema
-                    .as_ref()
-                    .is_some_and(|s| s.name == LASER_SCAN_TYPE);
-            if !is_laser {
-                continue;
-            }
+            let schema = ch.schema.as_ref().map(|s| s.name.as_str());
+            let json = match (ch.message_encoding.as_str(), schema) {
+                ("cdr", Some(LASER_SCAN_TYPE)) => false,
+                ("json", Some(FOXGLOVE_LASER_SCAN)) => true,
+                _ => continue,
+            };
             if !self.seen_laser_topics.contains(&ch.topic) {
                 self.seen_laser_topics.insert(ch.topic.clone());
             }
@@ -112,9 +113,13 @@ impl Iterator for McapReader {
             }
             let index = self.index;
             self.index += 1;
-            let result = LaserScanMsg::from_cdr(&msg.data)
-                .map_err(ReadErrorKind::Cdr)
-                .and_then(|m| LogScan::from_laser_scan(index, m, Some(msg.log_time as i64)));
+            let result = if json {
+                laser_scan_from_json(index, &msg.data, msg.log_time)
+            } else {
+                LaserScanMsg::from_cdr(&msg.data)
+                    .map_err(ReadErrorKind::Cdr)
+                    .and_then(|m| LogScan::from_laser_scan(index, m, Some(msg.log_time as i64)))
+            };
             return match result {
                 Ok(s) => Some(Ok(s)),
                 Err(k) => self.fail(at, k),

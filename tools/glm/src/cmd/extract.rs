@@ -1,18 +1,17 @@
-//! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv]
+//! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv|lines.mcap]
 //! [--svg fig.svg] [--seed N]`.
 //!
 //! Scan `k` is extracted with the generator `glm_fit::scan_rng(N, method, k)` (the one
 //! glm-eval uses), so a scan gives the same map alone (`--scan k`) or within `--all`,
 //! serial or parallel.
+use super::sink::LinesOut;
 use super::values::LineMapFormatArg;
 use super::{Ctx, ReadArgs, emit, progress};
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::Args;
 use glm_extract::{Extractor, LineMap};
 use glm_fit::{Point2, Pose2, scan_rng};
-use glm_io::{
-    LineMapFormat, LineMapWriter, LogScan, ScanLines, SvgFigure, SvgStyle, map_svg, scan_svg,
-};
+use glm_io::{LogScan, SvgFigure, SvgStyle, map_svg, scan_svg};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -31,7 +30,8 @@ pub struct ExtractArgs {
     /// Extract every scan.
     #[arg(long)]
     pub all: bool,
-    /// Write the line maps here (.json or .csv, or as --out-format says).
+    /// Write the line maps here: .json or .csv (tables of lines), .mcap (Foxglove:
+    /// scans, lines, poses, frames), or as --out-format says.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Line map format when --out has another extension.
@@ -83,17 +83,15 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
     };
     let method = args.method.as_deref().unwrap_or_else(|| default_method());
     let extractor = glm_extract::extractor(method)?;
-    let out_format = match (&args.out, args.out_format) {
-        (_, Some(f)) => Some(f.into()),
-        (Some(p), None) => Some(LineMapFormat::from_path(p).with_context(|| {
-            format!("{}: cannot tell the line map format from the extension; use .json, .csv or --out-format", p.display())
-        })?),
-        (None, None) => None,
-    };
     let source = file.display().to_string();
-    let mut writer = match (&args.out, out_format) {
-        (Some(p), Some(f)) => Some(LineMapWriter::create(p, f, extractor.name(), &source)?),
-        _ => None,
+    let mut writer = match &args.out {
+        Some(p) => Some(LinesOut::create(
+            p,
+            args.out_format,
+            extractor.name(),
+            &source,
+        )?),
+        None => None,
     };
     let reader = glm_io::open_log(file, &args.read.options()?)?;
     tracing::info!(format = %reader.format(), method, seed = args.seed, "extracting");
@@ -118,7 +116,7 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
         };
         let map = extract_one(extractor.as_ref(), &s, args.seed);
         if let Some(w) = writer.as_mut() {
-            w.write(&scan_lines(&s, &map))?;
+            w.write(&s, &map)?;
         }
         if let Some(svg) = &args.svg {
             let mut fig = scan_svg(&s.scan, &map, &SvgStyle::default())?;
@@ -165,7 +163,7 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
             .collect();
         for (s, map) in batch.iter().zip(&maps) {
             if let Some(w) = writer.as_mut() {
-                w.write(&scan_lines(s, map))?;
+                w.write(s, map)?;
             }
             if let Some(f) = figure.as_mut() {
                 f.add(s, map);
@@ -212,16 +210,6 @@ fn file_name(p: &std::path::Path) -> String {
     p.file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| p.display().to_string())
-}
-
-fn scan_lines<'a>(s: &LogScan, map: &'a LineMap) -> ScanLines<'a> {
-    ScanLines {
-        index: s.index,
-        timestamp: s.timestamp,
-        pose: s.pose,
-        n_valid: s.scan.num_valid(),
-        map,
-    }
 }
 
 fn print_scan(o: &mut String, s: &LogScan, map: &LineMap, method: &str) {

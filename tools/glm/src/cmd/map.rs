@@ -1,11 +1,13 @@
-//! `glm map FILE [--matcher glm] [--svg map.svg] [--out trajectory.json]`: chain
-//! registration of every scan of a log (glm-slam's `Mapper`, SPEC §5) into a
-//! trajectory, a global point map and a global line map.
+//! `glm map FILE [--matcher glm] [--svg map.svg] [--out trajectory.json|map.mcap]`:
+//! chain registration of every scan of a log (glm-slam's `Mapper`, SPEC §5) into a
+//! trajectory, a global point map and a global line map. With `--out map.mcap` the
+//! scans, their lines, the estimated poses and frames and the global line map go to an
+//! MCAP file with Foxglove schemas.
 use super::{Ctx, ReadArgs, progress};
 use anyhow::bail;
 use clap::Args;
 use glm_fit::Point2;
-use glm_io::{AtomicFile, SvgFigure, SvgStyle};
+use glm_io::{AtomicFile, FoxgloveMcapWriter, SvgFigure, SvgStyle};
 use glm_slam::{Mapper, MapperOptions, MotionModel};
 use serde::Serialize;
 use std::io::Write;
@@ -29,7 +31,8 @@ pub struct MapArgs {
     /// Draw the map: points grey, lines black, trajectory orange.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-    /// Write the trajectory as JSON.
+    /// Write the trajectory as JSON, or with a .mcap name everything as Foxglove MCAP
+    /// (scans, lines, estimated poses and frames, global line map).
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Seed of the random extractors.
@@ -73,6 +76,14 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         ..MapperOptions::default()
     };
     let mut mapper = Mapper::new(matcher, opts)?;
+    let is_mcap = |p: &PathBuf| {
+        p.extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+    };
+    let mut mcap = match &args.out {
+        Some(p) if is_mcap(p) => Some(FoxgloveMcapWriter::create(p)?),
+        _ => None,
+    };
     let bar = progress(ctx, "mapping");
     let mut poses = Vec::new();
     let mut align_ms = 0.0;
@@ -83,6 +94,9 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         let odom = if args.no_odometry { None } else { s.odometry };
         let step = mapper.add(&s.scan, &lines, odom);
         align_ms += step.align_seconds * 1e3;
+        if let Some(w) = mcap.as_mut() {
+            w.write_scan(&s, Some(&lines), Some(step.world_from_scan))?;
+        }
         poses.push(PoseOut {
             index: s.index,
             timestamp: s.timestamp,
@@ -114,7 +128,14 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         fig.trajectory(mapper.trajectory(), "#ff7f0e");
         fig.write(path)?;
     }
-    if let Some(path) = &args.out {
+    if let Some(mut w) = mcap {
+        w.write_world_lines(
+            mapper
+                .confirmed_lines()
+                .map(|l| (l.segment.start(), l.segment.end())),
+        )?;
+        w.finish()?;
+    } else if let Some(path) = &args.out {
         let doc = TrajectoryOut {
             source: args.file.display().to_string(),
             matcher: mapper.matcher_name(),

@@ -17,6 +17,7 @@ pub mod convert;
 pub mod extract;
 pub mod info;
 pub mod map;
+pub mod sink;
 pub mod values;
 
 /// What every subcommand gets from the global flags.

@@ -66,14 +66,30 @@ pub enum LineMapFormatArg {
     Json,
     // One row per line.
     Csv,
+    // MCAP with Foxglove schemas (scans, lines, poses, frames).
+    Mcap,
 }
 
-impl From<LineMapFormatArg> for LineMapFormat {
-    fn from(f: LineMapFormatArg) -> LineMapFormat {
-        match f {
-            LineMapFormatArg::Json => LineMapFormat::Json,
-            LineMapFormatArg::Csv => LineMapFormat::Csv,
+impl LineMapFormatArg {
+    /// The glm-io line map format, for the table formats.
+    pub fn table(self) -> Option<LineMapFormat> {
+        match self {
+            LineMapFormatArg::Json => Some(LineMapFormat::Json),
+            LineMapFormatArg::Csv => Some(LineMapFormat::Csv),
+            LineMapFormatArg::Mcap => None,
         }
+    }
+
+    /// The format a path names: `.json`, `.csv`, `.mcap`.
+    pub fn from_path(path: &std::path::Path) -> Option<LineMapFormatArg> {
+        if let Some(f) = LineMapFormat::from_path(path) {
+            return Some(match f {
+                LineMapFormat::Json => LineMapFormatArg::Json,
+                LineMapFormat::Csv => LineMapFormatArg::Csv,
+            });
+        }
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        (ext == "mcap").then_some(LineMapFormatArg::Mcap)
     }
 }
 
@@ -131,7 +147,9 @@ mod tests {
         }
         for f in LineMapFormatArg::value_variants() {
             let name = f.to_possible_value().unwrap().get_name().to_string();
-            assert_eq!(LineMapFormat::from(*f).to_string(), name);
+            if let Some(t) = f.table() {
+                assert_eq!(t.to_string(), name);
+            }
         }
         assert_eq!(
             ColumnsArg::from_str("angle-range", false),
