@@ -151,14 +151,69 @@ impl LaserScanMsg {
     }
 }
 
-struct Cursor<'a> {
+/// A reading position in a CDR payload body (after the encapsulation header).
+pub(crate) struct Cursor<'a> {
     data: &'a [u8],
     pos: usize,
     little: bool,
 }
 
-impl Cursor<'_> {
-    fn take(&mut self, n: usize, align: usize, what: &str) -> Result<&[u8], String> {
+impl<'a> Cursor<'a> {
+    /// A cursor after the encapsulation header of `bytes` (plain CDR, either order).
+    pub(crate) fn after_header(bytes: &'a [u8]) -> Result<Cursor<'a>, String> {
+        match bytes {
+            [0, b @ (0 | 1), _, _, ..] => Ok(Cursor {
+                data: &bytes[4..],
+                pos: 0,
+                little: *b == 1,
+            }),
+            [a, b, _, _, ..] => Err(format!(
+                "unsupported encapsulation {a:02x} {b:02x} (only plain CDR 00 00 / 00 01)"
+            )),
+            _ => Err(format!(
+                "{} bytes, shorter than the encapsulation header",
+                bytes.len()
+            )),
+        }
+    }
+
+    /// A `float64` (8-byte aligned).
+    pub(crate) fn f64(&mut self, what: &str) -> Result<f64, String> {
+        let little = self.little;
+        let b: [u8; 8] = self
+            .take(8, 8, what)?
+            .try_into()
+            .map_err(|_| what.to_string())?;
+        Ok(f64::from_bits(if little {
+            u64::from_le_bytes(b)
+        } else {
+            u64::from_be_bytes(b)
+        }))
+    }
+
+    /// A `uint8`/`bool`.
+    pub(crate) fn u8(&mut self, what: &str) -> Result<u8, String> {
+        Ok(self.take(1, 1, what)?[0])
+    }
+
+    /// A sequence length, refused beyond `limit` elements.
+    pub(crate) fn len(&mut self, what: &str, limit: usize) -> Result<usize, String> {
+        let n = self.u32(what)? as usize;
+        if n > limit {
+            return Err(format!(
+                "{what}: {n} elements, more than the limit of {limit}"
+            ));
+        }
+        Ok(n)
+    }
+
+    /// Skips a `uint8[]`.
+    pub(crate) fn skip_bytes(&mut self, what: &str) -> Result<(), String> {
+        let n = self.u32(what)? as usize;
+        self.take(n, 1, what).map(|_| ())
+    }
+
+    pub(crate) fn take(&mut self, n: usize, align: usize, what: &str) -> Result<&[u8], String> {
         let start = self.pos.div_ceil(align) * align;
         let end = start
             .checked_add(n)
@@ -174,7 +229,7 @@ impl Cursor<'_> {
         Ok(&self.data[start..end])
     }
 
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
+    pub(crate) fn u32(&mut self, what: &str) -> Result<u32, String> {
         let b: [u8; 4] = self
             .take(4, 4, what)?
             .try_into()
@@ -182,11 +237,11 @@ impl Cursor<'_> {
         Ok(word(b, self.little))
     }
 
-    fn f32(&mut self, what: &str) -> Result<f32, String> {
+    pub(crate) fn f32(&mut self, what: &str) -> Result<f32, String> {
         self.u32(what).map(f32::from_bits)
     }
 
-    fn string(&mut self, what: &str) -> Result<String, String> {
+    pub(crate) fn string(&mut self, what: &str) -> Result<String, String> {
         let n = self.u32(what)? as usize;
         let bytes = self.take(n, 1, what)?;
         let bytes = bytes.strip_suffix(&[0]).unwrap_or(bytes);

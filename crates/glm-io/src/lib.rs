@@ -27,6 +27,8 @@
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
 //! - Foxglove MCAP (scans, line maps, poses, frames): [`FoxgloveMcapWriter`],
 //!   [`scene_update_segments`].
+//! - ROS 2 bags (sqlite3) of scans and `MarkerArray` line lists: [`Ros2BagWriter`],
+//!   [`LineListMarker`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
 //!   [`map_svg`], [`SvgStyle`]; the SVG writer they use: [`SvgDoc`], [`SvgAttrs`],
 //!   [`Frame`], [`svg_escape`].
@@ -37,6 +39,7 @@
 #![warn(missing_docs)]
 
 mod atomic;
+mod bag_out;
 mod carmen;
 mod cdr;
 mod csm;
@@ -45,6 +48,7 @@ mod error;
 mod foxglove;
 mod linemap_out;
 mod log;
+mod marker;
 mod mcap_file;
 mod rosbag2;
 mod scan_csv;
@@ -54,6 +58,7 @@ mod source;
 mod svg;
 
 pub use atomic::{AtomicFile, write_file_atomic};
+pub use bag_out::Ros2BagWriter;
 pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
 pub use cdr::LaserScanMsg;
 pub use csm::CsmReader;
@@ -67,6 +72,7 @@ pub use foxglove::{
 };
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
+pub use marker::{LineListMarker, MARKER_ARRAY_TYPE};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};
 pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_topics};
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};

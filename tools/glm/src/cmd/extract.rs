@@ -1,4 +1,4 @@
-//! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv|lines.mcap]
+//! `glm extract FILE [--method M] [--scan K | --all] [--out lines.json|lines.csv|lines.mcap|bag/]
 //! [--svg fig.svg] [--seed N]`.
 //!
 //! Scan `k` is extracted with the generator `glm_fit::scan_rng(N, method, k)` (the one
@@ -31,7 +31,8 @@ pub struct ExtractArgs {
     #[arg(long)]
     pub all: bool,
     /// Write the line maps here: .json or .csv (tables of lines), .mcap (Foxglove:
-    /// scans, lines, poses, frames), or as --out-format says.
+    /// scans, lines, poses, frames), a directory `DIR/` (ROS 2 bag: LaserScan on
+    /// /scan, MarkerArray LINE_LIST on /lines), or as --out-format says.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Line map format when --out has another extension.

@@ -1,9 +1,10 @@
-//! Where `glm extract` writes line maps: a JSON/CSV table (glm-io `LineMapWriter`) or
-//! an MCAP file with Foxglove schemas (glm-io `FoxgloveMcapWriter`).
+//! Where `glm extract` writes line maps: a JSON/CSV table (glm-io `LineMapWriter`),
+//! an MCAP file with Foxglove schemas (`FoxgloveMcapWriter`) or a ROS 2 bag
+//! (`Ros2BagWriter`).
 use super::values::LineMapFormatArg;
 use anyhow::Context;
 use glm_extract::LineMap;
-use glm_io::{FoxgloveMcapWriter, LineMapWriter, LogScan, ScanLines};
+use glm_io::{FoxgloveMcapWriter, LineMapWriter, LogScan, Ros2BagWriter, ScanLines};
 use std::path::Path;
 
 /// An open line map output.
@@ -12,6 +13,8 @@ pub enum LinesOut {
     Table(LineMapWriter),
     /// Foxglove MCAP: scans, lines, poses, frames.
     Mcap(Box<FoxgloveMcapWriter>),
+    /// ROS 2 bag: LaserScan and MarkerArray line lists.
+    Bag(Box<Ros2BagWriter>),
 }
 
 impl LinesOut {
@@ -26,14 +29,17 @@ impl LinesOut {
             Some(f) => f,
             None => LineMapFormatArg::from_path(path).with_context(|| {
                 format!(
-                    "{}: cannot tell the output format from the name; use .json, .csv, .mcap or --out-format",
+                    "{}: cannot tell the output format from the name; use .json, .csv, .mcap, a directory (dir/) or --out-format",
                     path.display()
                 )
             })?,
         };
-        Ok(match format.table() {
-            Some(t) => LinesOut::Table(LineMapWriter::create(path, t, method, source)?),
-            None => LinesOut::Mcap(Box::new(FoxgloveMcapWriter::create(path)?)),
+        Ok(match (format.table(), format) {
+            (Some(t), _) => LinesOut::Table(LineMapWriter::create(path, t, method, source)?),
+            (None, LineMapFormatArg::Rosbag2) => {
+                LinesOut::Bag(Box::new(Ros2BagWriter::create(path)?))
+            }
+            (None, _) => LinesOut::Mcap(Box::new(FoxgloveMcapWriter::create(path)?)),
         })
     }
 
@@ -48,6 +54,7 @@ impl LinesOut {
                 map,
             })?,
             LinesOut::Mcap(w) => w.write_scan(s, Some(map), None)?,
+            LinesOut::Bag(w) => w.write(s, Some(map))?,
         }
         Ok(())
     }
@@ -57,6 +64,7 @@ impl LinesOut {
         match self {
             LinesOut::Table(w) => w.finish()?,
             LinesOut::Mcap(w) => w.finish()?,
+            LinesOut::Bag(w) => w.finish()?,
         }
         Ok(())
     }

@@ -68,6 +68,8 @@ pub enum LineMapFormatArg {
     Csv,
     // MCAP with Foxglove schemas (scans, lines, poses, frames).
     Mcap,
+    // ROS 2 bag directory (sqlite3): LaserScan and MarkerArray line lists.
+    Rosbag2,
 }
 
 impl LineMapFormatArg {
@@ -76,12 +78,17 @@ impl LineMapFormatArg {
         match self {
             LineMapFormatArg::Json => Some(LineMapFormat::Json),
             LineMapFormatArg::Csv => Some(LineMapFormat::Csv),
-            LineMapFormatArg::Mcap => None,
+            LineMapFormatArg::Mcap | LineMapFormatArg::Rosbag2 => None,
         }
     }
 
-    /// The format a path names: `.json`, `.csv`, `.mcap`.
+    /// The format a path names: `.json`, `.csv`, `.mcap`, or a directory (a name
+    /// ending in `/`, or an existing directory) for a ROS 2 bag.
     pub fn from_path(path: &std::path::Path) -> Option<LineMapFormatArg> {
+        let text = path.as_os_str().to_string_lossy();
+        if text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR) || path.is_dir() {
+            return Some(LineMapFormatArg::Rosbag2);
+        }
         if let Some(f) = LineMapFormat::from_path(path) {
             return Some(match f {
                 LineMapFormat::Json => LineMapFormatArg::Json,
