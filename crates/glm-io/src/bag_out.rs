@@ -119,9 +119,13 @@ impl Ros2BagWriter {
     }
 
     /// Writes a scan on `/scan` and, when given, its lines on `/lines` (same stamp and
-    /// frame). The bag time is the scan's timestamp, else its index × 100 ms.
+    /// frame: the scan's, else `laser`). The bag time is the scan's timestamp, else its index × 100 ms.
     pub fn write(&mut self, s: &LogScan, lines: Option<&LineMap>) -> Result<(), WriteError> {
-        let msg = s.to_laser_scan();
+        let mut msg = s.to_laser_scan();
+        if msg.frame_id.is_empty() {
+            // RViz needs a frame; the marker gets the same one.
+            msg.frame_id = crate::DEFAULT_SENSOR_FRAME.to_string();
+        }
         let t_ns = match s.timestamp {
             Some(t) if t.is_finite() && t >= 0.0 => {
                 msg.stamp_sec as i64 * 1_000_000_000 + msg.stamp_nanosec as i64
@@ -133,10 +137,7 @@ impl Ros2BagWriter {
             let marker = LineListMarker {
                 stamp_sec: msg.stamp_sec,
                 stamp_nanosec: msg.stamp_nanosec,
-                frame_id: s
-                    .frame_id
-                    .clone()
-                    .unwrap_or_else(|| crate::DEFAULT_SENSOR_FRAME.to_string()),
+                frame_id: msg.frame_id.clone(),
                 ns: "glm_lines".into(),
                 id: 0,
                 width: 0.03,

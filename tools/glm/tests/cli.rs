@@ -296,3 +296,57 @@ fn real_csail_scan_and_bag_info() {
     let e = bad(&glm(&["info", &bag, "--topic", "/imu_data"]));
     assert!(e.contains("/scan"), "{e}");
 }
+
+#[test]
+fn mcap_and_bag_outputs_read_back() {
+    let t = Tmp::new("fox");
+    let log = fixture("room.log");
+    let (orig, mcap, bag) = (t.path("orig.json"), t.path("lines.mcap"), t.path("bag/"));
+    for out in [&orig, &mcap, &bag] {
+        ok(&glm(&["extract", &log, "--all", "--out", out, "-q"]));
+    }
+    let lines = |path: &str| {
+        let v = json(path);
+        v["scans"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["lines"].as_array().unwrap().len())
+            .collect::<Vec<_>>()
+    };
+    // The MCAP keeps the f64 scans: the same lines, exactly.
+    let from_mcap = t.path("from-mcap.json");
+    ok(&glm(&[
+        "extract", &mcap, "--all", "--out", &from_mcap, "-q",
+    ]));
+    let all_lines = |path: &str| {
+        let v = json(path);
+        let scans = v["scans"].as_array().unwrap().clone();
+        scans.iter().map(|s| s["lines"].clone()).collect::<Vec<_>>()
+    };
+    assert_eq!(all_lines(&orig), all_lines(&from_mcap));
+    // The bag's LaserScan is float32: the same number of lines per scan.
+    let from_bag = t.path("from-bag.json");
+    ok(&glm(&[
+        "extract",
+        &t.path("bag"),
+        "--all",
+        "--out",
+        &from_bag,
+        "-q",
+    ]));
+    assert_eq!(lines(&orig), lines(&from_bag));
+    assert!(Path::new(&t.path("bag/metadata.yaml")).is_file());
+    // glm map writes an MCAP that glm info reads.
+    let map = t.path("map.mcap");
+    ok(&glm(&["map", &log, "--out", &map, "-q"]));
+    assert!(ok(&glm(&["info", &map])).contains("mcap"));
+    // A name that says no format is one error line.
+    bad(&glm(&[
+        "extract",
+        &log,
+        "--all",
+        "--out",
+        &t.path("lines.txt"),
+    ]));
+}

@@ -35,7 +35,7 @@ pub struct ExtractArgs {
     /// /scan, MarkerArray LINE_LIST on /lines), or as --out-format says.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Line map format when --out has another extension.
+    /// Output format when the --out name does not say it (json, csv, mcap, rosbag2).
     #[arg(long, value_name = "FMT", value_enum, ignore_case = true)]
     pub out_format: Option<LineMapFormatArg>,
     /// Draw an SVG: the scan in the sensor frame, or with --all the map in the world
