@@ -161,8 +161,26 @@ struct SceneEntity {
     id: String,
     lifetime: Time,
     frame_locked: bool,
+    // The primitive kinds not used here, written empty so that every field of the
+    // schema is present.
+    #[serde(default)]
+    metadata: Vec<serde_json::Value>,
+    #[serde(default)]
+    arrows: Vec<serde_json::Value>,
+    #[serde(default)]
+    cubes: Vec<serde_json::Value>,
+    #[serde(default)]
+    spheres: Vec<serde_json::Value>,
+    #[serde(default)]
+    cylinders: Vec<serde_json::Value>,
     #[serde(default)]
     lines: Vec<LinePrimitive>,
+    #[serde(default)]
+    triangles: Vec<serde_json::Value>,
+    #[serde(default)]
+    texts: Vec<serde_json::Value>,
+    #[serde(default)]
+    models: Vec<serde_json::Value>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -380,6 +398,14 @@ fn scene_update(
             id: id.to_string(),
             lifetime: Time::default(),
             frame_locked: true,
+            metadata: Vec::new(),
+            arrows: Vec::new(),
+            cubes: Vec::new(),
+            spheres: Vec::new(),
+            cylinders: Vec::new(),
+            triangles: Vec::new(),
+            texts: Vec::new(),
+            models: Vec::new(),
             lines: vec![LinePrimitive {
                 kind: LINE_LIST,
                 pose: Pose::planar(Pose2::identity()),
