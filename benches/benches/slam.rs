@@ -1,15 +1,16 @@
 //! Benchmarks of glm-slam (issue 8): nearest-neighbour structures and every matcher
 //! on consecutive 361-beam scans of the glm-sim benchmark trajectory (thesis laser:
 //! σ = 2 cm, 10 % max-range, 25 % short readings), starting from the odometry guess.
-//! Target: `glm` ≤ 2 ms per alignment and ≥ 5× faster than `pca-lorentz`.
+//! Target: `glm` ≤ 2 ms per alignment and ≥ 5× faster than `pca-lorentz`; the
+//! correlative search over ±2 m × ±90° ≤ 5 ms median.
 //!
-//! Run: `cargo bench -p glm-benches --bench slam`.
+//! Run: `cargo bench -p glm-benches --bench slam` (`-- correlative` for the latter).
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use glm_extract::{LineMap, Scan, extractor};
 use glm_fit::{Pose2, rng_from_seed};
 use glm_slam::{
-    BearingIndex, KdIndex, Keyframe, KeyframeOptions, MATCHER_NAMES, NearestNeighbour, NnKind,
-    matcher,
+    BearingIndex, Correlative, CorrelativeOptions, KdIndex, Keyframe, KeyframeOptions,
+    MATCHER_NAMES, NearestNeighbour, NnKind, matcher,
 };
 use std::hint::black_box;
 
@@ -125,9 +126,46 @@ fn align(c: &mut Criterion) {
     g.finish();
 }
 
+/// The correlative search alone, ±2 m × ±90° around the guess on each 361-beam pair
+/// (target ≤ 5 ms median per alignment), and refined by `glm`.
+fn correlative(c: &mut Criterion) {
+    let ps = pairs();
+    let kfs: Vec<(Keyframe, Keyframe, Pose2)> = ps
+        .iter()
+        .map(|p| {
+            (
+                Keyframe::new(&p.reference.0, &p.reference.1),
+                Keyframe::new(&p.current.0, &p.current.1),
+                p.guess,
+            )
+        })
+        .collect();
+    let search = Correlative::new(CorrelativeOptions {
+        window_translation: 2.0,
+        window_rotation: 90f64.to_radians(),
+        ..CorrelativeOptions::default()
+    })
+    .expect("valid options");
+    let mut g = c.benchmark_group("slam/correlative");
+    for (i, (r, cur, guess)) in kfs.iter().enumerate().take(3) {
+        g.bench_function(format!("search-2m-90deg/pair-{i}"), |b| {
+            b.iter(|| search.search(black_box(r), cur, *guess).ok())
+        });
+    }
+    let refined = matcher("correlative+glm").expect("registered");
+    g.bench_function("correlative+glm/pair-0", |b| {
+        b.iter(|| {
+            refined
+                .align(black_box(&kfs[0].0), &kfs[0].1, kfs[0].2)
+                .ok()
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = nn, keyframes, align
+    targets = nn, keyframes, align, correlative
 }
 criterion_main!(benches);

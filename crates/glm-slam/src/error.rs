@@ -34,6 +34,12 @@ pub enum MatchError {
     /// The initial guess is not finite.
     #[error("the initial pose is not finite")]
     NonFiniteInitialGuess,
+    /// No pose of the correlative search window scores at least the minimum.
+    #[error("no pose in the search window scores at least {min_score}")]
+    NoMatch {
+        /// The minimum score (mean likelihood-field value, in [0, 1]).
+        min_score: f64,
+    },
     /// The linear system of an iteration is singular or the estimate left the finite
     /// numbers.
     #[error("the estimate diverged (singular or non-finite system)")]

@@ -20,6 +20,10 @@
 //! - [`GlmMatcher`] (`glm`): point-to-GLM-line, Cauchy IRLS (the thesis's proposal).
 //! - [`LinesThen`] (`lines+…`): model-to-model hypotheses ([`line_hypotheses`]) as
 //!   starting points for any of the above, for large motions without odometry.
+//! - [`Correlative`] (`correlative`): exhaustive branch-and-bound search of a
+//!   translation × rotation window over max-pooled likelihood-field rasters
+//!   (Olson 2009; Hess et al. 2016), covariance from the score surface.
+//! - [`CorrelativeThen`] (`correlative+…`): a local matcher refining its pose.
 //!
 //! # Mapping
 //! - [`Mapper`] ([`MapperOptions`], [`MotionModel`]): chain registration, trajectory,
@@ -53,6 +57,8 @@
 //! corridors, where no two non-parallel lines are seen.
 #![warn(missing_docs)]
 
+mod correlative;
+mod correlative_then;
 mod error;
 mod glm;
 mod icp;
@@ -68,6 +74,8 @@ mod registry;
 mod solve;
 mod tangent;
 
+pub use correlative::{Correlative, CorrelativeMatch, CorrelativeOptions};
+pub use correlative_then::CorrelativeThen;
 pub use error::MatchError;
 pub use glm::{GlmMatcher, GlmOptions};
 pub use icp::{Icp, IcpOptions};

@@ -1,5 +1,8 @@
 //! Matchers by name, for the command-line tools.
-use crate::{GlmMatcher, Icp, LineInitOptions, LinesThen, PcaLorentz, ScanMatcher, Tangent};
+use crate::{
+    Correlative, CorrelativeOptions, CorrelativeThen, GlmMatcher, Icp, LineInitOptions, LinesThen,
+    PcaLorentz, ScanMatcher, Tangent,
+};
 use thiserror::Error;
 
 /// Every registered matcher name.
@@ -12,11 +15,16 @@ pub const MATCHER_NAMES: &[&str] = &[
     "lines+tangent",
     "lines+pca-lorentz",
     "lines+glm",
+    "correlative",
+    "correlative+pca-lorentz",
+    "correlative+glm",
 ];
 
 /// The matcher name is not registered.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
-#[error("unknown matcher {0:?} (known: icp, tangent, pca-lorentz, glm, lines+<any of these>)")]
+#[error(
+    "unknown matcher {0:?} (known: icp, tangent, pca-lorentz, glm, lines+<any of these>, correlative, correlative+<any of the first four>)"
+)]
 pub struct UnknownMatcher(pub String);
 
 /// The matcher registered under `name`, with default options.
@@ -37,7 +45,17 @@ pub fn matcher(name: &str) -> Result<Box<dyn ScanMatcher>, UnknownMatcher> {
             _ => return None,
         })
     };
-    if let Some(rest) = name.strip_prefix("lines+") {
+    if name == "correlative" {
+        return Ok(Box::new(Correlative::default()));
+    }
+    if let Some(rest) = name.strip_prefix("correlative+") {
+        if let Some(m) = local(rest) {
+            return Ok(Box::new(CorrelativeThen::build(
+                m,
+                CorrelativeOptions::default(),
+            )));
+        }
+    } else if let Some(rest) = name.strip_prefix("lines+") {
         if let Some(m) = local(rest) {
             return Ok(Box::new(LinesThen::build(m, LineInitOptions::default())));
         }

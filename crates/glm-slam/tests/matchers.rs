@@ -53,6 +53,9 @@ fn every_matcher_recovers_a_known_transform() {
         let (a, e) = align(name, &r, &c, initial, &truth);
         let (tol_t, tol_r) = if name.ends_with("icp") {
             (1e-2, 0.15)
+        } else if *name == "correlative" {
+            // Within a cell of its 5 cm raster and a few rotation steps.
+            (0.075, 1.0)
         } else {
             (1e-3, 0.05)
         };
@@ -178,7 +181,10 @@ fn empty_tiny_and_bad_inputs_are_errors() {
         }
         let r = m.align(&good, &far, Pose2::identity());
         assert!(
-            matches!(r, Err(MatchError::TooFewCorrespondences { .. })),
+            matches!(
+                r,
+                Err(MatchError::TooFewCorrespondences { .. } | MatchError::NoMatch { .. })
+            ),
             "{name}: far current scan gave {r:?}"
         );
         assert!(

@@ -1,0 +1,564 @@
+//! Correlative scan matching (SPEC §5; Olson 2009, "Real-time correlative scan
+//! matching"; Hess et al. 2016, Cartographer's fast correlative matcher): the current
+//! scan is scored against a likelihood field of the reference scan at every pose of a
+//! translation × rotation window, exhaustively but pruned by branch and bound over
+//! max-pooled rasters of the field. The covariance comes from the score surface
+//! around the best pose (Olson §IV).
+use crate::matcher::{assess, check_inputs, nearest_pairs};
+use crate::options::{OptionsError, at_least, non_negative, positive, unit};
+use crate::{Alignment, Keyframe, LocalOptions, MatchError, ScanMatcher};
+use glm_fit::Pose2;
+use nalgebra::{Matrix3, Vector3};
+use std::sync::Mutex;
+
+/// Options of [`Correlative`].
+///
+/// ```
+/// let o = glm_slam::CorrelativeOptions::default();
+/// assert_eq!(o.window_translation, 2.0);
+/// assert!(o.validate().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorrelativeOptions {
+    /// Half-width of the translation window around the guess, in x and in y
+    /// (metres). Default 2 m.
+    pub window_translation: f64,
+    /// Half-width of the rotation window around the guess (radians). Default 90°.
+    pub window_rotation: f64,
+    /// Cell size of the finest raster (metres); the translation step of the search.
+    /// Default 0.05 m.
+    pub resolution: f64,
+    /// σ of the likelihood field around each reference point (metres). Default 0.1 m.
+    pub sigma: f64,
+    /// Levels of the raster pyramid (level `h` holds the maximum over blocks of
+    /// 2^h × 2^h cells); at least 1. Default 7.
+    pub depth: usize,
+    /// Points farther than this from their sensor are ignored (metres); bounds the
+    /// rasters. Default 20 m.
+    pub max_range: f64,
+    /// Rotation step (radians); 0 picks `resolution / r₉₀` (the 90th-percentile
+    /// range of the current points: those move at most about one cell per step),
+    /// clamped to [0.1°, 1°]. Default 0.
+    pub angular_step: f64,
+    /// Poses whose score (the mean likelihood-field value of the current points, in
+    /// [0, 1]) is below this are not matches. Default 0.1.
+    pub min_score: f64,
+    /// Half-width, in steps, of the neighbourhood of the best pose whose scores give
+    /// the covariance. Default 3.
+    pub covariance_steps: usize,
+    /// Inlier distance, degeneracy ratio and minimum point count of the final
+    /// assessment (the other fields are unused).
+    pub local: LocalOptions,
+}
+
+impl Default for CorrelativeOptions {
+    fn default() -> Self {
+        CorrelativeOptions {
+            window_translation: 2.0,
+            window_rotation: 90f64.to_radians(),
+            resolution: 0.05,
+            sigma: 0.1,
+            depth: 7,
+            max_range: 20.0,
+            angular_step: 0.0,
+            min_score: 0.1,
+            covariance_steps: 3,
+            local: LocalOptions::default(),
+        }
+    }
+}
+
+impl CorrelativeOptions {
+    /// Checks every field: windows non-negative (rotation at most π), `resolution`,
+    /// `sigma` and `max_range` positive, `depth` in 1..=12, `angular_step`
+    /// non-negative, `min_score` in [0, 1], and the local options.
+    ///
+    /// ```
+    /// let o = glm_slam::CorrelativeOptions { resolution: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "resolution");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        non_negative("window_translation", self.window_translation)?;
+        non_negative("window_rotation", self.window_rotation)?;
+        if self.window_rotation > std::f64::consts::PI {
+            return Err(OptionsError::new("window_rotation", "must be at most π"));
+        }
+        positive("resolution", self.resolution)?;
+        positive("sigma", self.sigma)?;
+        at_least("depth", self.depth, 1)?;
+        if self.depth > 12 {
+            return Err(OptionsError::new("depth", "must be at most 12"));
+        }
+        positive("max_range", self.max_range)?;
+        non_negative("angular_step", self.angular_step)?;
+        unit("min_score", self.min_score)?;
+        if self.window_translation / self.resolution > 1e5 {
+            return Err(OptionsError::new(
+                "window_translation",
+                "is more than 10⁵ cells of `resolution`",
+            ));
+        }
+        self.local.validate().map_err(|e| e.within("local"))
+    }
+}
+
+/// The best pose of a correlative search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorrelativeMatch {
+    /// `reference_from_current`.
+    pub pose: Pose2,
+    /// Mean likelihood-field value of the current points at `pose`, in [0, 1].
+    pub score: f64,
+    /// Covariance of (x, y, θ) [m², m·rad; …; rad²] from the score surface around
+    /// `pose` (Olson §IV, with `exp(N · (score − best))` as the probability of a
+    /// pose), plus the variance of the discretisation. Bounded by the evaluated
+    /// neighbourhood ([`CorrelativeOptions::covariance_steps`]) along directions the
+    /// scans do not constrain.
+    pub covariance: Matrix3<f64>,
+    /// Rotation step used (radians).
+    pub angular_step: f64,
+}
+
+/// The correlative matcher (`correlative`): the best pose by likelihood-field score
+/// within the window around the guess, found exactly by branch and bound.
+///
+/// ```
+/// use glm_slam::{Correlative, CorrelativeOptions, ScanMatcher};
+/// let m = Correlative::new(CorrelativeOptions::default()).unwrap();
+/// assert_eq!(m.name(), "correlative");
+/// ```
+pub struct Correlative {
+    /// The options.
+    pub options: CorrelativeOptions,
+    /// Buffers reused across alignments (a concurrent call allocates its own).
+    scratch: Mutex<Scratch>,
+}
+
+impl Default for Correlative {
+    fn default() -> Self {
+        Correlative::build(CorrelativeOptions::default())
+    }
+}
+
+#[derive(Default)]
+struct Scratch {
+    /// Raster pyramid, row-major `w × h`, level by level.
+    levels: Vec<Vec<u8>>,
+    /// Row-pass temporary of the pyramid.
+    tmp: Vec<u8>,
+    /// The current points within range, sensor frame.
+    pts: Vec<[f64; 2]>,
+    /// Per rotation, the cells of the rotated, guess-translated current points.
+    cells: Vec<[i32; 2]>,
+    /// Top-level candidates.
+    top: Vec<Candidate>,
+    /// Ranges of the current points (for the automatic angular step).
+    ranges: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Candidate {
+    k: i32,
+    dx: i32,
+    dy: i32,
+    score: u32,
+}
+
+/// The raster geometry: origin of cell (0, 0)'s lower corner and size.
+#[derive(Debug, Clone, Copy)]
+struct Raster {
+    ox: f64,
+    oy: f64,
+    w: usize,
+    h: usize,
+}
+
+impl Correlative {
+    /// A correlative matcher, after [`CorrelativeOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Correlative, CorrelativeOptions};
+    /// let bad = CorrelativeOptions { sigma: -1.0, ..Default::default() };
+    /// assert_eq!(Correlative::new(bad).err().unwrap().field, "sigma");
+    /// ```
+    pub fn new(options: CorrelativeOptions) -> Result<Correlative, OptionsError> {
+        options.validate()?;
+        Ok(Correlative::build(options))
+    }
+
+    pub(crate) fn build(options: CorrelativeOptions) -> Correlative {
+        Correlative {
+            options,
+            scratch: Mutex::new(Scratch::default()),
+        }
+    }
+
+    /// The best pose within the window around `initial`, its score and covariance.
+    ///
+    /// ```
+    /// use glm_extract::Scan;
+    /// use glm_fit::{Point2, Pose2};
+    /// use glm_slam::{Correlative, Keyframe};
+    /// // An L-shaped corner seen from two poses 0.4 m apart.
+    /// let corner: Vec<Point2> = (0..80).map(|i| Point2::new(3.0, -2.0 + 0.05 * i as f64))
+    ///     .chain((0..80).map(|i| Point2::new(3.0 - 0.05 * i as f64, 2.0))).collect();
+    /// let truth = Pose2::new(0.4, -0.2, 0.1);
+    /// let cur: Vec<Point2> = corner.iter().map(|p| truth.inverse() * *p).collect();
+    /// let r = Keyframe::from_scan(&Scan::from_points(&corner).unwrap());
+    /// let c = Keyframe::from_scan(&Scan::from_points(&cur).unwrap());
+    /// let m = Correlative::default().search(&r, &c, Pose2::identity()).unwrap();
+    /// assert!((m.pose.x() - 0.4).abs() < 0.06 && (m.pose.y() + 0.2).abs() < 0.06);
+    /// ```
+    pub fn search(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<CorrelativeMatch, MatchError> {
+        check_inputs(reference, current, &initial, &self.options.local)?;
+        match self.scratch.try_lock() {
+            Ok(mut s) => self.search_with(reference, current, initial, &mut s),
+            Err(_) => self.search_with(reference, current, initial, &mut Scratch::default()),
+        }
+    }
+
+    fn search_with(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+        s: &mut Scratch,
+    ) -> Result<CorrelativeMatch, MatchError> {
+        let o = &self.options;
+        let res = o.resolution;
+        let no_match = MatchError::NoMatch {
+            min_score: o.min_score,
+        };
+        // No reference point within range: nothing can score.
+        let raster = self.rasterise(reference, s).ok_or(no_match.clone())?;
+        // Current points within range.
+        let r2 = o.max_range * o.max_range;
+        s.pts.clear();
+        s.ranges.clear();
+        for (&x, &y) in current.x().iter().zip(current.y()) {
+            let d2 = x * x + y * y;
+            if d2 <= r2 {
+                s.pts.push([x, y]);
+                s.ranges.push(d2.sqrt());
+            }
+        }
+        let n = s.pts.len();
+        if n < 3 {
+            return Err(no_match);
+        }
+        let step = if o.angular_step > 0.0 {
+            o.angular_step
+        } else {
+            let i = ((n as f64 * 0.9) as usize).min(n - 1);
+            let (_, r90, _) = s.ranges.select_nth_unstable_by(i, |a, b| a.total_cmp(b));
+            (res / r90.max(res)).clamp(0.1f64.to_radians(), 1f64.to_radians())
+        };
+        let kmax = (o.window_rotation / step).floor() as i32;
+        let nk = (2 * kmax + 1) as usize;
+        // Rotated and guess-translated current points, in cells.
+        s.cells.clear();
+        s.cells.reserve(nk * n);
+        for k in -kmax..=kmax {
+            let (sn, cs) = (initial.theta() + k as f64 * step).sin_cos();
+            for &[x, y] in &s.pts {
+                let qx = cs * x - sn * y + initial.x();
+                let qy = sn * x + cs * y + initial.y();
+                s.cells.push([
+                    ((qx - raster.ox) / res).floor() as i32,
+                    ((qy - raster.oy) / res).floor() as i32,
+                ]);
+            }
+        }
+        let wmax = (o.window_translation / res).ceil() as i32;
+        let top_level = o.depth - 1;
+        let block = 1i32 << top_level;
+        s.top.clear();
+        for k in 0..nk as i32 {
+            let mut dx = -wmax;
+            while dx <= wmax {
+                let mut dy = -wmax;
+                while dy <= wmax {
+                    let score = score(&s.levels[top_level], &raster, cells_of(s, k, n), dx, dy);
+                    s.top.push(Candidate { k, dx, dy, score });
+                    dy += block;
+                }
+                dx += block;
+            }
+        }
+        let order = |a: &Candidate, b: &Candidate| {
+            b.score.cmp(&a.score).then_with(|| {
+                let da = (a.k - kmax).abs() + a.dx.abs() + a.dy.abs();
+                let db = (b.k - kmax).abs() + b.dx.abs() + b.dy.abs();
+                da.cmp(&db)
+                    .then(a.k.cmp(&b.k))
+                    .then(a.dx.cmp(&b.dx))
+                    .then(a.dy.cmp(&b.dy))
+            })
+        };
+        s.top.sort_unstable_by(order);
+        // Scores are sums of u8 field values: the threshold in the same units.
+        let min = (o.min_score * 255.0 * n as f64).ceil() as u32;
+        let mut best = Candidate {
+            k: -1,
+            score: min.saturating_sub(1),
+            ..Default::default()
+        };
+        let top = std::mem::take(&mut s.top);
+        for c in &top {
+            if c.score <= best.score {
+                break;
+            }
+            self.descend(s, &raster, n, wmax, *c, top_level, &mut best, &order);
+        }
+        s.top = top;
+        if best.k < 0 {
+            return Err(no_match);
+        }
+        let theta = initial.theta() + (best.k - kmax) as f64 * step;
+        let pose = Pose2::new(
+            initial.x() + best.dx as f64 * res,
+            initial.y() + best.dy as f64 * res,
+            glm_fit::wrap_angle(theta),
+        );
+        let covariance = self.surface_covariance(s, &raster, n, kmax, best, step);
+        Ok(CorrelativeMatch {
+            pose,
+            score: best.score as f64 / (255.0 * n as f64),
+            covariance,
+            angular_step: step,
+        })
+    }
+
+    /// Branch and bound below `c` (an upper bound at level `h`): splits it into the
+    /// four blocks of level `h − 1`, best first, down to exact scores at level 0.
+    #[allow(clippy::too_many_arguments)]
+    fn descend(
+        &self,
+        s: &Scratch,
+        raster: &Raster,
+        n: usize,
+        wmax: i32,
+        c: Candidate,
+        h: usize,
+        best: &mut Candidate,
+        order: &impl Fn(&Candidate, &Candidate) -> std::cmp::Ordering,
+    ) {
+        if h == 0 {
+            if c.score > best.score {
+                *best = c;
+            }
+            return;
+        }
+        let half = 1i32 << (h - 1);
+        let mut kids = [Candidate::default(); 4];
+        let mut m = 0;
+        for dx in [c.dx, c.dx + half] {
+            for dy in [c.dy, c.dy + half] {
+                if dx > wmax || dy > wmax {
+                    continue;
+                }
+                let score = score(&s.levels[h - 1], raster, cells_of(s, c.k, n), dx, dy);
+                kids[m] = Candidate {
+                    k: c.k,
+                    dx,
+                    dy,
+                    score,
+                };
+                m += 1;
+            }
+        }
+        let kids = &mut kids[..m];
+        kids.sort_unstable_by(order);
+        for &kid in kids.iter() {
+            if kid.score <= best.score {
+                break;
+            }
+            self.descend(s, raster, n, wmax, kid, h - 1, best, order);
+        }
+    }
+
+    /// Olson §IV: the moments of the pose distribution over the neighbourhood of the
+    /// best pose, `p ∝ exp(N · (score − best))`.
+    fn surface_covariance(
+        &self,
+        s: &Scratch,
+        raster: &Raster,
+        n: usize,
+        kmax: i32,
+        best: Candidate,
+        step: f64,
+    ) -> Matrix3<f64> {
+        let c = self.options.covariance_steps as i32;
+        let res = self.options.resolution;
+        let nk = 2 * kmax + 1;
+        let best_s = best.score as f64 / 255.0;
+        let (mut sw, mut su, mut sk) = (0.0, Vector3::zeros(), Matrix3::zeros());
+        for dk in -c..=c {
+            let k = best.k + dk;
+            if k < 0 || k >= nk {
+                continue;
+            }
+            for dx in -c..=c {
+                for dy in -c..=c {
+                    let v = score(
+                        &s.levels[0],
+                        raster,
+                        cells_of(s, k, n),
+                        best.dx + dx,
+                        best.dy + dy,
+                    ) as f64
+                        / 255.0;
+                    // N · (mean − best mean) = sum − best sum.
+                    let p = (v - best_s).min(0.0).exp();
+                    let u = Vector3::new(dx as f64 * res, dy as f64 * res, dk as f64 * step);
+                    sw += p;
+                    su += p * u;
+                    sk += p * u * u.transpose();
+                }
+            }
+        }
+        let mean = su / sw;
+        let mut cov = sk / sw - mean * mean.transpose();
+        cov[(0, 0)] += res * res / 12.0;
+        cov[(1, 1)] += res * res / 12.0;
+        cov[(2, 2)] += step * step / 12.0;
+        cov
+    }
+
+    /// The likelihood field of the reference points within range and its max-pooled
+    /// pyramid; `None` without such points.
+    fn rasterise(&self, reference: &Keyframe, s: &mut Scratch) -> Option<Raster> {
+        let o = &self.options;
+        let res = o.resolution;
+        let r2 = o.max_range * o.max_range;
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        let mut any = false;
+        for (&x, &y) in reference.x().iter().zip(reference.y()) {
+            if x * x + y * y <= r2 {
+                any = true;
+                x0 = x0.min(x);
+                y0 = y0.min(y);
+                x1 = x1.max(x);
+                y1 = y1.max(y);
+            }
+        }
+        if !any {
+            return None;
+        }
+        let radius = (3.0 * o.sigma / res).ceil() as i64;
+        // Zero cells below the data: a top-level block starting left of the raster
+        // holds no data.
+        let pad = (1i64 << (o.depth - 1)) + radius + 1;
+        let ox = x0 - pad as f64 * res;
+        let oy = y0 - pad as f64 * res;
+        let w = ((x1 - x0) / res).ceil() as usize + (pad + radius + 2) as usize;
+        let h = ((y1 - y0) / res).ceil() as usize + (pad + radius + 2) as usize;
+        let raster = Raster { ox, oy, w, h };
+        s.levels.resize_with(o.depth, Vec::new);
+        let base = &mut s.levels[0];
+        base.clear();
+        base.resize(w * h, 0);
+        let inv = -0.5 / (o.sigma * o.sigma);
+        for (&x, &y) in reference.x().iter().zip(reference.y()) {
+            if x * x + y * y > r2 {
+                continue;
+            }
+            let ci = ((x - ox) / res).floor() as i64;
+            let cj = ((y - oy) / res).floor() as i64;
+            for j in (cj - radius).max(0)..=(cj + radius).min(h as i64 - 1) {
+                let cy = oy + (j as f64 + 0.5) * res - y;
+                let row = j as usize * w;
+                for i in (ci - radius).max(0)..=(ci + radius).min(w as i64 - 1) {
+                    let cx = ox + (i as f64 + 0.5) * res - x;
+                    let v = (255.0 * ((cx * cx + cy * cy) * inv).exp()).round() as u8;
+                    let cell = &mut base[row + i as usize];
+                    *cell = (*cell).max(v);
+                }
+            }
+        }
+        // Level l: max over [i, i + 2^l) × [j, j + 2^l), from level l − 1 by a row
+        // pass and a column pass with shift 2^(l−1).
+        for l in 1..o.depth {
+            let sh = 1usize << (l - 1);
+            let (lower, upper) = s.levels.split_at_mut(l);
+            let prev = &lower[l - 1];
+            let tmp = &mut s.tmp;
+            tmp.clear();
+            tmp.extend_from_slice(prev);
+            if sh < w {
+                for j in 0..h {
+                    let row = &prev[j * w..(j + 1) * w];
+                    let out = &mut tmp[j * w..(j + 1) * w - sh];
+                    for (t, &b) in out.iter_mut().zip(&row[sh..]) {
+                        *t = (*t).max(b);
+                    }
+                }
+            }
+            let cur = &mut upper[0];
+            cur.clear();
+            cur.extend_from_slice(tmp);
+            if sh < h {
+                let tail = &tmp[sh * w..];
+                for (t, &b) in cur[..(h - sh) * w].iter_mut().zip(tail) {
+                    *t = (*t).max(b);
+                }
+            }
+        }
+        Some(raster)
+    }
+}
+
+fn cells_of(s: &Scratch, k: i32, n: usize) -> &[[i32; 2]] {
+    &s.cells[k as usize * n..(k as usize + 1) * n]
+}
+
+/// Σ of `grid` at the cells shifted by (dx, dy); 0 outside.
+#[inline]
+fn score(grid: &[u8], r: &Raster, cells: &[[i32; 2]], dx: i32, dy: i32) -> u32 {
+    let (w, h) = (r.w as u32, r.h as u32);
+    let mut sum = 0u32;
+    for &[i, j] in cells {
+        let (x, y) = ((i + dx) as u32, (j + dy) as u32);
+        if x < w && y < h {
+            sum += grid[(y * w + x) as usize] as u32;
+        }
+    }
+    sum
+}
+
+impl ScanMatcher for Correlative {
+    fn name(&self) -> &str {
+        "correlative"
+    }
+
+    /// The search's best pose, assessed like every matcher (inlier ratio and
+    /// degeneracy from the point-to-line information), with the covariance of the
+    /// score surface; `residual` is the RMS nearest-point distance of the inliers.
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        let m = self.search(reference, current, initial)?;
+        let o = &self.options.local;
+        let (mut sum, mut cnt) = (0.0, 0usize);
+        for (_, _, d2) in nearest_pairs(reference, current, &m.pose, o.inlier_distance) {
+            sum += d2;
+            cnt += 1;
+        }
+        let residual = if cnt > 0 {
+            (sum / cnt as f64).sqrt()
+        } else {
+            0.0
+        };
+        let mut a = assess(reference, current, m.pose, 1, residual, o);
+        a.covariance = m.covariance;
+        Ok(a)
+    }
+}
