@@ -9,6 +9,8 @@ use crate::options::{OptionsError, at_least, non_negative, positive, unit};
 use crate::{Alignment, Keyframe, LocalOptions, MatchError, ScanMatcher};
 use glm_fit::Pose2;
 use nalgebra::{Matrix3, Vector3};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 use std::sync::Mutex;
 
 /// Options of [`Correlative`].
@@ -31,7 +33,7 @@ pub struct CorrelativeOptions {
     /// σ of the likelihood field around each reference point (metres). Default 0.1 m.
     pub sigma: f64,
     /// Levels of the raster pyramid (level `h` holds the maximum over blocks of
-    /// 2^h × 2^h cells); at least 1. Default 7.
+    /// 2^h × 2^h cells); at least 1. Default 6.
     pub depth: usize,
     /// Points farther than this from their sensor are ignored (metres); bounds the
     /// rasters. Default 20 m.
@@ -43,6 +45,10 @@ pub struct CorrelativeOptions {
     /// Poses whose score (the mean likelihood-field value of the current points, in
     /// [0, 1]) is below this are not matches. Default 0.1.
     pub min_score: f64,
+    /// Current points closer than this to the previous kept point (in scan order)
+    /// are not scored (metres; 0 keeps all): dense returns add time, not
+    /// information. Default 0.1 m.
+    pub point_spacing: f64,
     /// Half-width, in steps, of the neighbourhood of the best pose whose scores give
     /// the covariance. Default 3.
     pub covariance_steps: usize,
@@ -58,10 +64,11 @@ impl Default for CorrelativeOptions {
             window_rotation: 90f64.to_radians(),
             resolution: 0.05,
             sigma: 0.1,
-            depth: 7,
+            depth: 6,
             max_range: 20.0,
             angular_step: 0.0,
             min_score: 0.1,
+            point_spacing: 0.1,
             covariance_steps: 3,
             local: LocalOptions::default(),
         }
@@ -70,7 +77,7 @@ impl Default for CorrelativeOptions {
 
 impl CorrelativeOptions {
     /// Checks every field: windows non-negative (rotation at most π), `resolution`,
-    /// `sigma` and `max_range` positive, `depth` in 1..=12, `angular_step`
+    /// `sigma` (at most 10 × `resolution`) and `max_range` positive, `depth` in 1..=12, `angular_step`
     /// non-negative, `min_score` in [0, 1], and the local options.
     ///
     /// ```
@@ -85,6 +92,12 @@ impl CorrelativeOptions {
         }
         positive("resolution", self.resolution)?;
         positive("sigma", self.sigma)?;
+        if self.sigma > 10.0 * self.resolution {
+            return Err(OptionsError::new(
+                "sigma",
+                "must be at most 10 × resolution (the field's kernel is 3σ wide)",
+            ));
+        }
         at_least("depth", self.depth, 1)?;
         if self.depth > 12 {
             return Err(OptionsError::new("depth", "must be at most 12"));
@@ -92,6 +105,7 @@ impl CorrelativeOptions {
         positive("max_range", self.max_range)?;
         non_negative("angular_step", self.angular_step)?;
         unit("min_score", self.min_score)?;
+        non_negative("point_spacing", self.point_spacing)?;
         if self.window_translation / self.resolution > 1e5 {
             return Err(OptionsError::new(
                 "window_translation",
@@ -152,6 +166,8 @@ struct Scratch {
     cells: Vec<[i32; 2]>,
     /// Top-level candidates.
     top: Vec<Candidate>,
+    /// Open nodes of the branch and bound.
+    heap: BinaryHeap<Node>,
     /// Ranges of the current points (for the automatic angular step).
     ranges: Vec<f64>,
 }
@@ -162,6 +178,59 @@ struct Candidate {
     dx: i32,
     dy: i32,
     score: u32,
+}
+
+/// A node of the branch and bound: a block of 2^level × 2^level translations at
+/// one rotation, with an upper bound of its scores (exact at level 0). Ordered by
+/// bound, then finer level, then nearer the guess, then indices (deterministic).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Node {
+    score: u32,
+    level: u8,
+    near: u32,
+    k: i32,
+    dx: i32,
+    dy: i32,
+}
+
+impl Node {
+    fn new(c: Candidate, level: usize, near: u32) -> Node {
+        Node {
+            score: c.score,
+            level: level as u8,
+            near,
+            k: c.k,
+            dx: c.dx,
+            dy: c.dy,
+        }
+    }
+
+    fn candidate(&self) -> Candidate {
+        Candidate {
+            k: self.k,
+            dx: self.dx,
+            dy: self.dy,
+            score: self.score,
+        }
+    }
+}
+
+impl Ord for Node {
+    fn cmp(&self, o: &Node) -> Ordering {
+        self.score
+            .cmp(&o.score)
+            .then(o.level.cmp(&self.level))
+            .then(o.near.cmp(&self.near))
+            .then(o.k.cmp(&self.k))
+            .then(o.dx.cmp(&self.dx))
+            .then(o.dy.cmp(&self.dy))
+    }
+}
+
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
 }
 
 /// The raster geometry: origin of cell (0, 0)'s lower corner and size.
@@ -240,11 +309,14 @@ impl Correlative {
         let r2 = o.max_range * o.max_range;
         s.pts.clear();
         s.ranges.clear();
+        let sp2 = o.point_spacing * o.point_spacing;
+        let mut last = [f64::INFINITY; 2];
         for (&x, &y) in current.x().iter().zip(current.y()) {
             let d2 = x * x + y * y;
-            if d2 <= r2 {
+            if d2 <= r2 && (x - last[0]).powi(2) + (y - last[1]).powi(2) >= sp2 {
                 s.pts.push([x, y]);
                 s.ranges.push(d2.sqrt());
+                last = [x, y];
             }
         }
         let n = s.pts.len();
@@ -263,14 +335,15 @@ impl Correlative {
         // Rotated and guess-translated current points, in cells.
         s.cells.clear();
         s.cells.reserve(nk * n);
+        let inv_res = 1.0 / res;
         for k in -kmax..=kmax {
             let (sn, cs) = (initial.theta() + k as f64 * step).sin_cos();
             for &[x, y] in &s.pts {
                 let qx = cs * x - sn * y + initial.x();
                 let qy = sn * x + cs * y + initial.y();
                 s.cells.push([
-                    ((qx - raster.ox) / res).floor() as i32,
-                    ((qy - raster.oy) / res).floor() as i32,
+                    floor_i32((qx - raster.ox) * inv_res),
+                    floor_i32((qy - raster.oy) * inv_res),
                 ]);
             }
         }
@@ -290,35 +363,48 @@ impl Correlative {
                 dx += block;
             }
         }
-        let order = |a: &Candidate, b: &Candidate| {
-            b.score.cmp(&a.score).then_with(|| {
-                let da = (a.k - kmax).abs() + a.dx.abs() + a.dy.abs();
-                let db = (b.k - kmax).abs() + b.dx.abs() + b.dy.abs();
-                da.cmp(&db)
-                    .then(a.k.cmp(&b.k))
-                    .then(a.dx.cmp(&b.dx))
-                    .then(a.dy.cmp(&b.dy))
-            })
-        };
-        s.top.sort_unstable_by(order);
-        // Scores are sums of u8 field values: the threshold in the same units.
+        // Best-first branch and bound: the node with the highest bound is expanded
+        // next, so the first exact (level-0) node popped is the optimum and only
+        // nodes bounding above it are ever expanded. Scores are sums of u8 field
+        // values: the threshold in the same units.
         let min = (o.min_score * 255.0 * n as f64).ceil() as u32;
-        let mut best = Candidate {
-            k: -1,
-            score: min.saturating_sub(1),
-            ..Default::default()
-        };
-        let top = std::mem::take(&mut s.top);
-        for c in &top {
-            if c.score <= best.score {
+        let near = |k: i32, dx: i32, dy: i32| ((k - kmax).abs() + dx.abs() + dy.abs()) as u32;
+        let heap = &mut s.heap;
+        heap.clear();
+        for c in s.top.iter().filter(|c| c.score >= min) {
+            heap.push(Node::new(*c, top_level, near(c.k, c.dx, c.dy)));
+        }
+        let mut best = None;
+        while let Some(node) = heap.pop() {
+            let c = node.candidate();
+            if node.level == 0 {
+                best = Some(c);
                 break;
             }
-            self.descend(s, &raster, n, wmax, *c, top_level, &mut best, &order);
+            let h = node.level as usize;
+            let half = 1i32 << (h - 1);
+            let cells = &s.cells[c.k as usize * n..(c.k as usize + 1) * n];
+            for dx in [c.dx, c.dx + half] {
+                for dy in [c.dy, c.dy + half] {
+                    if dx > wmax || dy > wmax {
+                        continue;
+                    }
+                    let sc = score(&s.levels[h - 1], &raster, cells, dx, dy);
+                    if sc >= min {
+                        let kid = Candidate {
+                            k: c.k,
+                            dx,
+                            dy,
+                            score: sc,
+                        };
+                        heap.push(Node::new(kid, h - 1, near(c.k, dx, dy)));
+                    }
+                }
+            }
         }
-        s.top = top;
-        if best.k < 0 {
+        let Some(best) = best else {
             return Err(no_match);
-        }
+        };
         let theta = initial.theta() + (best.k - kmax) as f64 * step;
         let pose = Pose2::new(
             initial.x() + best.dx as f64 * res,
@@ -332,54 +418,6 @@ impl Correlative {
             covariance,
             angular_step: step,
         })
-    }
-
-    /// Branch and bound below `c` (an upper bound at level `h`): splits it into the
-    /// four blocks of level `h − 1`, best first, down to exact scores at level 0.
-    #[allow(clippy::too_many_arguments)]
-    fn descend(
-        &self,
-        s: &Scratch,
-        raster: &Raster,
-        n: usize,
-        wmax: i32,
-        c: Candidate,
-        h: usize,
-        best: &mut Candidate,
-        order: &impl Fn(&Candidate, &Candidate) -> std::cmp::Ordering,
-    ) {
-        if h == 0 {
-            if c.score > best.score {
-                *best = c;
-            }
-            return;
-        }
-        let half = 1i32 << (h - 1);
-        let mut kids = [Candidate::default(); 4];
-        let mut m = 0;
-        for dx in [c.dx, c.dx + half] {
-            for dy in [c.dy, c.dy + half] {
-                if dx > wmax || dy > wmax {
-                    continue;
-                }
-                let score = score(&s.levels[h - 1], raster, cells_of(s, c.k, n), dx, dy);
-                kids[m] = Candidate {
-                    k: c.k,
-                    dx,
-                    dy,
-                    score,
-                };
-                m += 1;
-            }
-        }
-        let kids = &mut kids[..m];
-        kids.sort_unstable_by(order);
-        for &kid in kids.iter() {
-            if kid.score <= best.score {
-                break;
-            }
-            self.descend(s, raster, n, wmax, kid, h - 1, best, order);
-        }
     }
 
     /// Olson §IV: the moments of the pose distribution over the neighbourhood of the
@@ -464,18 +502,35 @@ impl Correlative {
         base.clear();
         base.resize(w * h, 0);
         let inv = -0.5 / (o.sigma * o.sigma);
+        // exp(−(cx² + cy²)/2σ²) = exp(−cx²/2σ²) · exp(−cy²/2σ²): one row and one
+        // column of factors per point.
+        let side = (2 * radius + 1) as usize;
+        let (mut fx, mut fy) = ([0.0f64; 64], [0.0f64; 64]);
+        let side = side.min(64);
         for (&x, &y) in reference.x().iter().zip(reference.y()) {
             if x * x + y * y > r2 {
                 continue;
             }
-            let ci = ((x - ox) / res).floor() as i64;
-            let cj = ((y - oy) / res).floor() as i64;
-            for j in (cj - radius).max(0)..=(cj + radius).min(h as i64 - 1) {
-                let cy = oy + (j as f64 + 0.5) * res - y;
+            let ci = floor_i32((x - ox) / res) as i64 - radius;
+            let cj = floor_i32((y - oy) / res) as i64 - radius;
+            for t in 0..side {
+                let cx = ox + ((ci + t as i64) as f64 + 0.5) * res - x;
+                let cy = oy + ((cj + t as i64) as f64 + 0.5) * res - y;
+                fx[t] = (cx * cx * inv).exp();
+                fy[t] = 255.0 * (cy * cy * inv).exp();
+            }
+            for (tj, &gy) in fy[..side].iter().enumerate() {
+                let j = cj + tj as i64;
+                if j < 0 || j >= h as i64 {
+                    continue;
+                }
                 let row = j as usize * w;
-                for i in (ci - radius).max(0)..=(ci + radius).min(w as i64 - 1) {
-                    let cx = ox + (i as f64 + 0.5) * res - x;
-                    let v = (255.0 * ((cx * cx + cy * cy) * inv).exp()).round() as u8;
+                for (ti, &gx) in fx[..side].iter().enumerate() {
+                    let i = ci + ti as i64;
+                    if i < 0 || i >= w as i64 {
+                        continue;
+                    }
+                    let v = (gx * gy + 0.5) as u8;
                     let cell = &mut base[row + i as usize];
                     *cell = (*cell).max(v);
                 }
@@ -511,6 +566,13 @@ impl Correlative {
         }
         Some(raster)
     }
+}
+
+/// `⌊v⌋` as i32 (saturating), without the libm call `f64::floor` is on baseline x86-64.
+#[inline]
+fn floor_i32(v: f64) -> i32 {
+    let t = v as i32;
+    t - ((t as f64) > v) as i32
 }
 
 fn cells_of(s: &Scratch, k: i32, n: usize) -> &[[i32; 2]] {
