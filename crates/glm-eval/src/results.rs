@@ -62,7 +62,7 @@ impl ResultsFile {
     /// Adds `rows`, each replacing an existing row of the same dataset and matcher.
     ///
     /// ```
-    /// # let row = |m: &str| glm_eval::slam::SlamRow { dataset: "d".into(), matcher: m.into(), guess: "odometry".into(), scans: 2, rpe_trans_mean_m: 0.0, rpe_trans_std_m: 0.0, rpe_rot_mean_deg: 0.0, rpe_rot_std_deg: 0.0, rpe_all_trans_mean_m: 0.0, rpe_all_rot_mean_deg: 0.0, ate_m: None, mean_ms: 0.0, max_ms: 0.0, extract_mean_ms: 0.0, failures: 0, success_rate: 1.0, rotation_slope: f64::NAN };
+    /// # let row = |m: &str| glm_eval::slam::SlamRow { dataset: "d".into(), matcher: m.into(), guess: "odometry".into(), scans: 2, rpe_trans_mean_m: 0.0, rpe_trans_std_m: 0.0, rpe_rot_mean_deg: 0.0, rpe_rot_std_deg: 0.0, rpe_all_trans_mean_m: 0.0, rpe_all_rot_mean_deg: 0.0, ate_m: None, mean_ms: 0.0, max_ms: 0.0, extract_mean_ms: 0.0, failures: 0, success_rate: 1.0, rotation_slope: f64::NAN, summary: None };
     /// let mut f = glm_eval::ResultsFile::default();
     /// f.put_slam_rows(&[row("icp"), row("glm")]);
     /// f.put_slam_rows(&[row("icp")]);

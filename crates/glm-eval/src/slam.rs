@@ -59,6 +59,90 @@ pub struct SlamRow {
     /// JSON) when no pair succeeded with a rotation.
     #[serde(deserialize_with = "nan_if_null")]
     pub rotation_slope: f64,
+    /// The Mapper's decisions over the pairs (absent in rows written before it).
+    #[serde(default)]
+    pub summary: Option<SlamSummary>,
+}
+
+/// How the Mapper decided over a dataset: which hypotheses won, degeneracy,
+/// failure stretches and time.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SlamSummary {
+    /// Accepted pairs per winning hypothesis (`constant-velocity`, `identity`,
+    /// `lines`, `correlative`, `odometry`).
+    pub hypothesis_wins: std::collections::BTreeMap<String, usize>,
+    /// Pairs whose chosen alignment was degenerate.
+    pub degenerate: usize,
+    /// Longest run of consecutive pairs failing the RPE test.
+    pub longest_failed_run: usize,
+    /// Median time per pair (every hypothesis tried), ms.
+    pub median_ms: f64,
+    /// Median time of the pairs decided by their first hypothesis, ms.
+    pub median_first_ms: f64,
+    /// Mean number of hypotheses refined per pair.
+    pub mean_hypotheses: f64,
+}
+
+/// One consecutive pair of a run: the estimated and reference relative poses, the
+/// error and the Mapper's decision (a row of `glm-eval slam --pairs`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SlamPair {
+    /// Index of the current scan (the pair is `index − 1 → index`).
+    pub index: usize,
+    /// Estimated relative pose (x m, y m, θ rad).
+    pub estimated: [f64; 3],
+    /// Reference relative pose (x m, y m, θ rad).
+    pub reference: [f64; 3],
+    /// RPE translation, metres.
+    pub error_m: f64,
+    /// RPE rotation, degrees.
+    pub error_deg: f64,
+    /// RPE below 0.10 m and 2°.
+    pub success: bool,
+    /// Whether the Mapper accepted the alignment.
+    pub accepted: bool,
+    /// The winning hypothesis (`none` when nothing aligned plausibly).
+    pub hypothesis: String,
+    /// Hypotheses refined.
+    pub tried: usize,
+    /// Fitness of the chosen alignment.
+    pub fitness: f64,
+    /// Whether the chosen alignment was degenerate.
+    pub degenerate: bool,
+    /// Time of the decision, ms.
+    pub ms: f64,
+}
+
+impl SlamPair {
+    /// The CSV header of [`SlamPair::csv`] (after `dataset,matcher,`).
+    pub const CSV_HEADER: &'static str = "index,est_x,est_y,est_theta,ref_x,ref_y,ref_theta,error_m,error_deg,success,accepted,hypothesis,tried,fitness,degenerate,ms";
+
+    /// The pair as one CSV line (no newline), columns of [`SlamPair::CSV_HEADER`].
+    ///
+    /// ```
+    /// let p = glm_eval::slam::SlamPair { index: 1, estimated: [0.0; 3], reference: [0.0; 3],
+    ///     error_m: 0.0, error_deg: 0.0, success: true, accepted: true,
+    ///     hypothesis: "identity".into(), tried: 1, fitness: 1.0, degenerate: false, ms: 0.5 };
+    /// assert!(p.csv().starts_with("1,0.000000,"));
+    /// ```
+    pub fn csv(&self) -> String {
+        let [ex, ey, et] = self.estimated;
+        let [rx, ry, rt] = self.reference;
+        format!(
+            "{},{ex:.6},{ey:.6},{et:.6},{rx:.6},{ry:.6},{rt:.6},{:.6},{:.4},{},{},{},{},{:.4},{},{:.3}",
+            self.index,
+            self.error_m,
+            self.error_deg,
+            self.success,
+            self.accepted,
+            self.hypothesis,
+            self.tried,
+            self.fitness,
+            self.degenerate,
+            self.ms
+        )
+    }
 }
 
 /// JSON writes NaN as `null`: read it back as NaN.
@@ -133,8 +217,8 @@ pub fn succeeded(e: &PoseError) -> bool {
     e.translation < 0.10 && e.rotation < 2f64.to_radians()
 }
 
-/// Runs the matcher registered as `matcher_name` over a dataset; returns its row and
-/// the mapper (for the figure). `progress` is called once per scan.
+/// Runs the matcher registered as `matcher_name` over a dataset; returns its row,
+/// the mapper (for the figure) and every pair. `progress` is called once per scan.
 ///
 /// ```
 /// use glm_eval::slam::{SlamDataset, run_matcher};
@@ -143,15 +227,16 @@ pub fn succeeded(e: &PoseError) -> bool {
 /// let scan = Scan::new(ScanGeometry::sick_lms(), vec![2.0; 361]).unwrap();
 /// let ex = glm_extract::extractor("iepf").unwrap();
 /// let d = SlamDataset::prepare("one", vec![scan.clone(), scan], vec![Pose2::identity(); 2], None, ex.as_ref(), &|| {});
-/// let (row, _) = run_matcher(&d, "icp", &|| {}).unwrap();
+/// let (row, _, pairs) = run_matcher(&d, "icp", &|| {}).unwrap();
 /// assert_eq!(row.scans, 2);
+/// assert_eq!(pairs.len(), 1);
 /// assert!(run_matcher(&d, "nope", &|| {}).is_err());
 /// ```
 pub fn run_matcher(
     d: &SlamDataset,
     matcher_name: &str,
     progress: &(dyn Fn() + Sync),
-) -> Result<(SlamRow, Mapper), EvalError> {
+) -> Result<(SlamRow, Mapper, Vec<SlamPair>), EvalError> {
     let m = matcher(matcher_name)?;
     let opts = MapperOptions {
         motion_model: MotionModel::ConstantVelocity,
@@ -159,11 +244,13 @@ pub fn run_matcher(
     };
     let mut mapper = Mapper::new(m, opts)?;
     let mut times = Vec::with_capacity(d.scans.len());
+    let mut steps = Vec::with_capacity(d.scans.len());
     for (i, (scan, lines)) in d.scans.iter().enumerate() {
         let odom = d.odometry.as_ref().map(|o| o[i]);
         let step = mapper.add(scan, lines, odom);
         if i > 0 {
             times.push(step.align_seconds * 1e3);
+            steps.push(step);
         }
         progress();
     }
@@ -180,6 +267,30 @@ pub fn run_matcher(
         }
         errors.push(e);
     }
+    let pairs: Vec<SlamPair> = steps
+        .iter()
+        .zip(&errors)
+        .map(|(st, e)| {
+            let i = st.index;
+            let est = relative(&traj[i - 1], &traj[i]);
+            let tru = relative(&d.truth[i - 1], &d.truth[i]);
+            SlamPair {
+                index: i,
+                estimated: [est.x(), est.y(), est.theta()],
+                reference: [tru.x(), tru.y(), tru.theta()],
+                error_m: e.translation,
+                error_deg: e.rotation.to_degrees(),
+                success: succeeded(e),
+                accepted: st.accepted,
+                hypothesis: st.hypothesis.map_or("none", |h| h.name()).to_string(),
+                tried: st.hypotheses_tried,
+                fitness: st.fitness,
+                degenerate: st.weak_direction.is_some(),
+                ms: st.align_seconds * 1e3,
+            }
+        })
+        .collect();
+    let summary = summarise(&pairs);
     let ok: Vec<&PoseError> = errors.iter().filter(|e| succeeded(e)).collect();
     let (tm, ts) = mean_std(ok.iter().map(|e| e.translation));
     let (rm, rs) = mean_std(ok.iter().map(|e| e.rotation.to_degrees()));
@@ -212,8 +323,41 @@ pub fn run_matcher(
         failures: mapper.failures(),
         success_rate: ok.len() as f64 / errors.len().max(1) as f64,
         rotation_slope: if sxx > 0.0 { sxy / sxx } else { f64::NAN },
+        summary: Some(summary),
     };
-    Ok((row, mapper))
+    Ok((row, mapper, pairs))
+}
+
+/// The [`SlamSummary`] of a run's pairs.
+fn summarise(pairs: &[SlamPair]) -> SlamSummary {
+    let mut s = SlamSummary::default();
+    let mut run = 0;
+    for p in pairs {
+        if p.accepted {
+            *s.hypothesis_wins.entry(p.hypothesis.clone()).or_default() += 1;
+        }
+        s.degenerate += p.degenerate as usize;
+        run = if p.success { 0 } else { run + 1 };
+        s.longest_failed_run = s.longest_failed_run.max(run);
+    }
+    let median = |mut v: Vec<f64>| {
+        if v.is_empty() {
+            return f64::NAN;
+        }
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    s.median_ms = median(pairs.iter().map(|p| p.ms).collect());
+    s.median_first_ms = median(
+        pairs
+            .iter()
+            .filter(|p| p.tried == 1)
+            .map(|p| p.ms)
+            .collect(),
+    );
+    s.mean_hypotheses =
+        pairs.iter().map(|p| p.tried as f64).sum::<f64>() / pairs.len().max(1) as f64;
+    s
 }
 
 /// The SVG of a map: points grey, lines black, trajectory orange (thesis fig. 5.7/5.8).

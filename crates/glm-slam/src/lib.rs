@@ -28,6 +28,10 @@
 //! # Mapping
 //! - [`Mapper`] ([`MapperOptions`], [`MotionModel`]): chain registration, trajectory,
 //!   decimated point map, global line map ([`GlobalLine`]).
+//! - The Mapper's decision rule ([`HypothesisOptions`]): the prior, identity, the
+//!   line-map guess and the correlative search, each refined, the best by one
+//!   [`fitness`] ([`Hypothesis`] records which); implausible or unfit alignments
+//!   are rejected ([`Rejection`]) and reset the motion prior.
 //!
 //! # Options
 //! Every options struct has `validate()`, and every matcher and the mapper a
@@ -61,6 +65,7 @@ mod correlative;
 mod correlative_then;
 mod error;
 mod glm;
+mod hypotheses;
 mod icp;
 mod keyframe;
 mod lines;
@@ -78,6 +83,7 @@ pub use correlative::{Correlative, CorrelativeMatch, CorrelativeOptions};
 pub use correlative_then::CorrelativeThen;
 pub use error::MatchError;
 pub use glm::{GlmMatcher, GlmOptions};
+pub use hypotheses::{Hypothesis, HypothesisOptions, Rejection, fitness};
 pub use icp::{Icp, IcpOptions};
 pub use keyframe::{Keyframe, KeyframeOptions, NO_LINE};
 pub use lines::{LineHypothesis, LineInitOptions, LinesThen, line_hypotheses};

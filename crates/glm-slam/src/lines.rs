@@ -371,7 +371,12 @@ impl ScanMatcher for LinesThen {
 
 /// Fraction of (every other) current point within `dist` of a reference point under
 /// `pose`.
-fn point_consensus(reference: &Keyframe, current: &Keyframe, pose: &Pose2, dist: f64) -> f64 {
+pub(crate) fn point_consensus(
+    reference: &Keyframe,
+    current: &Keyframe,
+    pose: &Pose2,
+    dist: f64,
+) -> f64 {
     let (s, c) = pose.theta().sin_cos();
     let (mut hit, mut n) = (0usize, 0usize);
     for k in (0..current.len()).step_by(2) {

@@ -2,10 +2,15 @@
 //! scan fixes the world frame; each next scan is aligned to the previous one starting
 //! from odometry (or a constant-velocity guess), the relative motions are composed,
 //! and the scan's points and lines are added to the global maps.
+use crate::correlative::Correlative;
+use crate::hypotheses::decide;
 use crate::options::{OptionsError, non_negative, positive, similarity, unit};
-use crate::{Alignment, Keyframe, KeyframeOptions, MatchError, ScanMatcher};
+use crate::{
+    Alignment, Hypothesis, HypothesisOptions, Keyframe, KeyframeOptions, MatchError, Rejection,
+    ScanMatcher,
+};
 use glm_extract::{LineMap, Scan};
-use glm_fit::{Line, LineSimilarity, Moments, Point2, Pose2, Segment};
+use glm_fit::{Line, LineSimilarity, Moments, Point2, Pose2, Segment, Vector2};
 use std::collections::HashSet;
 use std::time::Instant;
 
@@ -45,6 +50,9 @@ pub struct MapperOptions {
     pub guess_along_weak_direction: bool,
     /// How keyframes are built.
     pub keyframe: KeyframeOptions,
+    /// The initial guesses tried, the fitness that picks one, and the limits that
+    /// reject an alignment.
+    pub hypotheses: HypothesisOptions,
 }
 
 impl Default for MapperOptions {
@@ -57,6 +65,7 @@ impl Default for MapperOptions {
             min_inlier_ratio: 0.3,
             guess_along_weak_direction: true,
             keyframe: KeyframeOptions::default(),
+            hypotheses: HypothesisOptions::default(),
         }
     }
 }
@@ -64,7 +73,7 @@ impl Default for MapperOptions {
 impl MapperOptions {
     /// Checks every field: `point_resolution` positive, `line_similarity` (scales
     /// positive, threshold in [0, 1]), `max_line_gap` non-negative,
-    /// `min_inlier_ratio` in [0, 1], and the keyframe options.
+    /// `min_inlier_ratio` in [0, 1], the keyframe and the hypothesis options.
     ///
     /// ```
     /// let o = glm_slam::MapperOptions { min_inlier_ratio: 1.5, ..Default::default() };
@@ -75,7 +84,10 @@ impl MapperOptions {
         similarity("line_similarity", &self.line_similarity)?;
         non_negative("max_line_gap", self.max_line_gap)?;
         unit("min_inlier_ratio", self.min_inlier_ratio)?;
-        self.keyframe.validate().map_err(|e| e.within("keyframe"))
+        self.keyframe.validate().map_err(|e| e.within("keyframe"))?;
+        self.hypotheses
+            .validate()
+            .map_err(|e| e.within("hypotheses"))
     }
 }
 
@@ -101,13 +113,25 @@ pub struct MapperStep {
     pub index: usize,
     /// The scan's estimated pose.
     pub world_from_scan: Pose2,
-    /// The guess `previous_from_current` the matcher started from.
+    /// The prior `previous_from_current` (odometry or constant velocity; identity
+    /// after a rejection).
     pub guess: Pose2,
-    /// The matcher's result (`None` for the first scan).
+    /// The chosen alignment (`None` for the first scan).
     pub alignment: Option<Result<Alignment, MatchError>>,
-    /// Whether the alignment was used (else the guess was).
+    /// Whether the alignment was used (else the prior was).
     pub accepted: bool,
-    /// Wall time of the alignment call, seconds.
+    /// Why it was not, when it was not.
+    pub rejection: Option<Rejection>,
+    /// The hypothesis whose refinement was chosen.
+    pub hypothesis: Option<Hypothesis>,
+    /// Hypotheses refined for this scan.
+    pub hypotheses_tried: usize,
+    /// [`crate::fitness`] of the chosen alignment.
+    pub fitness: f64,
+    /// The unconstrained direction of translation of a degenerate alignment; the
+    /// translation along it was taken from the prior, else the correlative search.
+    pub weak_direction: Option<Vector2>,
+    /// Wall time of the whole decision (every hypothesis tried), seconds.
     pub align_seconds: f64,
 }
 
@@ -138,6 +162,9 @@ pub struct Mapper {
     previous: Option<Keyframe>,
     previous_odometry: Option<Pose2>,
     last_motion: Pose2,
+    /// False after a rejection: the last motion is no prior.
+    prior_valid: bool,
+    search: Correlative,
     points: Vec<Point2>,
     cells: HashSet<(i64, i64)>,
     lines: Vec<GlobalLine>,
@@ -166,6 +193,8 @@ impl Mapper {
             previous: None,
             previous_odometry: None,
             last_motion: Pose2::identity(),
+            prior_valid: true,
+            search: Correlative::build(options.hypotheses.correlative),
             points: Vec::new(),
             cells: HashSet::new(),
             lines: Vec::new(),
@@ -186,38 +215,75 @@ impl Mapper {
             guess: Pose2::identity(),
             alignment: None,
             accepted: true,
+            rejection: None,
+            hypothesis: None,
+            hypotheses_tried: 0,
+            fitness: 0.0,
+            weak_direction: None,
             align_seconds: 0.0,
         };
         if let Some(prev) = &self.previous {
-            let guess = match (self.previous_odometry, odometry) {
-                (Some(a), Some(b)) => a.inverse() * b,
-                _ => match self.options.motion_model {
-                    MotionModel::ConstantVelocity => self.last_motion,
-                    MotionModel::Identity => Pose2::identity(),
-                },
+            let prior = match (self.previous_odometry, odometry) {
+                (Some(a), Some(b)) => Some((Hypothesis::Odometry, a.inverse() * b)),
+                _ if !self.prior_valid => None,
+                _ => Some(match self.options.motion_model {
+                    MotionModel::ConstantVelocity => {
+                        (Hypothesis::ConstantVelocity, self.last_motion)
+                    }
+                    MotionModel::Identity => (Hypothesis::Identity, Pose2::identity()),
+                }),
             };
+            let guess = prior.map_or(Pose2::identity(), |p| p.1);
             let t0 = Instant::now();
-            let result = self.matcher.align(prev, &kf, guess);
+            let d = decide(
+                self.matcher.as_ref(),
+                &self.search,
+                prev,
+                &kf,
+                prior,
+                &self.options.hypotheses,
+            );
             step.align_seconds = t0.elapsed().as_secs_f64();
-            let motion = match &result {
-                Ok(a) if a.inlier_ratio >= self.options.min_inlier_ratio => {
+            step.hypothesis = d.hypothesis;
+            step.hypotheses_tried = d.tried;
+            step.fitness = d.fitness;
+            step.rejection = match &d.alignment {
+                Err(e) => Some(Rejection::Failed(e.clone())),
+                Ok(_) if d.hypothesis.is_none() => Some(Rejection::Implausible),
+                Ok(a) if a.inlier_ratio < self.options.min_inlier_ratio => {
+                    Some(Rejection::FewInliers)
+                }
+                Ok(_) if d.total < self.options.hypotheses.min_fitness => Some(Rejection::Unfit),
+                Ok(_) => None,
+            };
+            let motion = match (&d.alignment, &step.rejection) {
+                (Ok(a), None) => {
                     let mut p = a.pose;
-                    if let (Some(u), true) =
-                        (a.weak_direction, self.options.guess_along_weak_direction)
-                    {
-                        let s = u.x * (guess.x() - p.x()) + u.y * (guess.y() - p.y());
+                    step.weak_direction = a.weak_direction;
+                    // Along the unconstrained direction the matcher's value is
+                    // arbitrary: the prior's, else the correlative search's.
+                    let along = prior.map(|q| q.1).or(d.correlative);
+                    if let (Some(u), Some(g), true) = (
+                        a.weak_direction,
+                        along,
+                        self.options.guess_along_weak_direction,
+                    ) {
+                        let s = u.x * (g.x() - p.x()) + u.y * (g.y() - p.y());
                         p = Pose2::new(p.x() + s * u.x, p.y() + s * u.y, p.theta());
                     }
+                    self.prior_valid = true;
                     p
                 }
                 _ => {
                     self.failures += 1;
                     step.accepted = false;
+                    // A rejected motion is never reused as velocity.
+                    self.prior_valid = false;
                     guess
                 }
             };
             step.guess = guess;
-            step.alignment = Some(result);
+            step.alignment = Some(d.alignment);
             self.last_motion = motion;
             step.world_from_scan = self.trajectory[index - 1] * motion;
         }

@@ -84,3 +84,66 @@ fn mapper_without_odometry_uses_constant_velocity() {
     let e = ate(m.trajectory(), &truth).unwrap();
     assert!(e < 0.05, "ATE {e}");
 }
+
+/// A matcher that always reports a 5 m sideways jump, fully "inlying".
+struct Jumper;
+impl glm_slam::ScanMatcher for Jumper {
+    fn name(&self) -> &str {
+        "jumper"
+    }
+    fn align(
+        &self,
+        _: &glm_slam::Keyframe,
+        _: &glm_slam::Keyframe,
+        _: Pose2,
+    ) -> Result<glm_slam::Alignment, glm_slam::MatchError> {
+        let mut a = glm_slam::Alignment::unassessed(Pose2::new(0.0, 5.0, 0.0), 1, 0.0);
+        a.inlier_ratio = 1.0;
+        Ok(a)
+    }
+}
+
+#[test]
+fn implausible_motion_is_rejected_and_resets_the_prior() {
+    let walls = room();
+    let mut rng = rng_from_seed(12);
+    let mut m = Mapper::new(Box::new(Jumper), MapperOptions::default()).unwrap();
+    for i in 0..4 {
+        let scan = cast(&walls, Pose2::new(0.1 * i as f64, 0.0, 0.0), 0.01, &mut rng);
+        let step = m.add(&scan, &lines_of(&scan), None);
+        if i >= 1 {
+            assert!(!step.accepted, "scan {i}");
+            assert_eq!(step.rejection, Some(glm_slam::Rejection::Implausible));
+            // Never the rejected jump as the next guess.
+            assert_eq!(step.guess, Pose2::identity(), "scan {i}");
+        }
+    }
+    assert_eq!(m.failures(), 3);
+}
+
+#[test]
+fn hypotheses_recover_a_large_motion_without_odometry() {
+    let walls = room();
+    let mut rng = rng_from_seed(13);
+    let poses = [
+        Pose2::new(0.0, 0.0, 0.0),
+        Pose2::new(1.2, -0.5, 45f64.to_radians()),
+        Pose2::new(1.0, 0.6, -20f64.to_radians()),
+    ];
+    let mut m = Mapper::new(matcher("glm").unwrap(), MapperOptions::default()).unwrap();
+    for (i, p) in poses.iter().enumerate() {
+        let scan = cast(&walls, *p, 0.01, &mut rng);
+        let step = m.add(&scan, &lines_of(&scan), None);
+        if i >= 1 {
+            assert!(step.accepted, "scan {i}: {:?}", step.rejection);
+            assert!(step.hypothesis.is_some() && step.fitness > 0.5);
+            let est = relative(&m.trajectory()[i - 1], &m.trajectory()[i]);
+            let e = PoseError::between(&est, &relative(&poses[i - 1], p));
+            assert!(
+                e.translation < 0.02 && e.rotation < 0.01,
+                "scan {i}: {e:?} by {:?}",
+                step.hypothesis
+            );
+        }
+    }
+}

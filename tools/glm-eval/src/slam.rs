@@ -18,7 +18,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glm_eval::ResultsFile;
 use glm_eval::report::write_atomic;
-use glm_eval::slam::{SlamDataset, SlamRow, map_figure, run_matcher};
+use glm_eval::slam::{SlamDataset, SlamPair, SlamRow, map_figure, run_matcher};
 use glm_extract::{Extractor, Scan, extractor};
 use glm_fit::Pose2;
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep};
@@ -50,6 +50,10 @@ pub struct SlamArgs {
     /// Data folder (default: `<workspace>/../shared/data`).
     #[arg(long, value_name = "DIR")]
     pub data: Option<PathBuf>,
+    /// Write every pair (dataset, matcher, index, estimated and reference relative
+    /// pose, error, chosen hypothesis, fitness, degenerate flag, time) to this CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub pairs: Option<PathBuf>,
     /// Seed of the simulation.
     #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
     pub seed: u64,
@@ -129,7 +133,7 @@ fn carmen(
 }
 
 /// Runs one matcher over a prepared dataset, with a progress bar.
-fn run_one(d: &SlamDataset, matcher_name: &str) -> Result<(SlamRow, Mapper)> {
+fn run_one(d: &SlamDataset, matcher_name: &str) -> Result<(SlamRow, Mapper, Vec<SlamPair>)> {
     let pb = bar(
         d.scans.len() as u64,
         &format!("{} {}", d.name, matcher_name),
@@ -204,8 +208,15 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         }
     }
     let mut rows = Vec::new();
+    let csv = std::cell::RefCell::new(format!("dataset,matcher,{}\n", SlamPair::CSV_HEADER));
     let emit = |d: &SlamDataset, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
-        let (row, mapper) = run_one(d, m)?;
+        let (row, mapper, pairs) = run_one(d, m)?;
+        if args.pairs.is_some() {
+            let mut c = csv.borrow_mut();
+            for p in &pairs {
+                c.push_str(&format!("{},{},{}\n", d.name, m, p.csv()));
+            }
+        }
         tracing::info!(
             "{} {}: success {:.1} %, RPE {:.4} m {:.3}°, {:.2} ms, failures {}",
             row.dataset,
@@ -253,6 +264,9 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         }
     }
     append_results(&args.out.join("results.json"), &rows)?;
+    if let Some(p) = &args.pairs {
+        write_atomic(p, &csv.borrow()).with_context(|| format!("writing {p:?}"))?;
+    }
     // A plain summary for the terminal.
     println!(
         "{:<36} {:<18} {:>6} {:>8} {:>9} {:>8} {:>8} {:>7} {:>5} {:>8}",

@@ -1,0 +1,291 @@
+//! The Mapper's decision rule (SPEC §5; issue 14): several initial guesses for each
+//! scan, each refined by the mapper's matcher, the best kept by one fitness that no
+//! matcher optimises, and implausible or unfit alignments rejected.
+use crate::correlative::Correlative;
+use crate::lines::point_consensus;
+use crate::matcher::pose_change;
+use crate::options::{OptionsError, non_negative, positive, unit};
+use crate::{
+    Alignment, CorrelativeOptions, Keyframe, LineInitOptions, MatchError, ScanMatcher,
+    line_hypotheses,
+};
+use glm_fit::Pose2;
+
+/// Where an initial guess of the Mapper came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Hypothesis {
+    /// The odometry difference between the two scans.
+    Odometry,
+    /// The last accepted relative motion, repeated.
+    ConstantVelocity,
+    /// No motion.
+    Identity,
+    /// The best line-map hypothesis ([`line_hypotheses`], screened by point consensus).
+    Lines,
+    /// The correlative search around the prior ([`Correlative`]).
+    Correlative,
+}
+
+impl Hypothesis {
+    /// A short name (`odometry`, `constant-velocity`, `identity`, `lines`,
+    /// `correlative`).
+    ///
+    /// ```
+    /// assert_eq!(glm_slam::Hypothesis::Lines.name(), "lines");
+    /// ```
+    pub fn name(&self) -> &'static str {
+        match self {
+            Hypothesis::Odometry => "odometry",
+            Hypothesis::ConstantVelocity => "constant-velocity",
+            Hypothesis::Identity => "identity",
+            Hypothesis::Lines => "lines",
+            Hypothesis::Correlative => "correlative",
+        }
+    }
+}
+
+/// Options of the Mapper's hypotheses, fitness and rejection.
+///
+/// ```
+/// let o = glm_slam::HypothesisOptions::default();
+/// assert_eq!(o.fitness_distance, 0.05);
+/// assert!(o.validate().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HypothesisOptions {
+    /// Try identity, the line-map guess and the correlative search besides the prior
+    /// (odometry or constant velocity); when false only the prior is refined.
+    /// Default true.
+    pub enabled: bool,
+    /// A refined hypothesis at least this fit is taken without trying the rest (the
+    /// fast path); 1 or more tries every hypothesis. Default 0.75.
+    pub accept_fitness: f64,
+    /// Distance defining the fitness: the share of current points within it of a
+    /// reference point (metres). Default 0.05 m.
+    pub fitness_distance: f64,
+    /// Weight of the prior in the fitness: subtracted per metre of distance from the
+    /// prior (rotation counted as its arc at 1 m). Default 0.02 per metre.
+    pub prior_weight: f64,
+    /// The same weight when the prior is odometry (which measures the motion).
+    /// Default 0.2 per metre.
+    pub odometry_weight: f64,
+    /// Alignments whose fitness minus the prior term is below this are rejected.
+    /// Default 0.25.
+    pub min_fitness: f64,
+    /// Largest plausible translation between consecutive scans (metres); larger
+    /// alignments are rejected. With odometry, the largest plausible deviation
+    /// from it. Default 3.5 m.
+    pub max_translation: f64,
+    /// Largest plausible rotation between consecutive scans (radians); with
+    /// odometry, from it. Default 100°.
+    pub max_rotation: f64,
+    /// The correlative search (its window is centred on the prior).
+    pub correlative: CorrelativeOptions,
+    /// The line-map hypotheses.
+    pub lines: LineInitOptions,
+}
+
+impl Default for HypothesisOptions {
+    fn default() -> Self {
+        HypothesisOptions {
+            enabled: true,
+            accept_fitness: 0.75,
+            fitness_distance: 0.05,
+            prior_weight: 0.02,
+            odometry_weight: 0.2,
+            min_fitness: 0.25,
+            max_translation: 3.5,
+            max_rotation: 100f64.to_radians(),
+            correlative: CorrelativeOptions::default(),
+            lines: LineInitOptions {
+                max_translation: 4.0,
+                ..LineInitOptions::default()
+            },
+        }
+    }
+}
+
+impl HypothesisOptions {
+    /// Checks every field: `accept_fitness` non-negative, `fitness_distance`,
+    /// `max_translation` and `max_rotation` positive, the weights non-negative,
+    /// `min_fitness` in [0, 1], and the correlative and line options.
+    ///
+    /// ```
+    /// let o = glm_slam::HypothesisOptions { min_fitness: 2.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        non_negative("accept_fitness", self.accept_fitness)?;
+        positive("fitness_distance", self.fitness_distance)?;
+        non_negative("prior_weight", self.prior_weight)?;
+        non_negative("odometry_weight", self.odometry_weight)?;
+        unit("min_fitness", self.min_fitness)?;
+        positive("max_translation", self.max_translation)?;
+        positive("max_rotation", self.max_rotation)?;
+        self.correlative
+            .validate()
+            .map_err(|e| e.within("correlative"))?;
+        self.lines.validate().map_err(|e| e.within("lines"))
+    }
+}
+
+/// The share of `current`'s points within `distance` of a reference point when
+/// placed at `pose` (`reference_from_current`), in [0, 1]: the likelihood field of
+/// the reference thresholded at `distance`, which no matcher optimises directly.
+///
+/// ```
+/// use glm_extract::Scan;
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Keyframe, fitness};
+/// let pts: Vec<Point2> = (0..20).map(|i| Point2::new(2.0, -1.0 + 0.1 * i as f64)).collect();
+/// let kf = Keyframe::from_scan(&Scan::from_points(&pts).unwrap());
+/// assert_eq!(fitness(&kf, &kf, &Pose2::identity(), 0.05), 1.0);
+/// assert_eq!(fitness(&kf, &kf, &Pose2::new(0.5, 0.0, 0.0), 0.05), 0.0);
+/// ```
+pub fn fitness(reference: &Keyframe, current: &Keyframe, pose: &Pose2, distance: f64) -> f64 {
+    let (s, c) = pose.theta().sin_cos();
+    let mut hit = 0usize;
+    for (&px, &py) in current.x().iter().zip(current.y()) {
+        let (qx, qy) = (c * px - s * py + pose.x(), s * px + c * py + pose.y());
+        hit += reference.nearest(qx, qy, distance).is_some() as usize;
+    }
+    hit as f64 / current.len().max(1) as f64
+}
+
+/// Why the Mapper did not use an alignment.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Rejection {
+    /// Every hypothesis failed to align; the last error.
+    Failed(MatchError),
+    /// The best alignment moves more than the plausible motion.
+    Implausible,
+    /// The best alignment's fitness minus the prior term is below the minimum.
+    Unfit,
+    /// The matcher's own inlier ratio is below [`crate::MapperOptions::min_inlier_ratio`].
+    FewInliers,
+}
+
+/// The outcome of the decision rule for one pair.
+#[derive(Debug, Clone)]
+pub(crate) struct Decision {
+    pub alignment: Result<Alignment, MatchError>,
+    pub hypothesis: Option<Hypothesis>,
+    pub fitness: f64,
+    /// `fitness` minus the prior term.
+    pub total: f64,
+    pub tried: usize,
+    /// The correlative search's pose, when it was run.
+    pub correlative: Option<Pose2>,
+}
+
+/// Within the plausible motion: the motion itself, or with odometry its deviation
+/// from the odometry (which measures the motion, however large).
+fn plausible(p: &Pose2, prior: Option<(Hypothesis, Pose2)>, o: &HypothesisOptions) -> bool {
+    let m = match prior {
+        Some((Hypothesis::Odometry, q)) => q.inverse() * *p,
+        _ => *p,
+    };
+    m.x().hypot(m.y()) <= o.max_translation
+        && glm_fit::wrap_angle(m.theta()).abs() <= o.max_rotation
+}
+
+/// Refines every hypothesis in turn (prior first), keeps the best plausible one by
+/// fitness (share within [`HypothesisOptions::fitness_distance`] minus the prior
+/// term), stopping early at [`HypothesisOptions::accept_fitness`].
+pub(crate) fn decide(
+    matcher: &dyn ScanMatcher,
+    search: &Correlative,
+    reference: &Keyframe,
+    current: &Keyframe,
+    prior: Option<(Hypothesis, Pose2)>,
+    o: &HypothesisOptions,
+) -> Decision {
+    let score = |p: &Pose2| {
+        let share = fitness(reference, current, p, o.fitness_distance);
+        let penalty = prior.map_or(0.0, |(h, q)| {
+            let (dt, dr) = pose_change(p, &q);
+            let w = if h == Hypothesis::Odometry {
+                o.odometry_weight
+            } else {
+                o.prior_weight
+            };
+            w * (dt + dr)
+        });
+        (share, share - penalty)
+    };
+    let mut d = Decision {
+        alignment: Err(MatchError::Diverged),
+        hypothesis: None,
+        fitness: 0.0,
+        total: f64::NEG_INFINITY,
+        tried: 0,
+        correlative: None,
+    };
+    let mut best_total = f64::NEG_INFINITY;
+    let mut last_err = None;
+    let centre = prior.map_or(Pose2::identity(), |p| p.1);
+    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
+        d.tried += 1;
+        match matcher.align(reference, current, start) {
+            Ok(a) if plausible(&a.pose, prior, o) => {
+                let (share, total) = score(&a.pose);
+                if total > best_total {
+                    best_total = total;
+                    d.alignment = Ok(a);
+                    d.hypothesis = Some(h);
+                    d.fitness = share;
+                    d.total = total;
+                }
+                share >= o.accept_fitness
+            }
+            Ok(a) => {
+                if d.hypothesis.is_none() && last_err.is_none() {
+                    // Kept only to report it when nothing plausible turns up.
+                    d.alignment = Ok(a);
+                }
+                false
+            }
+            Err(e) => {
+                last_err = Some(e);
+                false
+            }
+        }
+    };
+    if let Some((h, p)) = prior
+        && (consider(h, p, &mut d) || !o.enabled)
+    {
+        return d;
+    }
+    if !o.enabled {
+        // No prior and no other hypothesis: no motion.
+        consider(Hypothesis::Identity, Pose2::identity(), &mut d);
+        return d;
+    }
+    let moving = prior.is_some_and(|(_, p)| p.x().hypot(p.y()) > 1e-9 || p.theta().abs() > 1e-9);
+    if (prior.is_none() || moving) && consider(Hypothesis::Identity, Pose2::identity(), &mut d) {
+        return d;
+    }
+    let lines = line_hypotheses(reference, current, &o.lines);
+    let top = lines
+        .iter()
+        .map(|h| {
+            let c = point_consensus(reference, current, &h.pose, o.lines.screen_distance);
+            (c, h.pose)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((_, p)) = top
+        && consider(Hypothesis::Lines, p, &mut d)
+    {
+        return d;
+    }
+    if let Ok(c) = search.search(reference, current, centre) {
+        d.correlative = Some(c.pose);
+        consider(Hypothesis::Correlative, c.pose, &mut d);
+    }
+    if d.hypothesis.is_none()
+        && let (Some(e), false) = (last_err, d.alignment.is_ok())
+    {
+        d.alignment = Err(e);
+    }
+    d
+}
