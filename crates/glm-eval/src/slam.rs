@@ -186,10 +186,34 @@ impl SlamDataset {
         ex: &dyn Extractor,
         progress: &(dyn Fn() + Sync),
     ) -> SlamDataset {
+        SlamDataset::prepare_seeded(name, scans, truth, odometry, ex, 0, progress)
+    }
+
+    /// [`SlamDataset::prepare`] with the extractor's seeds shifted: scan `i` draws
+    /// from `rng_from_seed(i + (seed << 32))` (seed 0 is `prepare`).
+    ///
+    /// ```
+    /// use glm_eval::slam::SlamDataset;
+    /// use glm_extract::{Scan, ScanGeometry};
+    /// use glm_fit::Pose2;
+    /// let scan = Scan::new(ScanGeometry::sick_lms(), vec![2.0; 361]).unwrap();
+    /// let ex = glm_extract::extractor("iepf").unwrap();
+    /// let d = SlamDataset::prepare_seeded("one", vec![scan], vec![Pose2::identity()], None, ex.as_ref(), 3, &|| {});
+    /// assert_eq!(d.scans.len(), 1);
+    /// ```
+    pub fn prepare_seeded(
+        name: &str,
+        scans: Vec<Scan>,
+        truth: Vec<Pose2>,
+        odometry: Option<Vec<Pose2>>,
+        ex: &dyn Extractor,
+        seed: u64,
+        progress: &(dyn Fn() + Sync),
+    ) -> SlamDataset {
         let mut out = Vec::with_capacity(scans.len());
         let mut total = 0.0;
         for (i, s) in scans.into_iter().enumerate() {
-            let mut rng = rng_from_seed(i as u64);
+            let mut rng = rng_from_seed(i as u64 + (seed << 32));
             let t0 = Instant::now();
             let lines = ex.extract(&s, &mut rng);
             total += t0.elapsed().as_secs_f64();

@@ -93,6 +93,6 @@ pub use metrics::{PoseError, ate, mean_std, relative, rpe};
 pub use nn::{BearingIndex, KdIndex, NearestNeighbour, NnKind};
 pub use options::OptionsError;
 pub use pca_lorentz::{PcaLorentz, PcaLorentzOptions};
-pub use registry::{MATCHER_NAMES, UnknownMatcher, matcher};
+pub use registry::{DEFAULT_MATCHER, MATCHER_NAMES, UnknownMatcher, matcher};
 pub use solve::{PointToLine, PointToPoint};
 pub use tangent::{Tangent, TangentOptions};

@@ -20,6 +20,15 @@ pub const MATCHER_NAMES: &[&str] = &[
     "correlative+glm",
 ];
 
+/// The matcher the Mapper uses unless told otherwise: plain `glm`, since the
+/// Mapper's own hypotheses (identity, line map, correlative search) give it the
+/// initial guesses the `lines+` and `correlative+` compositions would.
+///
+/// ```
+/// assert!(glm_slam::MATCHER_NAMES.contains(&glm_slam::DEFAULT_MATCHER));
+/// ```
+pub const DEFAULT_MATCHER: &str = "glm";
+
 /// The matcher name is not registered.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[error(

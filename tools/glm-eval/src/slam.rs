@@ -10,7 +10,10 @@
 //! - The FLASER beam step of even beam counts (180, 360): the same run with
 //!   180°/n and with 180°/(n−1); the slope of estimated against reference rotations
 //!   between consecutive scans settles which is right (a wrong step scales every
-//!   bearing, hence every rotation, by n/(n−1)).
+//!   bearing, hence every rotation, by n/(n−1)); run with
+//!   [`glm_slam::DEFAULT_MATCHER`].
+//! - `--pairs FILE.csv`: every pair of every run (estimated and reference relative
+//!   pose, error, chosen hypothesis, fitness, degenerate flag, time).
 //! - One SVG per dataset and matcher (points grey, lines black, trajectory), and the
 //!   rows appended to `results.json` under `"slam"` (docs/formats.md).
 use crate::names::{ExtractorName, MatcherName};
@@ -22,7 +25,7 @@ use glm_eval::slam::{SlamDataset, SlamPair, SlamRow, map_figure, run_matcher};
 use glm_extract::{Extractor, Scan, extractor};
 use glm_fit::Pose2;
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep};
-use glm_slam::{MATCHER_NAMES, Mapper};
+use glm_slam::{DEFAULT_MATCHER, MATCHER_NAMES, Mapper};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -54,6 +57,9 @@ pub struct SlamArgs {
     /// pose, error, chosen hypothesis, fitness, degenerate flag, time) to this CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub pairs: Option<PathBuf>,
+    /// Shift of the line extractor's per-scan seeds (0: scan i draws from seed i).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub extractor_seed: u64,
     /// Seed of the simulation.
     #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
     pub seed: u64,
@@ -71,9 +77,10 @@ fn prepare(
     truth: Vec<Pose2>,
     odometry: Option<Vec<Pose2>>,
     ex: &dyn Extractor,
+    seed: u64,
 ) -> SlamDataset {
     let pb = bar(scans.len() as u64, &format!("{name}: lines"));
-    let d = SlamDataset::prepare(name, scans, truth, odometry, ex, &|| pb.inc(1));
+    let d = SlamDataset::prepare_seeded(name, scans, truth, odometry, ex, seed, &|| pb.inc(1));
     pb.finish_and_clear();
     d
 }
@@ -100,7 +107,14 @@ fn simulated(args: &SlamArgs, ex: &dyn Extractor) -> Result<SlamDataset> {
         truth.push(s.pose);
         odom.push(s.odometry);
     }
-    Ok(prepare("benchmark", scans, truth, Some(odom), ex))
+    Ok(prepare(
+        "benchmark",
+        scans,
+        truth,
+        Some(odom),
+        ex,
+        args.extractor_seed,
+    ))
 }
 
 fn carmen(
@@ -129,7 +143,7 @@ fn carmen(
     if scans.len() < 2 {
         bail!("{path:?}: fewer than two scans");
     }
-    Ok(prepare(name, scans, truth, None, ex))
+    Ok(prepare(name, scans, truth, None, ex, args.extractor_seed))
 }
 
 /// Runs one matcher over a prepared dataset, with a progress bar.
@@ -250,8 +264,8 @@ pub fn run(args: &SlamArgs) -> Result<()> {
             emit(&d, m, &mut rows)?;
         }
         if !args.no_beam_step && beams % 2 == 0 {
-            // Auto is 180°/n for even counts: compare with 180°/(n−1) on the first
-            // matcher (the best combination when given first).
+            // Auto is 180°/n for even counts: compare with 180°/(n−1) on the
+            // default matcher (its failures would otherwise decide the verdict).
             drop(d);
             let alt = carmen(
                 path,
@@ -260,7 +274,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
                 args,
                 ex.as_ref(),
             )?;
-            emit(&alt, &matchers[0], &mut rows)?;
+            emit(&alt, DEFAULT_MATCHER, &mut rows)?;
         }
     }
     append_results(&args.out.join("results.json"), &rows)?;
