@@ -79,6 +79,10 @@ pub struct HypothesisOptions {
     /// Largest plausible rotation between consecutive scans (radians); with
     /// odometry, from it. Default 100°.
     pub max_rotation: f64,
+    /// Consecutive rejections after which the constant-velocity prior resets to
+    /// none (until then it stays the last accepted motion; a rejected motion is
+    /// never one). Default 0: the prior resets at the first rejection.
+    pub prior_patience: usize,
     /// The correlative search (its window is centred on the prior).
     pub correlative: CorrelativeOptions,
     /// The line-map hypotheses.
@@ -96,6 +100,7 @@ impl Default for HypothesisOptions {
             min_fitness: 0.25,
             max_translation: 3.5,
             max_rotation: 100f64.to_radians(),
+            prior_patience: 0,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
                 max_translation: 4.0,

@@ -42,23 +42,24 @@
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
 //! # Measured
-//! `glm-eval slam --matcher glm,lines+glm,pca-lorentz,lines+pca-lorentz` (wsac-ge
-//! GLMs, one core). A pair succeeds when its RPE against the reference is below
-//! 0.10 m and 2°; RPE is the mean over successful pairs.
+//! `glm-eval slam --matcher glm,pca-lorentz,correlative+glm` (wsac-ge GLMs, the
+//! Mapper's hypotheses and rejection at their defaults, shared loaded machine).
+//! A pair succeeds when its RPE against the reference is below 0.10 m and 2°; RPE
+//! is the mean over successful pairs; ms is the mean per scan with every
+//! hypothesis tried (median when the first hypothesis is taken in brackets).
 //!
-//! | dataset (guess) | best combination | success | RPE | ms / alignment |
-//! |---|---|---|---|---|
-//! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.8 mm, 0.051° (ATE 10.6 cm) | 0.19 |
-//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.6 % / 90.2 % | 2.7 cm, 0.41° / 2.6 cm, 0.42° | 1.73 / 0.91 |
-//! | aces (no odometry) | `lines+glm` / `lines+pca-lorentz` | 77.7 % / 77.4 % | 3.2 cm, 0.31° / 3.3 cm, 0.30° | 0.84 / 1.51 |
-//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.9 % / 89.1 % | 2.6 cm, 0.39° / 2.6 cm, 0.40° | 6.37 / 3.43 |
-//! | freiburg-079 (constant velocity) | `glm` | 98.2 % | 2.4 cm, 0.46° | 0.34 |
+//! | dataset (prior) | `glm` | `pca-lorentz` | `correlative+glm` | RPE (`glm`) | ms (`glm`) |
+//! |---|---|---|---|---|---|
+//! | glm-sim benchmark (odometry) | 100 % | 99.7 % | 99.4 % | 4.8 mm, 0.052° (ATE 13.8 cm) | 12.6 (0.39) |
+//! | intel (constant velocity) | 95.3 % | 95.3 % | 95.7 % | 2.7 cm, 0.42° | 2.0 (0.19) |
+//! | aces | 85.0 % | 86.6 % | 87.0 % | 3.2 cm, 0.32° | 7.7 (0.29) |
+//! | csail | 94.1 % | 94.3 % | 94.8 % | 2.6 cm, 0.38° | 19.6 (0.78) |
+//! | freiburg-079 | 98.2 % | 98.0 % | 98.1 % | 2.4 cm, 0.46° | 1.1 (0.64) |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
-//! the best pairs sit at about 2 cm / 0.4° from them. Local matchers alone, from a
-//! constant-velocity guess, reach only 19–61 % on intel, aces and csail (motions of
-//! 0.5–1.8 m and up to 78° between scans); the line hypotheses fail mostly in
-//! corridors, where no two non-parallel lines are seen.
+//! the best pairs sit at about 2 cm / 0.4° from them. Most remaining failures are
+//! along corridors (a 1 m step estimated as 0–0.3 m, aliased by a repetitive
+//! corridor) and a few 2–3° rotation disagreements with a high fitness.
 #![warn(missing_docs)]
 
 mod correlative;

@@ -114,7 +114,7 @@ pub struct MapperStep {
     /// The scan's estimated pose.
     pub world_from_scan: Pose2,
     /// The prior `previous_from_current` (odometry or constant velocity; identity
-    /// after a rejection).
+    /// once the prior has reset after rejections).
     pub guess: Pose2,
     /// The chosen alignment (`None` for the first scan).
     pub alignment: Option<Result<Alignment, MatchError>>,
@@ -164,6 +164,7 @@ pub struct Mapper {
     last_motion: Pose2,
     /// False after a rejection: the last motion is no prior.
     prior_valid: bool,
+    rejected_in_a_row: usize,
     search: Correlative,
     points: Vec<Point2>,
     cells: HashSet<(i64, i64)>,
@@ -194,6 +195,7 @@ impl Mapper {
             previous_odometry: None,
             last_motion: Pose2::identity(),
             prior_valid: true,
+            rejected_in_a_row: 0,
             search: Correlative::build(options.hypotheses.correlative),
             points: Vec::new(),
             cells: HashSet::new(),
@@ -277,14 +279,21 @@ impl Mapper {
                 _ => {
                     self.failures += 1;
                     step.accepted = false;
-                    // A rejected motion is never reused as velocity.
-                    self.prior_valid = false;
+                    // A rejected motion is never reused as velocity: the last
+                    // accepted one stays the prior for `prior_patience` rejections
+                    // in a row, then none.
+                    self.rejected_in_a_row += 1;
+                    self.prior_valid =
+                        self.rejected_in_a_row <= self.options.hypotheses.prior_patience;
                     guess
                 }
             };
+            if step.rejection.is_none() {
+                self.rejected_in_a_row = 0;
+                self.last_motion = motion;
+            }
             step.guess = guess;
             step.alignment = Some(d.alignment);
-            self.last_motion = motion;
             step.world_from_scan = self.trajectory[index - 1] * motion;
         }
         self.trajectory.push(step.world_from_scan);
