@@ -64,13 +64,13 @@ pub struct HypothesisOptions {
     /// reference point (metres). Default 0.05 m.
     pub fitness_distance: f64,
     /// Weight of the prior in the fitness: subtracted per metre of distance from the
-    /// prior (rotation counted as its arc at 1 m). Default 0.02 per metre.
+    /// prior (rotation counted as its arc at 1 m). Default 0.1 per metre.
     pub prior_weight: f64,
     /// The same weight when the prior is odometry (which measures the motion).
     /// Default 0.2 per metre.
     pub odometry_weight: f64,
-    /// Alignments whose fitness minus the prior term is below this are rejected.
-    /// Default 0.25.
+    /// Alignments whose fitness is below this are rejected; with odometry, whose
+    /// fitness minus the prior term is. Default 0.25.
     pub min_fitness: f64,
     /// Largest plausible translation between consecutive scans (metres); larger
     /// alignments are rejected. With odometry, the largest plausible deviation
@@ -95,7 +95,7 @@ impl Default for HypothesisOptions {
             enabled: true,
             accept_fitness: 0.75,
             fitness_distance: 0.05,
-            prior_weight: 0.02,
+            prior_weight: 0.1,
             odometry_weight: 0.2,
             min_fitness: 0.25,
             max_translation: 3.5,
@@ -164,7 +164,8 @@ pub enum Rejection {
     Failed(MatchError),
     /// The best alignment moves more than the plausible motion.
     Implausible,
-    /// The best alignment's fitness minus the prior term is below the minimum.
+    /// The best alignment's fitness (minus the prior term, with odometry) is below
+    /// the minimum.
     Unfit,
     /// The matcher's own inlier ratio is below [`crate::MapperOptions::min_inlier_ratio`].
     FewInliers,

@@ -255,7 +255,15 @@ impl Mapper {
                 Ok(a) if a.inlier_ratio < self.options.min_inlier_ratio => {
                     Some(Rejection::FewInliers)
                 }
-                Ok(_) if d.total < self.options.hypotheses.min_fitness => Some(Rejection::Unfit),
+                // With odometry the prior term counts (odometry measures the
+                // motion); a constant-velocity prior only ranks the hypotheses.
+                Ok(_) if d.fitness < self.options.hypotheses.min_fitness => Some(Rejection::Unfit),
+                Ok(_)
+                    if matches!(prior, Some((Hypothesis::Odometry, _)))
+                        && d.total < self.options.hypotheses.min_fitness =>
+                {
+                    Some(Rejection::Unfit)
+                }
                 Ok(_) => None,
             };
             let motion = match (&d.alignment, &step.rejection) {
