@@ -76,9 +76,11 @@ pub struct SlamSummary {
     pub degenerate: usize,
     /// Longest run of consecutive pairs failing the RPE test.
     pub longest_failed_run: usize,
-    /// Median time per pair (every hypothesis tried), ms.
+    /// Median time per pair (every hypothesis tried), ms (NaN, `null` in JSON, without such pairs).
+    #[serde(deserialize_with = "nan_if_null")]
     pub median_ms: f64,
-    /// Median time of the pairs decided by their first hypothesis, ms.
+    /// Median time of the pairs decided by their first hypothesis, ms (NaN, `null` in JSON, without such pairs).
+    #[serde(deserialize_with = "nan_if_null")]
     pub median_first_ms: f64,
     /// Mean number of hypotheses refined per pair.
     pub mean_hypotheses: f64,
