@@ -42,19 +42,20 @@
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
 //! # Measured
-//! `glm-eval slam --matcher glm,pca-lorentz,correlative+glm` (wsac-ge GLMs, the
-//! Mapper's hypotheses and rejection at their defaults, shared loaded machine).
-//! A pair succeeds when its RPE against the reference is below 0.10 m and 2°; RPE
-//! is the mean over successful pairs; ms is the mean per scan with every
-//! hypothesis tried (median when the first hypothesis is taken in brackets).
+//! `glm-eval slam --matcher glm,correlative+glm` (wsac-ge GLMs, the Mapper's
+//! hypotheses and rejection at their defaults; shared, loaded machine). A pair
+//! succeeds when its RPE against the reference is below 0.10 m and 2°; RPE is the
+//! mean over successful pairs; ms is the median per scan with every hypothesis
+//! tried (in brackets: when the first hypothesis is taken); "run" is the longest
+//! stretch of failed pairs.
 //!
-//! | dataset (prior) | `glm` | `pca-lorentz` | `correlative+glm` | RPE (`glm`) | ms (`glm`) |
+//! | dataset (prior) | `glm` | `correlative+glm` | RPE (`glm`) | ms (`glm`) | run |
 //! |---|---|---|---|---|---|
-//! | glm-sim benchmark (odometry) | 100 % | 99.7 % | 99.4 % | 4.8 mm, 0.052° (ATE 13.8 cm) | 12.6 (0.39) |
-//! | intel (constant velocity) | 95.3 % | 95.3 % | 95.7 % | 2.7 cm, 0.42° | 2.0 (0.19) |
-//! | aces | 85.0 % | 86.6 % | 87.0 % | 3.2 cm, 0.32° | 7.7 (0.29) |
-//! | csail | 94.1 % | 94.3 % | 94.8 % | 2.6 cm, 0.38° | 19.6 (0.78) |
-//! | freiburg-079 | 98.2 % | 98.0 % | 98.1 % | 2.4 cm, 0.46° | 1.1 (0.64) |
+//! | glm-sim benchmark (odometry) | 100 % | 99.4 % | 4.8 mm, 0.052° (ATE 13.8 cm) | 34.8 (0.25) | 0 |
+//! | intel (constant velocity) | 95.3 % | 95.7 % | 2.7 cm, 0.42° | 1.75 (0.15) | 3 |
+//! | aces | 85.2 % | 87.0 % | 3.2 cm, 0.32° | 3.0 (0.20) | 11 |
+//! | csail | 94.3 % | 94.8 % | 2.6 cm, 0.38° | 8.6 (0.42) | 2 |
+//! | freiburg-079 | 98.2 % | 98.1 % | 2.4 cm, 0.46° | 0.37 (0.37) | 2 |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
 //! the best pairs sit at about 2 cm / 0.4° from them. Most remaining failures are
