@@ -64,6 +64,7 @@
 #![warn(missing_docs)]
 
 mod correlative;
+mod correlative_options;
 mod correlative_then;
 mod error;
 mod glm;
