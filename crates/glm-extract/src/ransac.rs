@@ -10,7 +10,7 @@
 use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan, split_segments};
 use glm_fit::{
-    GlmRng, NormalLine, Point2, RansacCost, Refinement, SampleConsensus, Trials, UniformPairs,
+    GlmRng, NormalLine, RansacCost, Refinement, SampleConsensus, SoaPoints, Trials, UniformPairs,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -92,7 +92,6 @@ impl SequentialRansac {
 #[derive(Debug, Default)]
 struct Scratch {
     rem: Vec<usize>,
-    pts: Vec<Point2>,
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
     cands: Cands,
@@ -130,9 +129,11 @@ impl Extractor for SequentialRansac {
                 if n < min_points {
                     break;
                 }
-                s.pts.clear();
-                s.pts.extend(s.rem.iter().map(|&i| scan.point(i)));
-                let Ok(best) = consensus.search(&s.pts, None, rng, &mut ()) else {
+                // The remaining points as a view of the scan's arrays: no copy.
+                let Ok(view) = SoaPoints::new(x, y).and_then(|v| v.with_subset(&s.rem)) else {
+                    break;
+                };
+                let Ok(best) = consensus.search(&view, None, rng, &mut ()) else {
                     break;
                 };
                 let mut line = best.line;

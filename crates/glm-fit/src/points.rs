@@ -44,6 +44,30 @@ impl PointSet for [Point2] {
     }
 }
 
+impl PointSet for Vec<Point2> {
+    #[inline]
+    fn len(&self) -> usize {
+        <[Point2]>::len(self)
+    }
+
+    #[inline]
+    fn xy(&self, j: usize) -> (f64, f64) {
+        (self[j].x, self[j].y)
+    }
+}
+
+impl<const N: usize> PointSet for [Point2; N] {
+    #[inline]
+    fn len(&self) -> usize {
+        N
+    }
+
+    #[inline]
+    fn xy(&self, j: usize) -> (f64, f64) {
+        (self[j].x, self[j].y)
+    }
+}
+
 /// A struct-of-arrays view: coordinates `x[i]`, `y[i]` of readings i, optionally only
 /// the readings of `subset` (in its order) and weighted by `weights[i]` (indexed by
 /// reading, like the coordinates). Borrowing, never copying: a scan hands its arrays

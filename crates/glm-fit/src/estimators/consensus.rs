@@ -6,7 +6,9 @@
 //! the winner on its inliers ([`Refinement`]). RANSAC, MSAC, MLESAC, MINIPRAN and
 //! LMS/LQS are configurations of [`SampleConsensus`] (see their type aliases).
 use crate::estimators::tls::validate_positive;
-use crate::{FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Moments, Point2, ResidualStats};
+use crate::{
+    FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Moments, Point2, PointSet, ResidualStats,
+};
 use rand::RngExt;
 
 /// Size of a minimal sample for a line.
@@ -240,18 +242,18 @@ pub trait ConsensusCost {
     }
 
     /// Computes the per-fit constants (called once per fit, after validation).
-    fn prepare(
+    fn prepare<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut Self::State,
     ) -> Result<(), FitError>;
 
     /// Evaluates the hypothesis `line` on all points.
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut Self::State,
     ) -> Evaluation;
@@ -401,9 +403,9 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
     /// let best = msac.search(&pts, None, &mut glm_fit::rng_from_seed(0), &mut state).unwrap();
     /// assert!((best.line.r() - 1.0).abs() < 1e-12 && best.evaluation.inliers == 10);
     /// ```
-    pub fn search(
+    pub fn search<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         rng: &mut GlmRng,
         state: &mut C::State,
@@ -421,7 +423,9 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
         while trials < max_trials {
             trials += 1;
             let (i, j) = self.selector.select(n, rng);
-            let Ok(line) = Line::through_points(points[i], points[j]) else {
+            let (pi, pj) = (points.xy(i), points.xy(j));
+            let Ok(line) = Line::through_points(Point2::new(pi.0, pi.1), Point2::new(pj.0, pj.1))
+            else {
                 continue; // coincident sample: no hypothesis
             };
             let ev = self.cost.evaluate(&line, points, weights, state);
@@ -491,8 +495,9 @@ pub(crate) fn classify(
     out.clear();
     let (s, c) = line.alpha().sin_cos();
     let r = line.r();
-    for (i, p) in points.iter().enumerate() {
-        if weights.is_none_or(|w| w[i] > 0.0) && (p.x * c + p.y * s - r).abs() < band {
+    for i in 0..points.len() {
+        let (px, py) = points.xy(i);
+        if weights.is_none_or(|w| w[i] > 0.0) && (px * c + py * s - r).abs() < band {
             out.push(i);
         }
     }
@@ -500,19 +505,23 @@ pub(crate) fn classify(
 
 /// Bounding box `(x_min, y_min, x_max, y_max)` of the points of positive weight;
 /// `(+∞, +∞, −∞, −∞)` when there is none.
-pub(crate) fn positive_bounds(points: &[Point2], weights: Option<&[f64]>) -> (f64, f64, f64, f64) {
+pub(crate) fn positive_bounds<P: PointSet + ?Sized>(
+    points: &P,
+    weights: Option<&[f64]>,
+) -> (f64, f64, f64, f64) {
     let (mut x0, mut y0, mut x1, mut y1) = (
         f64::INFINITY,
         f64::INFINITY,
         f64::NEG_INFINITY,
         f64::NEG_INFINITY,
     );
-    for (i, p) in points.iter().enumerate() {
+    for i in 0..points.len() {
+        let (px, py) = points.xy(i);
         if weights.is_none_or(|w| w[i] > 0.0) {
-            x0 = x0.min(p.x);
-            x1 = x1.max(p.x);
-            y0 = y0.min(p.y);
-            y1 = y1.max(p.y);
+            x0 = x0.min(px);
+            x1 = x1.max(px);
+            y0 = y0.min(py);
+            y1 = y1.max(py);
         }
     }
     (x0, y0, x1, y1)

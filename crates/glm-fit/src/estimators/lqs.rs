@@ -7,7 +7,7 @@
 //! `s₀ = (1 + 5/(n − 2)) · sqrt(quantile) / Φ⁻¹((1 + q)/2)` (for q = ½ the factor is
 //! 1.4826); points with abs(e) < 2.5 s₀ are the inliers, refitted by TLS.
 use crate::estimators::tls::positive_count;
-use crate::{ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs};
+use crate::{ConsensusCost, Evaluation, FitError, Line, PointSet, SampleConsensus, UniformPairs};
 
 /// The standard normal quantile Φ⁻¹(p) for p ∈ (0, 1) (Acklam's rational
 /// approximation, relative error < 1.2·10⁻⁹).
@@ -148,9 +148,9 @@ impl ConsensusCost for LqsCost {
         Ok(())
     }
 
-    fn prepare(
+    fn prepare<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut LqsState,
     ) -> Result<(), FitError> {
@@ -169,19 +169,20 @@ impl ConsensusCost for LqsCost {
         Ok(())
     }
 
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut LqsState,
     ) -> Evaluation {
         let (s, c) = line.alpha().sin_cos();
         let r = line.r();
         state.e2.clear();
-        for (i, p) in points.iter().enumerate() {
+        for i in 0..points.len() {
+            let (px, py) = points.xy(i);
             if weights.is_none_or(|w| w[i] > 0.0) {
-                let e = p.x * c + p.y * s - r;
+                let e = px * c + py * s - r;
                 state.e2.push(e * e);
             }
         }

@@ -14,7 +14,7 @@
 use crate::estimators::mlesac::outlier_window;
 use crate::estimators::tls::positive_count;
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    ConsensusCost, Evaluation, FitError, Line, PointSet, SampleConsensus, UniformPairs,
     check_positive,
 };
 
@@ -150,9 +150,9 @@ impl ConsensusCost for MinipranCost {
         Ok(())
     }
 
-    fn prepare(
+    fn prepare<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut MinipranState,
     ) -> Result<(), FitError> {
@@ -173,10 +173,10 @@ impl ConsensusCost for MinipranCost {
         Ok(())
     }
 
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut MinipranState,
     ) -> Evaluation {
@@ -185,11 +185,12 @@ impl ConsensusCost for MinipranCost {
         let nb = self.bands;
         let scale = nb as f64 / self.threshold;
         state.counts.iter_mut().for_each(|k| *k = 0);
-        for (i, p) in points.iter().enumerate() {
+        for i in 0..points.len() {
+            let (px, py) = points.xy(i);
             if weights.is_some_and(|w| w[i] <= 0.0) {
                 continue;
             }
-            let q = (p.x * c + p.y * s - r).abs() * scale; // band index b − 1 = ⌊q⌋
+            let q = (px * c + py * s - r).abs() * scale; // band index b − 1 = ⌊q⌋
             if q < nb as f64 {
                 state.counts[q as usize] += 1;
             }

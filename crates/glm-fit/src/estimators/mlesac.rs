@@ -5,7 +5,7 @@
 //! `C = −Σ a_i log(γ N(e_i; 0, σ) + (1 − γ)/ν)`.
 use crate::estimators::consensus::positive_bounds;
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    ConsensusCost, Evaluation, FitError, Line, PointSet, SampleConsensus, UniformPairs,
     check_positive,
 };
 
@@ -91,9 +91,9 @@ impl MlesacState {
 
 /// The width ν of the uniform outlier distribution: `window` when given (finite and
 /// positive), else the diagonal of the bounding box of the points of positive weight.
-pub(crate) fn outlier_window(
+pub(crate) fn outlier_window<P: PointSet + ?Sized>(
     window: Option<f64>,
-    points: &[Point2],
+    points: &P,
     weights: Option<&[f64]>,
 ) -> Result<f64, FitError> {
     let window = match window {
@@ -110,7 +110,7 @@ pub(crate) fn outlier_window(
 }
 
 /// Diagonal of the bounding box of the points of positive weight.
-fn bbox_diagonal(points: &[Point2], weights: Option<&[f64]>) -> f64 {
+fn bbox_diagonal<P: PointSet + ?Sized>(points: &P, weights: Option<&[f64]>) -> f64 {
     let (x0, y0, x1, y1) = positive_bounds(points, weights);
     if x1 < x0 {
         return 0.0;
@@ -121,9 +121,9 @@ fn bbox_diagonal(points: &[Point2], weights: Option<&[f64]>) -> f64 {
 impl ConsensusCost for MlesacCost {
     type State = MlesacState;
 
-    fn prepare(
+    fn prepare<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut MlesacState,
     ) -> Result<(), FitError> {
@@ -141,10 +141,10 @@ impl ConsensusCost for MlesacCost {
         Ok(())
     }
 
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut MlesacState,
     ) -> Evaluation {
@@ -155,13 +155,14 @@ impl ConsensusCost for MlesacCost {
         let u0 = 1.0 / state.window;
         state.near.clear();
         let (mut total, mut far) = (0.0, 0.0);
-        for (i, p) in points.iter().enumerate() {
+        for i in 0..points.len() {
+            let (px, py) = points.xy(i);
             let a = weights.map_or(1.0, |w| w[i]);
             if a <= 0.0 {
                 continue;
             }
             total += a;
-            let e = p.x * c + p.y * s - r;
+            let e = px * c + py * s - r;
             let q = e * e * inv2s2;
             if q < FAR {
                 state.near.push((norm * (-q).exp(), a));

@@ -2,8 +2,8 @@
 //! quadratic ρ(e²) = e² if e² < t², t² otherwise [eq. 2.32–2.33].
 use crate::estimators::tls::unrolled;
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, NormalLine, Point2, PointSet, SampleConsensus,
-    UniformPairs, check_positive,
+    ConsensusCost, Evaluation, FitError, Line, NormalLine, PointSet, SampleConsensus, UniformPairs,
+    check_positive,
 };
 
 /// MSAC's truncated quadratic cost.
@@ -58,15 +58,20 @@ impl ConsensusCost for MsacCost {
         check_positive("threshold", self.threshold)
     }
 
-    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+    fn prepare<P: PointSet + ?Sized>(
+        &self,
+        _: &P,
+        _: Option<&[f64]>,
+        _: &mut (),
+    ) -> Result<(), FitError> {
         self.validate()
     }
 
     #[inline]
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         _: &mut (),
     ) -> Evaluation {
@@ -78,16 +83,16 @@ impl ConsensusCost for MsacCost {
         let mut inliers = 0usize;
         match weights {
             None => unrolled::<4>(points.len(), |i, k| {
-                let p = &points[i];
-                let e = p.x * c + p.y * s - r;
+                let (px, py) = points.xy(i);
+                let e = px * c + py * s - r;
                 let e2 = e * e;
                 let inl = e2 < t2;
                 inliers += inl as usize;
                 acc[k] += if inl { e2 } else { t2 };
             }),
             Some(w) => unrolled::<4>(points.len(), |i, k| {
-                let (p, a) = (&points[i], w[i]);
-                let e = p.x * c + p.y * s - r;
+                let ((px, py), a) = (points.xy(i), w[i]);
+                let e = px * c + py * s - r;
                 let e2 = e * e;
                 let inl = e2 < t2;
                 inliers += (inl && a > 0.0) as usize;

@@ -2,7 +2,7 @@
 //! i.e. minimise C = Σ a_i [abs(e_i) ≥ t] [eq. 2.30–2.31], with fixed or adaptive
 //! trials.
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, Trials, UniformPairs,
+    ConsensusCost, Evaluation, FitError, Line, PointSet, SampleConsensus, Trials, UniformPairs,
     check_positive,
 };
 
@@ -34,15 +34,20 @@ impl ConsensusCost for RansacCost {
         check_positive("threshold", self.threshold)
     }
 
-    fn prepare(&self, _: &[Point2], _: Option<&[f64]>, _: &mut ()) -> Result<(), FitError> {
+    fn prepare<P: PointSet + ?Sized>(
+        &self,
+        _: &P,
+        _: Option<&[f64]>,
+        _: &mut (),
+    ) -> Result<(), FitError> {
         self.validate()
     }
 
     #[inline]
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         _: &mut (),
     ) -> Evaluation {
@@ -52,15 +57,17 @@ impl ConsensusCost for RansacCost {
         let (cost, inliers) = match weights {
             None => {
                 let mut inl = 0usize;
-                for p in points {
-                    inl += ((p.x * c + p.y * s - r).abs() < t) as usize;
+                for j in 0..points.len() {
+                    let (px, py) = points.xy(j);
+                    inl += ((px * c + py * s - r).abs() < t) as usize;
                 }
                 ((points.len() - inl) as f64, inl)
             }
             Some(w) => {
                 let (mut cost, mut inl) = (0.0, 0usize);
-                for (p, &a) in points.iter().zip(w) {
-                    if (p.x * c + p.y * s - r).abs() < t {
+                for (j, &a) in w.iter().enumerate() {
+                    let (px, py) = points.xy(j);
+                    if (px * c + py * s - r).abs() < t {
                         inl += (a > 0.0) as usize;
                     } else {
                         cost += a;

@@ -1,13 +1,16 @@
 //! Total least squares and weighted total least squares (SPEC §1.1, thesis §2.3.2–2.3.3,
 //! app. A): minimise Σ a_i (x_i cos α + y_i sin α − r)², closed form with atan2.
-use crate::{FitError, GlmRng, LineEstimator, LineFit, Moments, Point2, ResidualStats};
+use crate::{FitError, GlmRng, LineEstimator, LineFit, Moments, Point2, PointSet, ResidualStats};
 
 /// Checks points (finite) and weights (one per point, finite, ≥ 0).
-pub(crate) fn validate(points: &[Point2], weights: Option<&[f64]>) -> Result<(), FitError> {
-    if let Some(i) = points
-        .iter()
-        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
-    {
+pub(crate) fn validate<P: PointSet + ?Sized>(
+    points: &P,
+    weights: Option<&[f64]>,
+) -> Result<(), FitError> {
+    if let Some(i) = (0..points.len()).position(|j| {
+        let (x, y) = points.xy(j);
+        !(x.is_finite() && y.is_finite())
+    }) {
         return Err(FitError::NonFinitePoint { index: i });
     }
     if let Some(w) = weights {
@@ -47,8 +50,8 @@ pub(crate) fn require_two(n: usize, used: usize) -> Result<(), FitError> {
 
 /// Validates points and weights and returns the number of points of positive
 /// weight (at least two).
-pub(crate) fn validate_positive(
-    points: &[Point2],
+pub(crate) fn validate_positive<P: PointSet + ?Sized>(
+    points: &P,
     weights: Option<&[f64]>,
 ) -> Result<usize, FitError> {
     validate(points, weights)?;
