@@ -2,16 +2,17 @@
 //!
 //! Each point votes, for every normal angle α of the accumulator, in the cell of
 //! `r = x cos α + y sin α`; the most voted cell gives the line, which is then refined
-//! by TLS on the points within one cell width of it. The accumulator spans α ∈ [0, π)
-//! and a signed r over the data's extent only: r is measured from the centre of the
-//! points' bounding box, so memory depends on the data's size, not on its distance
-//! from the origin.
+//! by TLS on the points within one cell width of it. One accumulator,
+//! [`HoughAccumulator`], serves the single-line [`Hough`] (weighted `f32` votes, r
+//! measured from the centre of the points' bounding box, so memory depends on the
+//! data's size, not on its distance from the origin) and the multi-line extractors
+//! (`u16` counts about the sensor).
 use crate::estimators::consensus::{classify, fit_subset, positive_bounds};
 use crate::estimators::tls::validate_positive;
 use crate::{
-    FitError, GlmRng, Line, LineEstimator, LineFit, Point2, ResidualStats, check_positive,
+    FitError, GlmRng, Line, LineEstimator, LineFit, Point2, PointSet, ResidualStats, check_positive,
 };
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 /// Single-line Hough transform with TLS refinement.
 ///
@@ -30,7 +31,7 @@ use std::f64::consts::PI;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hough {
-    /// Δα_H, radians (rounded so that it divides π). Default 1° = π/180.
+    /// Δα_H, radians (rounded so that it divides 2π). Default 1° = π/180.
     pub angle_resolution: f64,
     /// Δr_H, metres. Default 0.01 m.
     pub distance_resolution: f64,
@@ -91,57 +92,38 @@ impl Hough {
     /// let (line, votes) = Hough::default().peak(&pts, None).unwrap();
     /// assert!(line.alpha().abs() < 1e-12 && (line.r() - 1.0).abs() <= 0.005 && votes == 10.0);
     /// ```
-    pub fn peak(
+    pub fn peak<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
     ) -> Result<(Line, f64), FitError> {
         validate_positive(points, weights)?;
         self.validate()?;
         let (da, dr) = (self.angle_resolution, self.distance_resolution);
-        let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
         let (x0, y0, x1, y1) = positive_bounds(points, weights);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let half = 0.5 * (x1 - x0).hypot(y1 - y0);
         if half.is_nan() || half <= 0.0 {
             return Err(FitError::Degenerate("all weighted points coincide"));
         }
-        let n_alpha = ((PI / da).round() as usize).max(1);
-        let step = PI / n_alpha as f64;
-        let n_r_f = (2.0 * half / dr).floor() + 1.0;
-        let cells_f = n_r_f * n_alpha as f64;
-        if cells_f.is_nan() || cells_f > self.max_cells as f64 {
+        let cells = HoughAccumulator::<f32>::cell_count(da, dr, half);
+        if cells.is_nan() || cells > self.max_cells as f64 {
             return Err(FitError::InvalidOption {
                 name: "max_cells",
                 reason: "the accumulator for this data extent and resolution is too large",
             });
         }
-        let n_r = n_r_f as usize;
-        let mut acc = vec![0f32; n_alpha * n_r];
-        let inv_dr = 1.0 / dr;
-        for k in 0..n_alpha {
-            let (s, c) = (k as f64 * step).sin_cos();
-            let row = &mut acc[k * n_r..(k + 1) * n_r];
-            for (i, p) in points.iter().enumerate() {
-                let a = weight(i);
-                if a > 0.0 {
-                    let rl = (p.x - cx) * c + (p.y - cy) * s + half;
-                    let idx = ((rl * inv_dr) as usize).min(n_r - 1);
-                    row[idx] += a as f32;
-                }
+        let mut acc = HoughAccumulator::<f32>::default();
+        acc.reset_about(da, dr, half, (cx, cy))?;
+        for i in 0..points.len() {
+            let a = weights.map_or(1.0, |w| w[i]);
+            if a > 0.0 {
+                let (x, y) = points.xy(i);
+                acc.vote_weighted(x, y, a as f32);
             }
         }
-        let mut best = (0usize, f32::NEG_INFINITY);
-        for (i, &v) in acc.iter().enumerate() {
-            if v > best.1 {
-                best = (i, v);
-            }
-        }
-        let (k, ir) = (best.0 / n_r, best.0 % n_r);
-        let alpha = k as f64 * step;
-        let (s, c) = alpha.sin_cos();
-        let r_local = -half + (ir as f64 + 0.5) * dr;
-        Ok((Line::new(alpha, r_local + cx * c + cy * s), best.1 as f64))
+        let (cell, votes) = acc.peak();
+        Ok((acc.cell_line(cell), f64::from(votes)))
     }
 }
 
@@ -190,18 +172,70 @@ impl LineEstimator for Hough {
     }
 }
 
-/// A reusable (α, r) vote accumulator for extracting many lines from one scan (SPEC
-/// §2.4, thesis §3.5.4): α over a full turn in `n_α` steps, r ≥ 0 from the origin
-/// (the sensor) in cells of `r_resolution`; each point votes once per α in the cell
-/// of `r = x cos α + y sin α` (skipped where r < −½ cell). Votes can be withdrawn
-/// ([`HoughAccumulator::unvote`]), so a multi-line extractor peaks, removes the
-/// points of the line it took, and peaks again. Reuse one accumulator across scans:
-/// [`HoughAccumulator::reset`] keeps its buffers (and its cos/sin table while the
-/// angular resolution stays the same), so a warmed accumulator does not allocate.
+/// The value of one accumulator cell: `u16` counts (saturating) or `f32` weights.
+///
+/// ```
+/// use glm_fit::HoughVote;
+/// assert_eq!(u16::MAX.plus(1), u16::MAX);
+/// assert_eq!(2.5f32.minus(0.5), 2.0);
+/// ```
+pub trait HoughVote: Copy + Default + PartialEq + PartialOrd + std::fmt::Debug {
+    /// The vote of one unweighted point.
+    const ONE: Self;
+    /// `self` with `w` more votes.
+    fn plus(self, w: Self) -> Self;
+    /// `self` with `w` votes withdrawn.
+    fn minus(self, w: Self) -> Self;
+    /// The largest of `cells` (0 when empty).
+    fn max_of(cells: &[Self]) -> Self;
+}
+
+impl HoughVote for u16 {
+    const ONE: u16 = 1;
+    #[inline]
+    fn plus(self, w: u16) -> u16 {
+        self.saturating_add(w)
+    }
+    #[inline]
+    fn minus(self, w: u16) -> u16 {
+        self.saturating_sub(w)
+    }
+    #[inline]
+    fn max_of(cells: &[u16]) -> u16 {
+        cells.iter().copied().max().unwrap_or(0)
+    }
+}
+
+impl HoughVote for f32 {
+    const ONE: f32 = 1.0;
+    #[inline]
+    fn plus(self, w: f32) -> f32 {
+        self + w
+    }
+    #[inline]
+    fn minus(self, w: f32) -> f32 {
+        self - w
+    }
+    #[inline]
+    fn max_of(cells: &[f32]) -> f32 {
+        cells.iter().copied().fold(0.0, f32::max)
+    }
+}
+
+/// A reusable (α, r) vote accumulator (SPEC §1.2, §2.4, thesis §2.6, §3.5.4): α over a
+/// full turn in `n_α` steps, r ≥ 0 from an origin (the sensor, or any centre given to
+/// [`HoughAccumulator::reset_about`]) in cells of `r_resolution`; each point votes
+/// once per α in the cell of `r = (x − o_x) cos α + (y − o_y) sin α` (skipped where
+/// r < −½ cell). Cells hold `V` ([`HoughVote`]): `u16` counts (default) or `f32`
+/// weights. Votes can be withdrawn ([`HoughAccumulator::unvote`]), so a multi-line
+/// extractor peaks, removes the points of the line it took, and peaks again. Reuse
+/// one accumulator across scans: [`HoughAccumulator::reset`] keeps its buffers (and
+/// its cos/sin table while the angular resolution stays the same), so a warmed
+/// accumulator does not allocate.
 ///
 /// ```
 /// use glm_fit::HoughAccumulator;
-/// let mut acc = HoughAccumulator::default();
+/// let mut acc: HoughAccumulator = HoughAccumulator::default();
 /// acc.reset(1f64.to_radians(), 0.02, 3.0).unwrap();
 /// for i in 0..20 {
 ///     acc.vote(2.0, -0.5 + 0.05 * i as f64); // the wall x = 2
@@ -213,26 +247,54 @@ impl LineEstimator for Hough {
 /// assert!(acc.reset(0.0, 0.02, 3.0).is_err());
 /// ```
 #[derive(Debug, Clone, Default)]
-pub struct HoughAccumulator {
+pub struct HoughAccumulator<V = u16> {
     cos_sin: Vec<(f64, f64)>,
     step: f64,
     n_r: usize,
     r_resolution: f64,
     inv_dr: f64,
-    acc: Vec<u16>,
+    origin: (f64, f64),
+    acc: Vec<V>,
 }
 
-impl HoughAccumulator {
+/// Steps per turn for `alpha_resolution` (rounded, 4 to 100 000).
+fn alpha_steps(alpha_resolution: f64) -> usize {
+    ((TAU / alpha_resolution).round() as usize).clamp(4, 100_000)
+}
+
+impl<V: HoughVote> HoughAccumulator<V> {
     /// Empties the accumulator for angular resolution `alpha_resolution` (rad, in
     /// (0, 2π], rounded to a whole number of steps per turn, 4 to 100 000) and
-    /// `r_resolution` (m, > 0), for points at most `r_max` (m, ≥ 0) from the origin.
+    /// `r_resolution` (m, > 0), for points at most `r_max` (m, ≥ 0) from the origin
+    /// (0, 0).
     pub fn reset(
         &mut self,
         alpha_resolution: f64,
         r_resolution: f64,
         r_max: f64,
     ) -> Result<(), FitError> {
-        use std::f64::consts::TAU;
+        self.reset_about(alpha_resolution, r_resolution, r_max, (0.0, 0.0))
+    }
+
+    /// [`HoughAccumulator::reset`] with r measured from `origin` (points at most
+    /// `r_max` from it); [`HoughAccumulator::cell_line`] gives lines in the original
+    /// frame.
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::<f32>::default();
+    /// acc.reset_about(0.1, 0.05, 1.0, (10.0, 0.0)).unwrap();
+    /// acc.vote_weighted(10.5, 0.0, 2.5);
+    /// let (cell, votes) = acc.peak();
+    /// assert_eq!(votes, 2.5);
+    /// assert!((acc.cell_line(cell).r() - 10.5).abs() < 1e-12);
+    /// ```
+    pub fn reset_about(
+        &mut self,
+        alpha_resolution: f64,
+        r_resolution: f64,
+        r_max: f64,
+        origin: (f64, f64),
+    ) -> Result<(), FitError> {
         if !(alpha_resolution.is_finite() && alpha_resolution > 0.0) {
             return Err(FitError::InvalidOption {
                 name: "alpha_resolution",
@@ -246,7 +308,13 @@ impl HoughAccumulator {
                 reason: "must be finite and ≥ 0",
             });
         }
-        let n_alpha = ((TAU / alpha_resolution).round() as usize).clamp(4, 100_000);
+        if !(origin.0.is_finite() && origin.1.is_finite()) {
+            return Err(FitError::InvalidOption {
+                name: "origin",
+                reason: "must be finite",
+            });
+        }
+        let n_alpha = alpha_steps(alpha_resolution);
         let step = TAU / n_alpha as f64;
         if self.cos_sin.len() != n_alpha || self.step != step {
             self.cos_sin.clear();
@@ -258,39 +326,55 @@ impl HoughAccumulator {
         }
         self.r_resolution = r_resolution;
         self.inv_dr = 1.0 / r_resolution;
+        self.origin = origin;
         self.n_r = ((r_max * self.inv_dr) as usize + 2).min(1 << 20);
         self.acc.clear();
-        self.acc.resize(n_alpha * self.n_r, 0);
+        self.acc.resize(n_alpha * self.n_r, V::default());
         Ok(())
     }
 
+    /// The number of cells [`HoughAccumulator::reset`] would allocate for these
+    /// parameters, before the cap on the r cells (a float, so that absurd resolutions
+    /// can be refused without overflow). Parameters as for `reset`.
+    ///
+    /// ```
+    /// let n = glm_fit::HoughAccumulator::<u16>::cell_count(1f64.to_radians(), 0.5, 1.0);
+    /// assert_eq!(n, 360.0 * 4.0);
+    /// ```
+    pub fn cell_count(alpha_resolution: f64, r_resolution: f64, r_max: f64) -> f64 {
+        alpha_steps(alpha_resolution) as f64 * ((r_max / r_resolution).floor() + 2.0)
+    }
+
     #[inline]
-    fn cast(&mut self, x: f64, y: f64, add: bool) {
+    fn cast(&mut self, x: f64, y: f64, w: V, add: bool) {
         let (n_r, inv_dr) = (self.n_r, self.inv_dr);
+        let (x, y) = (x - self.origin.0, y - self.origin.1);
         for (k, &(c, s)) in self.cos_sin.iter().enumerate() {
             let r = (x * c + y * s) * inv_dr;
             if r > -0.5 {
                 let b = ((r + 0.5) as usize).min(n_r - 1);
                 let cell = &mut self.acc[k * n_r + b];
-                *cell = if add {
-                    cell.saturating_add(1)
-                } else {
-                    cell.saturating_sub(1)
-                };
+                *cell = if add { cell.plus(w) } else { cell.minus(w) };
             }
         }
     }
 
-    /// Adds the votes of the point (x, y) (saturating at 65 535 per cell).
+    /// Adds one vote of the point (x, y) (`u16` cells saturate at 65 535).
     #[inline]
     pub fn vote(&mut self, x: f64, y: f64) {
-        self.cast(x, y, true);
+        self.cast(x, y, V::ONE, true);
     }
 
-    /// Withdraws the votes of a point added before.
+    /// Adds `w` votes of the point (x, y).
+    #[inline]
+    pub fn vote_weighted(&mut self, x: f64, y: f64, w: V) {
+        self.cast(x, y, w, true);
+    }
+
+    /// Withdraws the vote of a point added before by [`HoughAccumulator::vote`].
     ///
     /// ```
-    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// let mut acc: glm_fit::HoughAccumulator = Default::default();
     /// acc.reset(0.1, 0.05, 2.0).unwrap();
     /// acc.vote(1.0, 0.0);
     /// acc.unvote(1.0, 0.0);
@@ -298,13 +382,14 @@ impl HoughAccumulator {
     /// ```
     #[inline]
     pub fn unvote(&mut self, x: f64, y: f64) {
-        self.cast(x, y, false);
+        self.cast(x, y, V::ONE, false);
     }
 
-    /// The first cell with the most votes, and its votes (cell 0 with no votes).
-    pub fn peak(&self) -> (usize, u16) {
+    /// The first cell (in (α, r) order) with the most votes, and its votes (cell 0
+    /// with no votes).
+    pub fn peak(&self) -> (usize, V) {
         // Two vectorisable passes: the maximum, then its first cell.
-        let votes = self.acc.iter().copied().max().unwrap_or(0);
+        let votes = V::max_of(&self.acc);
         let best = self.acc.iter().position(|&n| n == votes).unwrap_or(0);
         (best, votes)
     }
@@ -312,19 +397,19 @@ impl HoughAccumulator {
     /// The votes of `cell`.
     ///
     /// ```
-    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// let mut acc: glm_fit::HoughAccumulator = Default::default();
     /// acc.reset(0.1, 0.05, 2.0).unwrap();
     /// acc.vote(1.0, 0.0);
     /// assert_eq!(acc.votes(acc.peak().0), 1);
     /// ```
-    pub fn votes(&self, cell: usize) -> u16 {
+    pub fn votes(&self, cell: usize) -> V {
         self.acc[cell]
     }
 
     /// Sets the votes of `cell` to 0 (a peak that gave no line is not revisited).
     ///
     /// ```
-    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// let mut acc: glm_fit::HoughAccumulator = Default::default();
     /// acc.reset(0.1, 0.05, 2.0).unwrap();
     /// acc.vote(1.0, 0.0);
     /// let (cell, _) = acc.peak();
@@ -332,13 +417,14 @@ impl HoughAccumulator {
     /// assert_eq!(acc.votes(cell), 0);
     /// ```
     pub fn clear_cell(&mut self, cell: usize) {
-        self.acc[cell] = 0;
+        self.acc[cell] = V::default();
     }
 
-    /// The line at the centre of `cell`: α = k · step, r = b · r_resolution.
+    /// The line at the centre of `cell`: α = k · step, r = b · r_resolution from the
+    /// origin, expressed in the original frame.
     ///
     /// ```
-    /// let mut acc = glm_fit::HoughAccumulator::default();
+    /// let mut acc: glm_fit::HoughAccumulator = Default::default();
     /// acc.reset(std::f64::consts::FRAC_PI_2, 0.5, 2.0).unwrap();
     /// for x in [-0.9, 0.0, 0.9] {
     ///     acc.vote(x, 1.0); // y = 1: α = 90°, r = 1
@@ -348,6 +434,12 @@ impl HoughAccumulator {
     /// ```
     pub fn cell_line(&self, cell: usize) -> Line {
         let (k, b) = (cell / self.n_r, cell % self.n_r);
-        Line::new(k as f64 * self.step, b as f64 * self.r_resolution)
+        let alpha = k as f64 * self.step;
+        let r = b as f64 * self.r_resolution;
+        if self.origin == (0.0, 0.0) {
+            return Line::new(alpha, r);
+        }
+        let (s, c) = alpha.sin_cos();
+        Line::new(alpha, r + self.origin.0 * c + self.origin.1 * s)
     }
 }
