@@ -365,6 +365,32 @@ impl<C> SampleConsensus<C, UniformPairs> {
 }
 
 impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
+    /// The engine with these parts, validated ([`SampleConsensus::validate`]); also
+    /// the constructor of every named configuration ([`crate::Ransac`],
+    /// [`crate::Msac`], [`crate::Mlesac`], [`crate::Minipran`], [`crate::Lqs`]).
+    ///
+    /// ```
+    /// use glm_fit::{Msac, MsacCost, Refinement, Trials, UniformPairs};
+    /// let m = Msac::new(MsacCost { threshold: 0.05 }, UniformPairs, Trials::Fixed(50), Refinement::default());
+    /// assert_eq!(m.unwrap().cost.threshold, 0.05);
+    /// assert!(Msac::new(MsacCost { threshold: 0.05 }, UniformPairs, Trials::Fixed(0), Refinement::default()).is_err());
+    /// ```
+    pub fn new(
+        cost: C,
+        selector: S,
+        trials: Trials,
+        refinement: Refinement,
+    ) -> Result<Self, FitError> {
+        let sc = SampleConsensus {
+            cost,
+            selector,
+            trials,
+            refinement,
+        };
+        sc.validate()?;
+        Ok(sc)
+    }
+
     /// Checks every option: the trials, the cost's parameters and the refinement;
     /// the error names the field.
     ///

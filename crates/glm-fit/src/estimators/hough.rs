@@ -60,6 +60,24 @@ impl Default for Hough {
 }
 
 impl Hough {
+    /// Hough with resolutions Δα_H (rad) and Δr_H (m), the other options at their
+    /// defaults, validated ([`Hough::validate`]).
+    ///
+    /// ```
+    /// use glm_fit::Hough;
+    /// assert_eq!(Hough::new(0.01, 0.02).unwrap().distance_resolution, 0.02);
+    /// assert!(Hough::new(0.01, 0.0).is_err());
+    /// ```
+    pub fn new(angle_resolution: f64, distance_resolution: f64) -> Result<Hough, FitError> {
+        let h = Hough {
+            angle_resolution,
+            distance_resolution,
+            ..Hough::default()
+        };
+        h.validate()?;
+        Ok(h)
+    }
+
     /// Checks every option; the error names the field.
     ///
     /// ```

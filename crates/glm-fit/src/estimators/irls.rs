@@ -181,6 +181,24 @@ impl IrlsOutcome {
 }
 
 impl Irls {
+    /// IRLS with `loss` and `scale`, the other options at their defaults, validated
+    /// ([`Irls::validate`]).
+    ///
+    /// ```
+    /// use glm_fit::{Irls, RobustLoss, Scale};
+    /// assert!(Irls::new(RobustLoss::tukey(), Scale::Mad).is_ok());
+    /// assert!(Irls::new(RobustLoss::tukey(), Scale::Known(-1.0)).is_err());
+    /// ```
+    pub fn new(loss: RobustLoss, scale: Scale) -> Result<Irls, FitError> {
+        let irls = Irls {
+            loss,
+            scale,
+            ..Irls::default()
+        };
+        irls.validate()?;
+        Ok(irls)
+    }
+
     /// Huber loss (k = 1.345), other options default.
     ///
     /// ```

@@ -39,6 +39,19 @@ impl Default for Ls {
 }
 
 impl Ls {
+    /// Ls with `vertical_tolerance`, validated ([`Ls::validate`]).
+    ///
+    /// ```
+    /// use glm_fit::Ls;
+    /// assert_eq!(Ls::new(1e-9).unwrap().vertical_tolerance, 1e-9);
+    /// assert!(Ls::new(f64::NAN).is_err());
+    /// ```
+    pub fn new(vertical_tolerance: f64) -> Result<Ls, FitError> {
+        let ls = Ls { vertical_tolerance };
+        ls.validate()?;
+        Ok(ls)
+    }
+
     /// Checks the option; the error names the field.
     ///
     /// ```

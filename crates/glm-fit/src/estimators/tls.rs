@@ -222,6 +222,17 @@ fn wtls_core<const W: bool, F: Fn(usize) -> f64>(
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Tls;
 
+impl Tls {
+    /// TLS. It has no option, so it cannot be invalid: the constructor cannot fail.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Tls::new(), glm_fit::Tls);
+    /// ```
+    pub const fn new() -> Tls {
+        Tls
+    }
+}
+
 impl LineEstimator for Tls {
     fn fit(
         &self,
@@ -244,6 +255,18 @@ impl LineEstimator for Tls {
 /// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Wtls;
+
+impl Wtls {
+    /// WTLS. It has no option (the weights come with the points), so the constructor
+    /// cannot fail.
+    ///
+    /// ```
+    /// assert_eq!(glm_fit::Wtls::new(), glm_fit::Wtls);
+    /// ```
+    pub const fn new() -> Wtls {
+        Wtls
+    }
+}
 
 impl LineEstimator for Wtls {
     fn fit(

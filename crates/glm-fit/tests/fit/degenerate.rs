@@ -184,3 +184,66 @@ fn invalid_options_are_errors() {
         );
     }
 }
+
+/// Every fallible constructor refuses one invalid value, naming the field.
+#[test]
+fn constructors_reject_invalid_options() {
+    fn field<T: std::fmt::Debug>(r: Result<T, FitError>) -> &'static str {
+        match r {
+            Err(FitError::InvalidOption { name, .. }) => name,
+            other => panic!("expected an invalid option, got {other:?}"),
+        }
+    }
+    let (u, r) = (UniformPairs, Refinement::default());
+    let fixed = Trials::Fixed(10);
+    assert_eq!(field(Ls::new(-1.0)), "vertical_tolerance");
+    assert_eq!(
+        field(Irls::new(RobustLoss::tukey(), Scale::Known(0.0))),
+        "scale"
+    );
+    assert_eq!(field(Hough::new(0.0, 0.01)), "angle_resolution");
+    assert_eq!(field(Hough::new(0.01, -0.01)), "distance_resolution");
+    assert_eq!(
+        field(Ransac::new(RansacCost { threshold: 0.0 }, u, fixed, r)),
+        "threshold"
+    );
+    assert_eq!(
+        field(Msac::new(
+            MsacCost { threshold: 0.05 },
+            u,
+            Trials::Fixed(0),
+            r
+        )),
+        "trials"
+    );
+    let mlesac = MlesacCost {
+        sigma: -0.02,
+        ..MlesacCost::default()
+    };
+    assert_eq!(field(Mlesac::new(mlesac, u, fixed, r)), "sigma");
+    let minipran = MinipranCost {
+        bands: 0,
+        ..MinipranCost::default()
+    };
+    assert_eq!(field(Minipran::new(minipran, u, fixed, r)), "bands");
+    let lqs = LqsCost {
+        quantile: 1.5,
+        ..LqsCost::default()
+    };
+    assert_eq!(field(Lqs::new(lqs, u, fixed, r)), "quantile");
+    let tls_rounds = Refinement::Tls { max_rounds: 0 };
+    assert_eq!(
+        field(Lms::new(LqsCost::default(), u, fixed, tls_rounds)),
+        "refinement.max_rounds"
+    );
+    let nearby = SampleConsensus::new(RansacCost::default(), NearbyPairs::default(), fixed, r);
+    assert!(nearby.is_ok());
+    // Valid options construct what the struct literal gives.
+    assert_eq!(Ls::new(1e-12).unwrap(), Ls::default());
+    assert_eq!(Hough::new(PI / 180.0, 0.01).unwrap(), Hough::default());
+    assert_eq!(
+        Irls::new(RobustLoss::tukey(), Scale::Mad).unwrap(),
+        Irls::default()
+    );
+    assert_eq!((Tls::new(), Wtls::new()), (Tls, Wtls));
+}
