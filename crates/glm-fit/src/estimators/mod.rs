@@ -1,5 +1,6 @@
 //! Single-line estimators, one file each (SPEC §1.1–1.3).
 pub mod consensus;
+mod consensus_refine;
 pub mod hough;
 pub mod irls;
 mod irls_sums;
