@@ -187,6 +187,15 @@ impl Moments {
         }
     }
 
+    /// These moments with the squared-weight sums of `other` (the same points and
+    /// weights, summed by a pass that computed only those).
+    pub(crate) fn with_squared_sums_of(self, other: &Moments) -> Self {
+        Moments {
+            w2: other.w2,
+            ..self
+        }
+    }
+
     /// Forgets every point (and the shift).
     ///
     /// ```

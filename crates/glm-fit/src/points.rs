@@ -30,6 +30,13 @@ pub trait PointSet {
     fn weight(&self, _j: usize) -> f64 {
         1.0
     }
+
+    /// The coordinates as two contiguous arrays `(x, y)`, when the set is exactly
+    /// that (unweighted, every reading, in order): loops over every point then run
+    /// without index arithmetic and vectorise. Default `None`.
+    fn as_soa(&self) -> Option<(&[f64], &[f64])> {
+        None
+    }
 }
 
 impl PointSet for [Point2] {
@@ -183,6 +190,14 @@ impl PointSet for SoaPoints<'_> {
     #[inline]
     fn weight(&self, j: usize) -> f64 {
         self.weights.map_or(1.0, |w| w[self.index(j)])
+    }
+
+    #[inline]
+    fn as_soa(&self) -> Option<(&[f64], &[f64])> {
+        match (self.subset, self.weights) {
+            (None, None) => Some((self.x, self.y)),
+            _ => None,
+        }
     }
 }
 

@@ -396,6 +396,7 @@ impl Irls {
         let mut iterations = 0;
         let mut converged = false;
         let mut last_weights_from = line;
+        let mut last = None;
         while iterations < self.max_iterations {
             let again = match self.scale {
                 Scale::Known(_) | Scale::Mad => false,
@@ -405,7 +406,7 @@ impl Irls {
             if again {
                 sigma = self.scale_about(set, &line, scratch);
             }
-            let m = self.solve::<false, P, L>(set, &line, 1.0 / sigma, shift);
+            let m = self.solve::<true, false, P, L>(set, &line, 1.0 / sigma, shift);
             iterations += 1;
             let new = match m.line() {
                 Ok(l) => l,
@@ -420,14 +421,25 @@ impl Irls {
             };
             let d = LineDifference::between(&new, &line);
             last_weights_from = line;
+            last = Some(m);
             line = new;
             if d.d_alpha.abs() <= self.tolerance && d.d_r.abs() <= self.tolerance {
                 converged = true;
                 break;
             }
         }
-        // The moments of the last solve, now with the squared weights (covariance).
-        let moments = self.solve::<true, P, L>(set, &last_weights_from, 1.0 / sigma, shift);
+        // The moments of the last solve, completed with the squared-weight sums of the
+        // same weights (the covariance): one pass that sums only those.
+        let inv_sigma = 1.0 / sigma;
+        let moments = match last {
+            Some(m) => m.with_squared_sums_of(&self.solve::<false, true, P, L>(
+                set,
+                &last_weights_from,
+                inv_sigma,
+                shift,
+            )),
+            None => self.solve::<true, true, P, L>(set, &last_weights_from, inv_sigma, shift),
+        };
         Ok(IrlsOutcome {
             line,
             moments,
@@ -437,7 +449,7 @@ impl Irls {
         })
     }
 
-    fn solve<const SQ: bool, P: PointSet + ?Sized, const L: usize>(
+    fn solve<const W1: bool, const SQ: bool, P: PointSet + ?Sized, const L: usize>(
         &self,
         set: &P,
         line: &Line,
@@ -446,13 +458,13 @@ impl Irls {
     ) -> Moments {
         let geo = (line, inv_sigma, shift);
         match self.loss {
-            RobustLoss::LeastSquares => sums::<SQ, P, L, _>(set, geo, |_| 1.0),
+            RobustLoss::LeastSquares => sums::<W1, SQ, P, L, _>(set, geo, |_| 1.0),
             // Branch-free forms (outliers interleave with inliers in a scan, so a
             // branch per point mispredicts): the same values as `RobustLoss::weight`.
             RobustLoss::Huber { k } => {
-                sums::<SQ, P, L, _>(set, geo, move |e: f64| k / e.abs().max(k))
+                sums::<W1, SQ, P, L, _>(set, geo, move |e: f64| k / e.abs().max(k))
             }
-            RobustLoss::Tukey { k } => sums::<SQ, P, L, _>(set, geo, move |e: f64| {
+            RobustLoss::Tukey { k } => sums::<W1, SQ, P, L, _>(set, geo, move |e: f64| {
                 // e / k as `tukey_weight` computes it, to the last bit.
                 let q = e / k;
                 let u = (1.0 - q * q).max(0.0);
@@ -460,7 +472,7 @@ impl Irls {
             }),
             RobustLoss::Cauchy { k } => {
                 let ik = 1.0 / k;
-                sums::<SQ, P, L, _>(set, geo, move |e: f64| {
+                sums::<W1, SQ, P, L, _>(set, geo, move |e: f64| {
                     let q = e * ik;
                     1.0 / (1.0 + q * q)
                 })

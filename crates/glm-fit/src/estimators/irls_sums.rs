@@ -40,9 +40,10 @@ impl PointSet for SliceView<'_> {
 }
 
 /// The weighted moment sums of one IRLS step in `L` interleaved lanes (see
-/// [`crate::estimators::tls`]); points of weight 0 add exact zeros.
+/// [`crate::estimators::tls`]): those with the weights when `W1`, with the squared
+/// weights when `SQ` (the others stay 0); points of weight 0 add exact zeros.
 #[inline(always)]
-pub(crate) fn sums<const SQ: bool, P, const L: usize, W>(
+pub(crate) fn sums<const W1: bool, const SQ: bool, P, const L: usize, W>(
     set: &P,
     geo: SumArgs<'_>,
     wf: W,
@@ -65,7 +66,9 @@ where
         let (u, v) = (x - sx, y - sy);
         let t = [1.0, u, v, u * u, v * v, u * v];
         for q in 0..6 {
-            acc[q][k] += w * t[q];
+            if W1 {
+                acc[q][k] += w * t[q];
+            }
             if SQ {
                 acc2[q][k] += w * w * t[q];
             }

@@ -56,11 +56,21 @@ impl ConsensusCost for RansacCost {
         let t = self.threshold;
         let (cost, inliers) = match weights {
             None => {
-                let mut inl = 0usize;
-                for j in 0..points.len() {
-                    let (px, py) = points.xy(j);
-                    inl += ((px * c + py * s - r).abs() < t) as usize;
-                }
+                let inl = match points.as_soa() {
+                    // The hot loop of sequential RANSAC: two contiguous arrays, no
+                    // index arithmetic, so it vectorises.
+                    Some((xs, ys)) => xs
+                        .iter()
+                        .zip(ys)
+                        .map(|(&px, &py)| usize::from((px * c + py * s - r).abs() < t))
+                        .sum(),
+                    None => (0..points.len())
+                        .map(|j| {
+                            let (px, py) = points.xy(j);
+                            usize::from((px * c + py * s - r).abs() < t)
+                        })
+                        .sum(),
+                };
                 ((points.len() - inl) as f64, inl)
             }
             Some(w) => {
