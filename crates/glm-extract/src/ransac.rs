@@ -10,7 +10,7 @@
 use crate::post::{Cands, finalize, moments_of, with_scratch};
 use crate::{Extractor, LineMap, OptionsError, PostOptions, Scan, split_segments};
 use glm_fit::{
-    GlmRng, NormalLine, Point2, RansacCost, Refinement, SampleConsensus, Trials, UniformPairs,
+    GlmRng, NormalLine, RansacCost, Refinement, SampleConsensus, SoaPoints, Trials, UniformPairs,
 };
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -92,7 +92,8 @@ impl SequentialRansac {
 #[derive(Debug, Default)]
 struct Scratch {
     rem: Vec<usize>,
-    pts: Vec<Point2>,
+    rx: Vec<f64>,
+    ry: Vec<f64>,
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
     cands: Cands,
@@ -130,13 +131,18 @@ impl Extractor for SequentialRansac {
                 if n < min_points {
                     break;
                 }
-                // Every trial scans all remaining points: gathering them once into a
-                // contiguous buffer (reused, so no allocation once warmed) costs one
-                // pass and halves the search's time against reading them through
-                // an index view (`SoaPoints` with a subset) trial after trial.
-                s.pts.clear();
-                s.pts.extend(s.rem.iter().map(|&i| Point2::new(x[i], y[i])));
-                let Ok(best) = consensus.search(&s.pts, None, rng, &mut ()) else {
+                // Every trial scans all remaining points: gathering them once into
+                // two contiguous arrays (reused, so no allocation once warmed) costs
+                // one pass, and the trials' loop then vectorises (glm-fit's
+                // `PointSet::as_soa`), against reading them through an index view.
+                s.rx.clear();
+                s.ry.clear();
+                s.rx.extend(s.rem.iter().map(|&i| x[i]));
+                s.ry.extend(s.rem.iter().map(|&i| y[i]));
+                let Ok(points) = SoaPoints::new(&s.rx, &s.ry) else {
+                    break;
+                };
+                let Ok(best) = consensus.search(&points, None, rng, &mut ()) else {
                     break;
                 };
                 let mut line = best.line;

@@ -225,6 +225,9 @@ impl MapScore {
 
     /// H of the map with the row (`idx`, `q`) added (points ascending, weights > 0).
     pub(crate) fn eval_add(&mut self, idx: &[u32], q: &[f64]) -> f64 {
+        if self.words == 1 {
+            return self.eval_add_one_word(idx, q);
+        }
         self.clear_delta();
         let t_c = self.t_c;
         let mut h_new = 0.0;
@@ -248,6 +251,9 @@ impl MapScore {
 
     /// H of the map without line `j`.
     pub(crate) fn eval_remove(&mut self, j: usize) -> f64 {
+        if self.words == 1 {
+            return self.eval_remove_one_word(j);
+        }
         self.clear_delta();
         let t_c = self.t_c;
         let row = std::mem::take(&mut self.rows[j]);
@@ -273,6 +279,15 @@ impl MapScore {
     }
 
     fn apply_delta(&mut self) {
+        if self.words == 1 {
+            let mut m = self.touched[0];
+            while m != 0 {
+                let b = m.trailing_zeros() as usize;
+                m &= m - 1;
+                self.h[b] += self.dh[b];
+            }
+            return;
+        }
         for b in ones(&self.touched) {
             self.h[b] += self.dh[b];
         }
@@ -284,6 +299,100 @@ impl MapScore {
             h2 += self.h[b] * self.h[b];
         }
         self.score = h2;
+    }
+
+    // Up to 64 lines (nearly every scan): the tests above with one mask word per
+    // point, in registers. The same operations in the same order as the general
+    // forms, so the same bits.
+
+    /// [`MapScore::clear_delta`] with one mask word.
+    #[inline(always)]
+    fn clear_delta_one_word(&mut self) {
+        let mut m = self.touched[0];
+        while m != 0 {
+            let b = m.trailing_zeros() as usize;
+            m &= m - 1;
+            self.dh[b] = 0.0;
+        }
+        self.touched[0] = 0;
+        self.h_new = 0.0;
+    }
+
+    /// Σ_j ((h_j + Δh_j)² − h_j²) over the lines of `touched` (one mask word).
+    #[inline(always)]
+    fn score_change_one_word(&self, touched: u64) -> f64 {
+        let mut m = touched;
+        let mut change = 0.0;
+        while m != 0 {
+            let b = m.trailing_zeros() as usize;
+            m &= m - 1;
+            change += self.dh[b] * (2.0 * self.h[b] + self.dh[b]);
+        }
+        change
+    }
+
+    /// [`MapScore::eval_add`] with one mask word.
+    fn eval_add_one_word(&mut self, idx: &[u32], q: &[f64]) -> f64 {
+        self.clear_delta_one_word();
+        let t_c = self.t_c;
+        let (w, mask, s_all, dh) = (&self.w, &self.mask, &self.s, &mut self.dh);
+        let dh = &mut dh[..64];
+        let mut h_new = 0.0;
+        let mut touched = 0u64;
+        for (&i, &qi) in idx.iter().zip(q) {
+            let i = i as usize;
+            let s = s_all[i];
+            let inv_new = inv_d(s + qi, t_c);
+            h_new += qi * inv_new;
+            let m = mask[i];
+            if m != 0 {
+                let delta = inv_new - inv_d(s, t_c);
+                let col = &w[i * 64..(i + 1) * 64];
+                let mut mm = m;
+                while mm != 0 {
+                    let b = mm.trailing_zeros() as usize;
+                    mm &= mm - 1;
+                    dh[b] += col[b] * delta;
+                }
+                touched |= m;
+            }
+        }
+        self.touched[0] = touched;
+        self.h_new = h_new;
+        self.score + h_new * h_new + self.score_change_one_word(touched)
+    }
+
+    /// [`MapScore::eval_remove`] with one mask word.
+    fn eval_remove_one_word(&mut self, j: usize) -> f64 {
+        self.clear_delta_one_word();
+        let t_c = self.t_c;
+        let bit = 1u64 << j;
+        let (w, mask, s_all, dh) = (&self.w, &self.mask, &self.s, &mut self.dh);
+        let dh = &mut dh[..64];
+        let mut touched = 0u64;
+        for &i in &self.rows[j] {
+            let i = i as usize;
+            let m = mask[i] & !bit;
+            if m != 0 {
+                let col = &w[i * 64..(i + 1) * 64];
+                let mut s_new = 0.0;
+                let mut mm = m;
+                while mm != 0 {
+                    s_new += col[mm.trailing_zeros() as usize];
+                    mm &= mm - 1;
+                }
+                let delta = inv_d(s_new, t_c) - inv_d(s_all[i], t_c);
+                let mut mm = m;
+                while mm != 0 {
+                    let b = mm.trailing_zeros() as usize;
+                    mm &= mm - 1;
+                    dh[b] += col[b] * delta;
+                }
+                touched |= m;
+            }
+        }
+        self.touched[0] = touched;
+        self.score - self.h[j] * self.h[j] + self.score_change_one_word(touched)
     }
 
     /// Adds the row last passed to [`MapScore::eval_add`] (the same `idx`, `q`) as a
@@ -424,6 +533,41 @@ mod tests {
             }
             assert!(m.cap > 64, "the map grew past 64 lines");
         }
+    }
+
+    #[test]
+    fn one_word_maps_equal_recomputed() {
+        // At most 64 lines: the one-word fast paths only.
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(17);
+        let mut m = MapScore::default();
+        let (mut idx, mut q) = (Vec::new(), Vec::new());
+        for &(n, t_c) in &[(80usize, 1.0), (150, 0.4)] {
+            m.reset(n, t_c);
+            for step in 0..300 {
+                let lines = m.active().count();
+                if lines > 0 && (lines >= 60 || rng.random_bool(0.35)) {
+                    let j = m.active().nth(rng.random_range(0..lines)).unwrap();
+                    let h = m.eval_remove(j);
+                    m.commit_remove(j);
+                    assert!(close(h, m.score()), "step {step}");
+                } else {
+                    idx.clear();
+                    q.clear();
+                    let a = rng.random_range(0..n);
+                    for i in a..(a + rng.random_range(1..30)).min(n) {
+                        if rng.random_bool(0.7) {
+                            idx.push(i as u32);
+                            q.push(rng.random_range(0.05..1.0));
+                        }
+                    }
+                    if !idx.is_empty() {
+                        add(&mut m, &idx, &q);
+                    }
+                }
+                assert!(close(m.score(), m.recomputed()), "step {step}");
+            }
+        }
+        assert_eq!(m.cap, 64, "the map never grew past one mask word");
     }
 
     #[test]
