@@ -15,7 +15,8 @@ use rayon::prelude::*;
 /// The line map of one scan, as numpy arrays (one row per line).
 ///
 /// `radius` and `angle` are the line's normal form `x cos α + y sin α = r` in the
-/// sensor frame (metres, radians); `covariance[k]` is the 2×2 covariance of (α, r);
+/// sensor frame (metres, radians); `covariance[k]` is the 2×2 covariance of (r, α)
+/// (the order of `radius`, `angle`, and of the CLI's JSON/CSV line maps);
 /// `start`/`end` are the segment's end points (x, y); `n_points` its support;
 /// `line_id` the line's index in the map; `assignment[i]` the line of reading `i`
 /// (-1 for none: invalid readings and unassociated points).
@@ -71,14 +72,15 @@ impl Lines {
         self.column(|l| l.line.alpha()).into_pyarray(py)
     }
 
-    /// Covariance of (α, r) per line, shape (N, 2, 2).
+    /// Covariance of (r, α) per line, shape (N, 2, 2): `[[var r, cov], [cov, var α]]`.
     #[getter]
     fn covariance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
         let mut a = Array3::zeros((self.map.len(), 2, 2));
         for (k, l) in self.map.lines().iter().enumerate() {
+            // MapLine::covariance is in (α, r) order; index 1 - i swaps to (r, α).
             for i in 0..2 {
                 for j in 0..2 {
-                    a[(k, i, j)] = l.covariance[(i, j)];
+                    a[(k, i, j)] = l.covariance[(1 - i, 1 - j)];
                 }
             }
         }
