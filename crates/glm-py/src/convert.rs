@@ -117,3 +117,29 @@ pub fn pose_from(v: &Bound<'_, PyAny>, what: &str) -> PyResult<Pose2> {
     }
     Ok(Pose2::new(xs[0], xs[1], xs[2]))
 }
+
+/// A JSON tree as Python objects; `null` (a non-finite option default) becomes
+/// `float("inf")`.
+pub fn from_json<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => PyFloat::new(py, f64::INFINITY).into_any(),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_pyobject(py)?.into_any(),
+            (None, Some(i)) => i.into_pyobject(py)?.into_any(),
+            _ => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any(),
+        },
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(a) => {
+            let items: PyResult<Vec<_>> = a.iter().map(|x| from_json(py, x)).collect();
+            PyList::new(py, items?)?.into_any()
+        }
+        Value::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, from_json(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}

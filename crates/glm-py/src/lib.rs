@@ -33,6 +33,13 @@ fn matchers() -> Vec<&'static str> {
     glm_slam::MATCHER_NAMES.to_vec()
 }
 
+/// The default options of `method` as a dict: the names `extract(**options)` takes.
+#[pyfunction(name = "options")]
+fn default_options<'py>(py: Python<'py>, method: &str) -> PyResult<Bound<'py, PyAny>> {
+    let v = crate::options::default_options(method).map_err(convert::value_error)?;
+    convert::from_json(py, &v)
+}
+
 /// The native module, re-exported by the `glm_lines` package.
 #[pymodule]
 fn _glm_lines(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -42,6 +49,7 @@ fn _glm_lines(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(matching::match_scans, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(methods, m)?)?;
+    m.add_function(wrap_pyfunction!(default_options, m)?)?;
     m.add_function(wrap_pyfunction!(matchers, m)?)?;
     m.add_class::<extract::Lines>()?;
     m.add_class::<scan::PyScan>()?;

@@ -100,6 +100,44 @@ pub fn build_extractor(method: &str, overrides: &Overrides) -> Result<Box<dyn Ex
     Ok(boxed)
 }
 
+/// The default options of `method` as a JSON tree (`null` for ∞), with a `clus` entry
+/// for the `+clus` variants: the names `build_extractor` accepts.
+pub fn default_options(method: &str) -> Result<Value, String> {
+    let tree = |r: Result<Value, serde_json::Error>| r.map_err(|e| e.to_string());
+    let (inner, clus) = match method.strip_suffix("+clus") {
+        Some(inner) => (inner, true),
+        None => (method, false),
+    };
+    let mut v = match inner {
+        "lt" => tree(serde_json::to_value(LtOptions::default()))?,
+        "iepf" | "rlf" if !clus => tree(serde_json::to_value(IepfOptions::default()))?,
+        "smsm" if !clus => tree(serde_json::to_value(SmsmOptions::default()))?,
+        "ht" => tree(serde_json::to_value(HoughOptions::default()))?,
+        "em" => tree(serde_json::to_value(EmOptions::default()))?,
+        "ransac" => tree(serde_json::to_value(RansacOptions::default()))?,
+        "wsac" if !clus => tree(serde_json::to_value(WsacOptions::default()))?,
+        "wsac-ge" if !clus => tree(serde_json::to_value(WsacGeOptions::default()))?,
+        "wsac-ge/window" => tree(serde_json::to_value(WsacGe::window_ablation().options()))?,
+        "wsac-ge/no-penalty" => tree(serde_json::to_value(
+            WsacGe::no_penalty_ablation().options(),
+        ))?,
+        "wsac-ge/no-similar" => tree(serde_json::to_value(
+            WsacGe::no_similar_ablation().options(),
+        ))?,
+        _ => {
+            glm_extract::extractor(method).map_err(|e| e.to_string())?;
+            return Err(format!("method {method:?} takes no options"));
+        }
+    };
+    if clus && let Value::Object(m) = &mut v {
+        m.insert(
+            "clus".into(),
+            tree(serde_json::to_value(ClusOptions::default()))?,
+        );
+    }
+    Ok(v)
+}
+
 fn as_object(v: Value, what: &str) -> Result<Overrides, String> {
     match v {
         Value::Object(m) => Ok(m),

@@ -118,7 +118,22 @@ def test_options_set_fields_by_name(sim):
     # Baselines and +clus variants.
     few = g.extract(*args, method="iepf", min_points=50)
     assert (few.n_points >= 50).all() or len(few) == 0
-    g.extract(*args, method="lt+clus", clus={})
+    assert g.extract(*args, method="lt+clus", clus={}).method == "lt+clus"
+
+
+@pytest.mark.parametrize("method", g.methods())
+def test_default_options_reproduce_the_registry(sim, method):
+    """Passing every default explicitly builds the registry's extractor (same name,
+    so the same generator, and the same lines)."""
+    opts = g.options(method)
+    assert isinstance(opts, dict) and opts
+    s = sim.scans[7]
+    args = (s.ranges, A0, INC, 0.0, 32.0)
+    base = g.extract(*args, method=method, seed=11)
+    same = g.extract(*args, method=method, seed=11, **opts)
+    assert same.method == method
+    assert np.array_equal(base.radius, same.radius)
+    assert np.array_equal(base.assignment, same.assignment)
 
 
 @pytest.mark.parametrize(
@@ -163,6 +178,8 @@ def test_bad_inputs_raise(sim):
         g.extract(r, A0, INC, method="wsac-ge/windo", sigma=0.03)
     with pytest.raises(ValueError, match="clus"):
         g.extract(r, A0, INC, method="lt+clus", clus=3)
+    with pytest.raises(ValueError, match="unknown extractor"):
+        g.options("nope")
 
 
 def test_empty_and_tiny_scans():

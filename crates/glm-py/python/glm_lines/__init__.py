@@ -23,6 +23,7 @@ from ._glm_lines import (
     match_scans,
     matchers,
     methods,
+    options,
     read_log,
     simulate,
 )
@@ -39,6 +40,7 @@ __all__ = [
     "match_scans",
     "matchers",
     "methods",
+    "options",
     "read_log",
     "simulate",
 ]

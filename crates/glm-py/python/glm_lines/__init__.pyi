@@ -202,5 +202,9 @@ def simulate(
 def methods() -> list[str]:
     """Extractor names."""
 
+def options(method: str) -> dict[str, Any]:
+    """The default options of `method`: the names `extract(**options)` takes (nested
+    structs as dicts; `+clus` methods have a `clus` dict)."""
+
 def matchers() -> list[str]:
     """Matcher names."""
