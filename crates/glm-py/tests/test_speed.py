@@ -70,3 +70,25 @@ def test_batch_of_1000_is_1_5x_faster_than_a_loop(sim):
     print(f"1000 scans (wsac-ge): loop {t_loop:.3f} s, batch {t_batch:.3f} s, "
           f"speed-up {speedup:.2f}x (two-process ratio {ratio:.2f})")
     assert speedup >= 1.5, f"batch {t_batch:.3f} s vs loop {t_loop:.3f} s: {speedup:.2f}x"
+
+
+def test_batch_releases_the_gil(sim):
+    """Python threads keep running while extract_batch works."""
+    import threading
+
+    rows = np.array([s.ranges for s in sim.scans])
+    s0 = sim.scans[0]
+    done = threading.Event()
+    ticks = []
+
+    def work():
+        g.extract_batch(rows, s0.angle_min, s0.angle_increment, 0.0, s0.range_max)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    t.join()
+    assert len(ticks) >= 5, f"the main thread ran only {len(ticks)} times during the batch"
