@@ -177,9 +177,18 @@ pub fn extract_scan(e: &dyn Extractor, scan: &Scan, seed: u64, scan_index: usize
 }
 
 /// Extracts lines from one scan.
+///
+/// `ranges`: the readings (m), a float32/float64 array or a list; NaN, ±inf, values
+/// ≤ 0, below `range_min` or at/above `range_max` are invalid (as in ROS LaserScan).
+/// Beam `i` points at `angle_min + i * angle_increment` (rad). `method`: one of
+/// `methods()`. `seed` and `scan_index` pick the generator of `glm extract --seed
+/// <seed> --scan <scan_index>`. `**options`: fields of the method's options by name
+/// (see `options(method)`); an unknown or invalid one raises ValueError naming it.
+/// Returns a `Lines`.
 #[pyfunction]
 #[pyo3(signature = (ranges, angle_min, angle_increment, range_min=0.0, range_max=f64::INFINITY,
-    method="wsac-ge", seed=0, scan_index=0, **options))]
+    method="wsac-ge", seed=0, scan_index=0, **options),
+    text_signature = "(ranges, angle_min, angle_increment, range_min=0.0, range_max=1e309, method='wsac-ge', seed=0, scan_index=0, **options)")]
 #[allow(clippy::too_many_arguments)]
 pub fn extract(
     py: Python<'_>,
@@ -206,10 +215,13 @@ pub fn extract(
 }
 
 /// Extracts lines from every row of an (m × n) array of scans sharing one geometry,
-/// in parallel without the GIL. Row `i` is scan `scan_index + i`.
+/// in parallel without the GIL; returns a list of `Lines`. Row `i` is scan
+/// `scan_index + i`, so the rows of a whole log give `glm extract --all`'s lines.
+/// Arguments as `extract`.
 #[pyfunction]
 #[pyo3(signature = (ranges, angle_min, angle_increment, range_min=0.0, range_max=f64::INFINITY,
-    method="wsac-ge", seed=0, scan_index=0, **options))]
+    method="wsac-ge", seed=0, scan_index=0, **options),
+    text_signature = "(ranges, angle_min, angle_increment, range_min=0.0, range_max=1e309, method='wsac-ge', seed=0, scan_index=0, **options)")]
 #[allow(clippy::too_many_arguments)]
 pub fn extract_batch(
     py: Python<'_>,

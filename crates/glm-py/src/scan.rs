@@ -34,7 +34,8 @@ pub struct PyScan {
 #[pymethods]
 impl PyScan {
     #[new]
-    #[pyo3(signature = (ranges, angle_min, angle_increment, range_min=0.0, range_max=f64::INFINITY, index=0))]
+    #[pyo3(signature = (ranges, angle_min, angle_increment, range_min=0.0, range_max=f64::INFINITY, index=0),
+        text_signature = "(ranges, angle_min, angle_increment, range_min=0.0, range_max=1e309, index=0)")]
     fn py_new(
         ranges: PyArrayLike1<'_, f64, AllowTypeChange>,
         angle_min: f64,

@@ -91,7 +91,8 @@ fn json_text(py: Python<'_>, v: Option<&Bound<'_, PyAny>>, what: &str) -> PyResu
 /// office world, its trajectory, the SICK LMS laser), and `seed` to the
 /// benchmark's.
 #[pyfunction]
-#[pyo3(signature = (world=None, trajectory=None, laser=None, seed=glm_sim::BENCHMARK_SEED))]
+#[pyo3(signature = (world=None, trajectory=None, laser=None, seed=glm_sim::BENCHMARK_SEED),
+    text_signature = "(world=None, trajectory=None, laser=None, seed=7)")]
 pub fn simulate(
     py: Python<'_>,
     world: Option<&Bound<'_, PyAny>>,

@@ -22,6 +22,9 @@ def relative(pa, pb):
 
 def test_simulate_default_is_the_benchmark(sim):
     assert len(sim) == len(sim.scans) > 100 and sim.seed == 7
+    import inspect
+
+    assert inspect.signature(g.simulate).parameters["seed"].default == sim.seed
     s = sim.scans[0]
     assert len(s) == 361 and s.range_max == 32.0
     assert set(s.cases) <= set("ABC") and len(s.cases) == 361
