@@ -11,7 +11,8 @@
 //! - CARMEN (`FLASER`, `ROBOTLASER1`, `ODOM`; plain or gzip): [`CarmenReader`],
 //!   [`CarmenOptions`], [`FlaserStep`], [`CarmenRecord`].
 //! - ROS 2 bags (sqlite3): [`Ros2BagReader`], [`bag_topics`], [`BagMetadata`].
-//! - MCAP (ROS 2 LaserScan, CDR): [`McapReader`]; writer [`write_mcap_laser_scans`].
+//! - MCAP (ROS 2 LaserScan in CDR, or `foxglove.LaserScan` in JSON): [`McapReader`];
+//!   writer [`write_mcap_laser_scans`].
 //! - CDR `sensor_msgs/msg/LaserScan`: [`LaserScanMsg`].
 //! - CSV (angle,range or x,y): [`CsvReader`], [`CsvOptions`], [`AngleUnit`], [`CsvColumns`].
 //! - LaserScan-shaped JSON: [`LaserScanJsonReader`].
@@ -24,21 +25,30 @@
 //!   one `.dat` shot: [`write_dat_shot`] with [`DatFormat`].
 //! - Line maps: [`LineMapWriter`] with [`LineMapFormat`] (JSON with ROS
 //!   `LineSegment` field names, CSV), fed [`ScanLines`].
+//! - Foxglove MCAP (scans, line maps, poses, frames): [`FoxgloveMcapWriter`],
+//!   [`scene_update_segments`].
+//! - ROS 2 bags (sqlite3) of scans and `MarkerArray` line lists: [`Ros2BagWriter`],
+//!   [`LineListMarker`].
 //! - Figures: [`SvgFigure`] (any world-frame points, segments, poses), [`scan_svg`],
-//!   [`map_svg`], [`SvgStyle`].
+//!   [`map_svg`], [`SvgStyle`]; the SVG writer they use: [`SvgDoc`], [`SvgAttrs`],
+//!   [`Frame`], [`svg_escape`].
 //!
 //! # Errors
-//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`].
+//! [`ReadError`] ([`Location`], [`ReadErrorKind`]), [`WriteError`], [`DatError`];
+//! every options struct has a `validate()` whose [`OptionError`] names the field.
 #![warn(missing_docs)]
 
 mod atomic;
+mod bag_out;
 mod carmen;
 mod cdr;
 mod csm;
 mod dat;
 mod error;
+mod foxglove;
 mod linemap_out;
 mod log;
+mod marker;
 mod mcap_file;
 mod rosbag2;
 mod scan_csv;
@@ -48,18 +58,26 @@ mod source;
 mod svg;
 
 pub use atomic::{AtomicFile, write_file_atomic};
+pub use bag_out::Ros2BagWriter;
 pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
 pub use cdr::LaserScanMsg;
 pub use csm::CsmReader;
 pub use dat::{
     DatFormat, DatOptions, DatReader, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot,
 };
-pub use error::{DatError, Location, ReadError, ReadErrorKind, WriteError};
+pub use error::{DatError, Location, OptionError, ReadError, ReadErrorKind, WriteError};
+pub use foxglove::{
+    DEFAULT_SENSOR_FRAME, FOXGLOVE_LASER_SCAN, FoxgloveMcapWriter, WORLD_FRAME,
+    scene_update_segments,
+};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
+pub use marker::{LineListMarker, MARKER_ARRAY_TYPE};
 pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};
 pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_topics};
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
 pub use scan_json::LaserScanJsonReader;
 pub use scan_out::{ScanFormat, ScanWriter};
-pub use svg::{PALETTE, SvgFigure, SvgStyle, map_svg, scan_svg};
+pub use svg::{
+    Frame, PALETTE, SvgAttrs, SvgDoc, SvgFigure, SvgStyle, map_svg, scan_svg, svg_escape,
+};

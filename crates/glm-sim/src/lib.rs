@@ -26,9 +26,8 @@
 //! Scans are produced in memory; `.dat` range images are read and written by glm-io
 //! (`glm_io::write_dat_shot`, `glm_io::DatShotReader`).
 //! - `truth.json`: [`Truth`], [`TruthScan`], [`TruthWall`], [`PoseRecord`].
-//! - SVG figures: [`render_svg`], [`SvgOptions`], [`SvgScan`].
 //! ## Errors
-//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`SimError`].
+//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`TruthError`], [`SimError`].
 #![warn(missing_docs)]
 
 mod benchmark;
@@ -36,7 +35,6 @@ mod error;
 mod laser;
 mod robot;
 mod simulate;
-mod svg;
 mod trajectory;
 mod truth;
 mod world;
@@ -45,11 +43,10 @@ pub use benchmark::{
     BENCHMARK_SEED, Benchmark, OFFICE_TRAJECTORY_JSON, OFFICE_WORLD_JSON, RECESSED_DOOR,
     SHORT_WALLS, UNSEEN_WALLS, benchmark,
 };
-pub use error::{LaserError, SimError, TrajectoryError, WorldError};
+pub use error::{LaserError, SimError, TrajectoryError, TruthError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use robot::{OdometryNoise, Robot};
 pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};
-pub use svg::{SvgOptions, SvgScan, render_svg};
 pub use trajectory::{Action, Command, Plan, Trajectory};
 pub use truth::{PoseRecord, Truth, TruthScan, TruthWall};
 pub use world::{BeamFan, Hit, Wall, World};

@@ -20,10 +20,18 @@
 //! - [`GlmMatcher`] (`glm`): point-to-GLM-line, Cauchy IRLS (the thesis's proposal).
 //! - [`LinesThen`] (`lines+…`): model-to-model hypotheses ([`line_hypotheses`]) as
 //!   starting points for any of the above, for large motions without odometry.
+//! - [`Correlative`] (`correlative`): exhaustive branch-and-bound search of a
+//!   translation × rotation window over max-pooled likelihood-field rasters
+//!   (Olson 2009; Hess et al. 2016), covariance from the score surface.
+//! - [`CorrelativeThen`] (`correlative+…`): a local matcher refining its pose.
 //!
 //! # Mapping
 //! - [`Mapper`] ([`MapperOptions`], [`MotionModel`]): chain registration, trajectory,
 //!   decimated point map, global line map ([`GlobalLine`]).
+//! - The Mapper's decision rule ([`HypothesisOptions`]): the prior, identity, the
+//!   line-map guess and the correlative search, each refined, the best by one
+//!   [`fitness`] ([`Hypothesis`] records which); implausible or unfit alignments
+//!   are rejected ([`Rejection`]) and reset the motion prior.
 //!
 //! # Options
 //! Every options struct has `validate()`, and every matcher and the mapper a
@@ -34,27 +42,33 @@
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
 //! # Measured
-//! `glm-eval slam --matcher glm,lines+glm,pca-lorentz,lines+pca-lorentz` (wsac-ge
-//! GLMs, one core). A pair succeeds when its RPE against the reference is below
-//! 0.10 m and 2°; RPE is the mean over successful pairs.
+//! `glm-eval slam --matcher glm,correlative+glm` (wsac-ge GLMs, the Mapper's
+//! hypotheses and rejection at their defaults; shared, loaded machine). A pair
+//! succeeds when its RPE against the reference is below 0.10 m and 2°; RPE is the
+//! mean over successful pairs; ms is the median per scan with every hypothesis
+//! tried (in brackets: when the first hypothesis is taken); "run" is the longest
+//! stretch of failed pairs.
 //!
-//! | dataset (guess) | best combination | success | RPE | ms / alignment |
-//! |---|---|---|---|---|
-//! | glm-sim benchmark (odometry) | `glm` | 100 % | 4.8 mm, 0.051° (ATE 10.6 cm) | 0.19 |
-//! | intel (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.6 % / 90.2 % | 2.7 cm, 0.41° / 2.6 cm, 0.42° | 1.73 / 0.91 |
-//! | aces (no odometry) | `lines+glm` / `lines+pca-lorentz` | 77.7 % / 77.4 % | 3.2 cm, 0.31° / 3.3 cm, 0.30° | 0.84 / 1.51 |
-//! | csail (no odometry) | `lines+pca-lorentz` / `lines+glm` | 90.9 % / 89.1 % | 2.6 cm, 0.39° / 2.6 cm, 0.40° | 6.37 / 3.43 |
-//! | freiburg-079 (constant velocity) | `glm` | 98.2 % | 2.4 cm, 0.46° | 0.34 |
+//! | dataset (prior) | `glm` | `correlative+glm` | RPE (`glm`) | ms (`glm`) | run |
+//! |---|---|---|---|---|---|
+//! | glm-sim benchmark (odometry) | 100 % | 99.4 % | 4.8 mm, 0.052° (ATE 13.8 cm) | 34.8 (0.25) | 0 |
+//! | intel (constant velocity) | 95.3 % | 95.7 % | 2.7 cm, 0.42° | 1.75 (0.15) | 3 |
+//! | aces | 85.2 % | 87.0 % | 3.2 cm, 0.32° | 3.0 (0.20) | 11 |
+//! | csail | 94.3 % | 94.8 % | 2.6 cm, 0.38° | 8.6 (0.42) | 2 |
+//! | freiburg-079 | 98.2 % | 98.1 % | 2.4 cm, 0.46° | 0.37 (0.37) | 2 |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
-//! the best pairs sit at about 2 cm / 0.4° from them. Local matchers alone, from a
-//! constant-velocity guess, reach only 19–61 % on intel, aces and csail (motions of
-//! 0.5–1.8 m and up to 78° between scans); the line hypotheses fail mostly in
-//! corridors, where no two non-parallel lines are seen.
+//! the best pairs sit at about 2 cm / 0.4° from them. Most remaining failures are
+//! along corridors (a 1 m step estimated as 0–0.3 m, aliased by a repetitive
+//! corridor) and a few 2–3° rotation disagreements with a high fitness.
 #![warn(missing_docs)]
 
+mod correlative;
+mod correlative_options;
+mod correlative_then;
 mod error;
 mod glm;
+mod hypotheses;
 mod icp;
 mod keyframe;
 mod lines;
@@ -68,8 +82,11 @@ mod registry;
 mod solve;
 mod tangent;
 
+pub use correlative::{Correlative, CorrelativeMatch, CorrelativeOptions};
+pub use correlative_then::CorrelativeThen;
 pub use error::MatchError;
 pub use glm::{GlmMatcher, GlmOptions};
+pub use hypotheses::{Hypothesis, HypothesisOptions, Rejection, fitness};
 pub use icp::{Icp, IcpOptions};
 pub use keyframe::{Keyframe, KeyframeOptions, NO_LINE};
 pub use lines::{LineHypothesis, LineInitOptions, LinesThen, line_hypotheses};
@@ -79,6 +96,6 @@ pub use metrics::{PoseError, ate, mean_std, relative, rpe};
 pub use nn::{BearingIndex, KdIndex, NearestNeighbour, NnKind};
 pub use options::OptionsError;
 pub use pca_lorentz::{PcaLorentz, PcaLorentzOptions};
-pub use registry::{MATCHER_NAMES, UnknownMatcher, matcher};
+pub use registry::{DEFAULT_MATCHER, MATCHER_NAMES, UnknownMatcher, matcher};
 pub use solve::{PointToLine, PointToPoint};
 pub use tangent::{Tangent, TangentOptions};

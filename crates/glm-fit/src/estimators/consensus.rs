@@ -6,8 +6,12 @@
 //! the winner on its inliers ([`Refinement`]). RANSAC, MSAC, MLESAC, MINIPRAN and
 //! LMS/LQS are configurations of [`SampleConsensus`] (see their type aliases).
 use crate::estimators::tls::validate_positive;
-use crate::{FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Moments, Point2, ResidualStats};
+use crate::{FitError, GlmRng, Irls, Line, LineEstimator, LineFit, Point2, PointSet};
 use rand::RngExt;
+
+pub(crate) use crate::estimators::consensus_refine::{
+    classify, fit_subset, positive_bounds, refine,
+};
 
 /// Size of a minimal sample for a line.
 ///
@@ -82,6 +86,18 @@ impl Trials {
             min_trials: 1,
             max_trials: 10_000,
         }
+    }
+
+    /// Checks the trial options; the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::Trials;
+    /// assert!(Trials::Fixed(0).validate().is_err());
+    /// assert!(Trials::Adaptive { probability: 1.0, min_trials: 1, max_trials: 10 }.validate().is_err());
+    /// assert!(Trials::adaptive().validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        self.check().map(|_| ())
     }
 
     fn check(&self) -> Result<usize, FitError> {
@@ -222,19 +238,24 @@ pub trait ConsensusCost {
     /// Per-fit constants and scratch buffers.
     type State: Default;
 
+    /// Checks the cost's parameters (before any data is seen); `Ok` by default.
+    fn validate(&self) -> Result<(), FitError> {
+        Ok(())
+    }
+
     /// Computes the per-fit constants (called once per fit, after validation).
-    fn prepare(
+    fn prepare<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut Self::State,
     ) -> Result<(), FitError>;
 
     /// Evaluates the hypothesis `line` on all points.
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut Self::State,
     ) -> Evaluation;
@@ -346,6 +367,57 @@ impl<C> SampleConsensus<C, UniformPairs> {
 }
 
 impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
+    /// The engine with these parts, validated ([`SampleConsensus::validate`]); also
+    /// the constructor of every named configuration ([`crate::Ransac`],
+    /// [`crate::Msac`], [`crate::Mlesac`], [`crate::Minipran`], [`crate::Lqs`]).
+    ///
+    /// ```
+    /// use glm_fit::{Msac, MsacCost, Refinement, Trials, UniformPairs};
+    /// let m = Msac::new(MsacCost { threshold: 0.05 }, UniformPairs, Trials::Fixed(50), Refinement::default());
+    /// assert_eq!(m.unwrap().cost.threshold, 0.05);
+    /// assert!(Msac::new(MsacCost { threshold: 0.05 }, UniformPairs, Trials::Fixed(0), Refinement::default()).is_err());
+    /// ```
+    pub fn new(
+        cost: C,
+        selector: S,
+        trials: Trials,
+        refinement: Refinement,
+    ) -> Result<Self, FitError> {
+        let sc = SampleConsensus {
+            cost,
+            selector,
+            trials,
+            refinement,
+        };
+        sc.validate()?;
+        Ok(sc)
+    }
+
+    /// Checks every option: the trials, the cost's parameters and the refinement;
+    /// the error names the field.
+    ///
+    /// ```
+    /// use glm_fit::{Msac, Trials};
+    /// assert!(Msac::default().validate().is_ok());
+    /// let mut m = Msac::default();
+    /// m.cost.threshold = -1.0;
+    /// assert!(m.validate().is_err());
+    /// m = Msac { trials: Trials::Fixed(0), ..Msac::default() };
+    /// assert!(m.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), FitError> {
+        self.trials.validate()?;
+        self.cost.validate()?;
+        match self.refinement {
+            Refinement::Irls(irls) => irls.validate(),
+            Refinement::Tls { max_rounds: 0 } => Err(FitError::InvalidOption {
+                name: "refinement.max_rounds",
+                reason: "must be ≥ 1",
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// Runs the trials and returns the best hypothesis, without refinement.
     ///
     /// Allocation-free once `state` has been warmed up by a previous call (reuse it
@@ -359,9 +431,9 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
     /// let best = msac.search(&pts, None, &mut glm_fit::rng_from_seed(0), &mut state).unwrap();
     /// assert!((best.line.r() - 1.0).abs() < 1e-12 && best.evaluation.inliers == 10);
     /// ```
-    pub fn search(
+    pub fn search<P: PointSet + ?Sized>(
         &self,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         rng: &mut GlmRng,
         state: &mut C::State,
@@ -379,7 +451,9 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
         while trials < max_trials {
             trials += 1;
             let (i, j) = self.selector.select(n, rng);
-            let Ok(line) = Line::through_points(points[i], points[j]) else {
+            let (pi, pj) = (points.xy(i), points.xy(j));
+            let Ok(line) = Line::through_points(Point2::new(pi.0, pi.1), Point2::new(pj.0, pj.1))
+            else {
                 continue; // coincident sample: no hypothesis
             };
             let ev = self.cost.evaluate(&line, points, weights, state);
@@ -435,127 +509,6 @@ impl<C: ConsensusCost, S: SampleSelector> SampleConsensus<C, S> {
         fit.iterations = best.trials;
         fit.converged = best.finished;
         Ok(fit)
-    }
-}
-
-/// Indices of the points of positive weight with abs(e) < band.
-pub(crate) fn classify(
-    line: &Line,
-    points: &[Point2],
-    weights: Option<&[f64]>,
-    band: f64,
-    out: &mut Vec<usize>,
-) {
-    out.clear();
-    let (s, c) = line.alpha().sin_cos();
-    let r = line.r();
-    for (i, p) in points.iter().enumerate() {
-        if weights.is_none_or(|w| w[i] > 0.0) && (p.x * c + p.y * s - r).abs() < band {
-            out.push(i);
-        }
-    }
-}
-
-/// Bounding box `(x_min, y_min, x_max, y_max)` of the points of positive weight;
-/// `(+∞, +∞, −∞, −∞)` when there is none.
-pub(crate) fn positive_bounds(points: &[Point2], weights: Option<&[f64]>) -> (f64, f64, f64, f64) {
-    let (mut x0, mut y0, mut x1, mut y1) = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (i, p) in points.iter().enumerate() {
-        if weights.is_none_or(|w| w[i] > 0.0) {
-            x0 = x0.min(p.x);
-            x1 = x1.max(p.x);
-            y0 = y0.min(p.y);
-            y1 = y1.max(p.y);
-        }
-    }
-    (x0, y0, x1, y1)
-}
-
-/// WTLS on a subset of points (weights indexed like `points`).
-pub(crate) fn fit_subset(
-    points: &[Point2],
-    weights: Option<&[f64]>,
-    subset: &[usize],
-) -> Result<(Line, Moments), FitError> {
-    let Some(&first) = subset.first() else {
-        return Err(FitError::TooFewPoints { needed: 2, got: 0 });
-    };
-    // Shift to the subset's mean for precision far from the origin.
-    let (mut sx, mut sy) = (0.0, 0.0);
-    for &i in subset {
-        sx += points[i].x - points[first].x;
-        sy += points[i].y - points[first].y;
-    }
-    let k = subset.len() as f64;
-    let mut m = Moments::with_shift(points[first].x + sx / k, points[first].y + sy / k);
-    for &i in subset {
-        m.add(points[i].x, points[i].y, weights.map_or(1.0, |w| w[i]));
-    }
-    Ok((m.line()?, m))
-}
-
-/// Refines a consensus winner (shared by every configuration).
-pub(crate) fn refine(
-    refinement: &Refinement,
-    points: &[Point2],
-    weights: Option<&[f64]>,
-    best: &ConsensusOutcome,
-) -> Result<LineFit, FitError> {
-    let band = best.evaluation.band;
-    let mut inliers = Vec::new();
-    classify(&best.line, points, weights, band, &mut inliers);
-    match *refinement {
-        Refinement::None => {
-            let covariance_unit = fit_subset(points, weights, &inliers)
-                .map(|(_, m)| m.covariance_unit(&best.line))
-                .unwrap_or_else(|_| crate::Matrix2::from_element(f64::INFINITY));
-            Ok(LineFit {
-                line: best.line,
-                covariance_unit,
-                residuals: ResidualStats::of(&best.line, points, inliers.iter().copied()),
-                inliers: Some(inliers),
-                iterations: 1,
-                converged: true,
-            })
-        }
-        Refinement::Tls { max_rounds } => {
-            // Invariant: `inliers` are the inliers of `line`, so they are the ones
-            // reported.
-            let mut line = best.line;
-            let mut moments = None;
-            let mut next = Vec::new();
-            for _ in 0..max_rounds.max(1) {
-                let Ok((l, m)) = fit_subset(points, weights, &inliers) else {
-                    break; // keep the previous line (e.g. the inliers coincide)
-                };
-                line = l;
-                moments = Some(m);
-                classify(&line, points, weights, band, &mut next);
-                let stable = next == inliers;
-                std::mem::swap(&mut next, &mut inliers);
-                if stable || inliers.len() < 2 {
-                    break;
-                }
-            }
-            let covariance_unit = match moments {
-                Some(m) => m.covariance_unit(&line),
-                None => crate::Matrix2::from_element(f64::INFINITY),
-            };
-            Ok(LineFit {
-                line,
-                covariance_unit,
-                residuals: ResidualStats::of(&line, points, inliers.iter().copied()),
-                inliers: Some(inliers),
-                iterations: 1,
-                converged: true,
-            })
-        }
-        Refinement::Irls(irls) => irls.fit_from(points, weights, best.line),
     }
 }
 

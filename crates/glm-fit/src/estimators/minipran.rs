@@ -14,7 +14,7 @@
 use crate::estimators::mlesac::outlier_window;
 use crate::estimators::tls::positive_count;
 use crate::{
-    ConsensusCost, Evaluation, FitError, Line, Point2, SampleConsensus, UniformPairs,
+    ConsensusCost, Evaluation, FitError, Line, PointSet, SampleConsensus, UniformPairs,
     check_positive,
 };
 
@@ -130,12 +130,7 @@ fn tails_into(n: usize, p: f64, ln_fact: &mut Vec<f64>, out: &mut Vec<f64>) {
 impl ConsensusCost for MinipranCost {
     type State = MinipranState;
 
-    fn prepare(
-        &self,
-        points: &[Point2],
-        weights: Option<&[f64]>,
-        state: &mut MinipranState,
-    ) -> Result<(), FitError> {
+    fn validate(&self) -> Result<(), FitError> {
         check_positive("threshold", self.threshold)?;
         if self.bands == 0 {
             return Err(FitError::InvalidOption {
@@ -149,6 +144,19 @@ impl ConsensusCost for MinipranCost {
                 reason: "must be in (0, 1]",
             });
         }
+        if let Some(v) = self.window {
+            check_positive("window", v)?;
+        }
+        Ok(())
+    }
+
+    fn prepare<P: PointSet + ?Sized>(
+        &self,
+        points: &P,
+        weights: Option<&[f64]>,
+        state: &mut MinipranState,
+    ) -> Result<(), FitError> {
+        self.validate()?;
         let window = outlier_window(self.window, points, weights)?;
         let n = positive_count(points.len(), weights);
         // The two sample points lie on their hypothesis by construction.
@@ -165,10 +173,10 @@ impl ConsensusCost for MinipranCost {
         Ok(())
     }
 
-    fn evaluate(
+    fn evaluate<P: PointSet + ?Sized>(
         &self,
         line: &Line,
-        points: &[Point2],
+        points: &P,
         weights: Option<&[f64]>,
         state: &mut MinipranState,
     ) -> Evaluation {
@@ -177,11 +185,12 @@ impl ConsensusCost for MinipranCost {
         let nb = self.bands;
         let scale = nb as f64 / self.threshold;
         state.counts.iter_mut().for_each(|k| *k = 0);
-        for (i, p) in points.iter().enumerate() {
+        for i in 0..points.len() {
+            let (px, py) = points.xy(i);
             if weights.is_some_and(|w| w[i] <= 0.0) {
                 continue;
             }
-            let q = (p.x * c + p.y * s - r).abs() * scale; // band index b − 1 = ⌊q⌋
+            let q = (px * c + py * s - r).abs() * scale; // band index b − 1 = ⌊q⌋
             if q < nb as f64 {
                 state.counts[q as usize] += 1;
             }

@@ -1,24 +1,25 @@
 //! Enumerated flag values as clap `ValueEnum`s (glm-io carries no clap): each maps to
-//! the glm-io type it stands for, and `--help` lists the possible values.
+//! the glm-io type it stands for, and `--help` lists the possible values (variant
+//! comments are plain comments so that the help stays one line per flag).
 use clap::ValueEnum;
 use glm_io::{AngleUnit, CsvColumns, LineMapFormat, LogFormat, ScanFormat};
 
 /// `--format`: an input log format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FormatArg {
-    /// Thesis simulator `.dat`.
+    // Thesis simulator `.dat`.
     Dat,
-    /// CARMEN text log (plain or gzipped).
+    // CARMEN text log (plain or gzipped).
     Carmen,
-    /// ROS 2 bag (sqlite3 or mcap storage).
+    // ROS 2 bag (sqlite3 or mcap storage).
     Rosbag2,
-    /// MCAP with ROS 2 LaserScan messages.
+    // MCAP with ROS 2 LaserScan messages.
     Mcap,
-    /// CSV (angle,range or x,y).
+    // CSV (angle,range or x,y).
     Csv,
-    /// LaserScan-shaped JSON.
+    // LaserScan-shaped JSON.
     Json,
-    /// CSM `laser_data` JSON stream.
+    // CSM `laser_data` JSON stream.
     Csm,
 }
 
@@ -39,12 +40,12 @@ impl From<FormatArg> for LogFormat {
 /// `--to`: a scan output format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ScanFormatArg {
-    /// Thesis `.dat`.
+    // Thesis `.dat`.
     Dat,
-    /// LaserScan JSON Lines.
+    // LaserScan JSON Lines.
     #[value(alias = "jsonl")]
     Json,
-    /// One row per beam.
+    // One row per beam.
     Csv,
 }
 
@@ -61,28 +62,51 @@ impl From<ScanFormatArg> for ScanFormat {
 /// `--out-format`: a line map output format.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LineMapFormatArg {
-    /// JSON with ROS `LineSegment` field names.
+    // JSON with ROS `LineSegment` field names.
     Json,
-    /// One row per line.
+    // One row per line.
     Csv,
+    // MCAP with Foxglove schemas (scans, lines, poses, frames).
+    Mcap,
+    // ROS 2 bag directory (sqlite3): LaserScan and MarkerArray line lists.
+    Rosbag2,
 }
 
-impl From<LineMapFormatArg> for LineMapFormat {
-    fn from(f: LineMapFormatArg) -> LineMapFormat {
-        match f {
-            LineMapFormatArg::Json => LineMapFormat::Json,
-            LineMapFormatArg::Csv => LineMapFormat::Csv,
+impl LineMapFormatArg {
+    /// The glm-io line map format, for the table formats.
+    pub fn table(self) -> Option<LineMapFormat> {
+        match self {
+            LineMapFormatArg::Json => Some(LineMapFormat::Json),
+            LineMapFormatArg::Csv => Some(LineMapFormat::Csv),
+            LineMapFormatArg::Mcap | LineMapFormatArg::Rosbag2 => None,
         }
+    }
+
+    /// The format a path names: `.json`, `.csv`, `.mcap`, or a directory (a name
+    /// ending in `/`, or an existing directory) for a ROS 2 bag.
+    pub fn from_path(path: &std::path::Path) -> Option<LineMapFormatArg> {
+        let text = path.as_os_str().to_string_lossy();
+        if text.ends_with('/') || text.ends_with(std::path::MAIN_SEPARATOR) || path.is_dir() {
+            return Some(LineMapFormatArg::Rosbag2);
+        }
+        if let Some(f) = LineMapFormat::from_path(path) {
+            return Some(match f {
+                LineMapFormat::Json => LineMapFormatArg::Json,
+                LineMapFormat::Csv => LineMapFormatArg::Csv,
+            });
+        }
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        (ext == "mcap").then_some(LineMapFormatArg::Mcap)
     }
 }
 
 /// `--angle-unit`: the unit of CSV angles.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AngleUnitArg {
-    /// Radians.
+    // Radians.
     #[value(alias = "radians")]
     Rad,
-    /// Degrees.
+    // Degrees.
     #[value(alias = "degrees")]
     Deg,
 }
@@ -99,9 +123,9 @@ impl From<AngleUnitArg> for AngleUnit {
 /// `--csv-columns`: the columns of a header-less CSV.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColumnsArg {
-    /// `angle,range`.
+    // `angle,range`.
     AngleRange,
-    /// `x,y`.
+    // `x,y`.
     Xy,
 }
 
@@ -130,7 +154,9 @@ mod tests {
         }
         for f in LineMapFormatArg::value_variants() {
             let name = f.to_possible_value().unwrap().get_name().to_string();
-            assert_eq!(LineMapFormat::from(*f).to_string(), name);
+            if let Some(t) = f.table() {
+                assert_eq!(t.to_string(), name);
+            }
         }
         assert_eq!(
             ColumnsArg::from_str("angle-range", false),

@@ -1,0 +1,524 @@
+//! Correlative scan matching (SPEC §5; Olson 2009, "Real-time correlative scan
+//! matching"; Hess et al. 2016, Cartographer's fast correlative matcher): the current
+//! scan is scored against a likelihood field of the reference scan at every pose of a
+//! translation × rotation window, exhaustively but pruned by branch and bound over
+//! max-pooled rasters of the field. The covariance comes from the score surface
+//! around the best pose (Olson §IV).
+pub use crate::correlative_options::CorrelativeOptions;
+use crate::matcher::{assess, check_inputs, nearest_pairs};
+use crate::options::OptionsError;
+use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
+use glm_fit::Pose2;
+use nalgebra::{Matrix3, Vector3};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::sync::Mutex;
+
+/// The best pose of a correlative search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorrelativeMatch {
+    /// `reference_from_current`.
+    pub pose: Pose2,
+    /// Mean likelihood-field value of the current points at `pose`, in [0, 1].
+    pub score: f64,
+    /// Covariance of (x, y, θ) [m², m·rad; …; rad²] from the score surface around
+    /// `pose` (Olson §IV, with `exp(N · (score − best))` as the probability of a
+    /// pose), plus the variance of the discretisation. Bounded by the evaluated
+    /// neighbourhood ([`CorrelativeOptions::covariance_steps`]) along directions the
+    /// scans do not constrain.
+    pub covariance: Matrix3<f64>,
+    /// Rotation step used (radians).
+    pub angular_step: f64,
+}
+
+/// The correlative matcher (`correlative`): the best pose by likelihood-field score
+/// within the window around the guess, found exactly by branch and bound.
+///
+/// ```
+/// use glm_slam::{Correlative, CorrelativeOptions, ScanMatcher};
+/// let m = Correlative::new(CorrelativeOptions::default()).unwrap();
+/// assert_eq!(m.name(), "correlative");
+/// ```
+pub struct Correlative {
+    /// The options.
+    pub options: CorrelativeOptions,
+    /// Buffers reused across alignments (a concurrent call allocates its own).
+    scratch: Mutex<Scratch>,
+}
+
+impl Default for Correlative {
+    fn default() -> Self {
+        Correlative::build(CorrelativeOptions::default())
+    }
+}
+
+#[derive(Default)]
+struct Scratch {
+    /// Raster pyramid, row-major `w × h`, level by level.
+    levels: Vec<Vec<u8>>,
+    /// Row-pass temporary of the pyramid.
+    tmp: Vec<u8>,
+    /// The current points within range, sensor frame.
+    pts: Vec<[f64; 2]>,
+    /// Per rotation, the cells of the rotated, guess-translated current points.
+    cells: Vec<[i32; 2]>,
+    /// Top-level candidates.
+    top: Vec<Candidate>,
+    /// Open nodes of the branch and bound.
+    heap: BinaryHeap<Node>,
+    /// Ranges of the current points (for the automatic angular step).
+    ranges: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Candidate {
+    k: i32,
+    dx: i32,
+    dy: i32,
+    score: u32,
+}
+
+/// A node of the branch and bound: a block of 2^level × 2^level translations at
+/// one rotation, with an upper bound of its scores (exact at level 0). Ordered by
+/// bound, then finer level, then nearer the guess, then indices (deterministic).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Node {
+    score: u32,
+    level: u8,
+    near: u32,
+    k: i32,
+    dx: i32,
+    dy: i32,
+}
+
+impl Node {
+    fn new(c: Candidate, level: usize, near: u32) -> Node {
+        Node {
+            score: c.score,
+            level: level as u8,
+            near,
+            k: c.k,
+            dx: c.dx,
+            dy: c.dy,
+        }
+    }
+
+    fn candidate(&self) -> Candidate {
+        Candidate {
+            k: self.k,
+            dx: self.dx,
+            dy: self.dy,
+            score: self.score,
+        }
+    }
+}
+
+impl Ord for Node {
+    fn cmp(&self, o: &Node) -> Ordering {
+        self.score
+            .cmp(&o.score)
+            .then(o.level.cmp(&self.level))
+            .then(o.near.cmp(&self.near))
+            .then(o.k.cmp(&self.k))
+            .then(o.dx.cmp(&self.dx))
+            .then(o.dy.cmp(&self.dy))
+    }
+}
+
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// The raster geometry: origin of cell (0, 0)'s lower corner and size.
+#[derive(Debug, Clone, Copy)]
+struct Raster {
+    ox: f64,
+    oy: f64,
+    w: usize,
+    h: usize,
+}
+
+impl Correlative {
+    /// A correlative matcher, after [`CorrelativeOptions::validate`].
+    ///
+    /// ```
+    /// use glm_slam::{Correlative, CorrelativeOptions};
+    /// let bad = CorrelativeOptions { sigma: -1.0, ..Default::default() };
+    /// assert_eq!(Correlative::new(bad).err().unwrap().field, "sigma");
+    /// ```
+    pub fn new(options: CorrelativeOptions) -> Result<Correlative, OptionsError> {
+        options.validate()?;
+        Ok(Correlative::build(options))
+    }
+
+    pub(crate) fn build(options: CorrelativeOptions) -> Correlative {
+        Correlative {
+            options,
+            scratch: Mutex::new(Scratch::default()),
+        }
+    }
+
+    /// The best pose within the window around `initial`, its score and covariance.
+    ///
+    /// ```
+    /// use glm_extract::Scan;
+    /// use glm_fit::{Point2, Pose2};
+    /// use glm_slam::{Correlative, Keyframe};
+    /// // An L-shaped corner seen from two poses 0.4 m apart.
+    /// let corner: Vec<Point2> = (0..80).map(|i| Point2::new(3.0, -2.0 + 0.05 * i as f64))
+    ///     .chain((0..80).map(|i| Point2::new(3.0 - 0.05 * i as f64, 2.0))).collect();
+    /// let truth = Pose2::new(0.4, -0.2, 0.1);
+    /// let cur: Vec<Point2> = corner.iter().map(|p| truth.inverse() * *p).collect();
+    /// let r = Keyframe::from_scan(&Scan::from_points(&corner).unwrap());
+    /// let c = Keyframe::from_scan(&Scan::from_points(&cur).unwrap());
+    /// let m = Correlative::default().search(&r, &c, Pose2::identity()).unwrap();
+    /// assert!((m.pose.x() - 0.4).abs() < 0.06 && (m.pose.y() + 0.2).abs() < 0.06);
+    /// ```
+    pub fn search(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<CorrelativeMatch, MatchError> {
+        check_inputs(reference, current, &initial, &self.options.local)?;
+        match self.scratch.try_lock() {
+            Ok(mut s) => self.search_with(reference, current, initial, &mut s),
+            Err(_) => self.search_with(reference, current, initial, &mut Scratch::default()),
+        }
+    }
+
+    fn search_with(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+        s: &mut Scratch,
+    ) -> Result<CorrelativeMatch, MatchError> {
+        let o = &self.options;
+        let res = o.resolution;
+        let no_match = MatchError::NoMatch {
+            min_score: o.min_score,
+        };
+        // No reference point within range: nothing can score.
+        let raster = self.rasterise(reference, s).ok_or(no_match.clone())?;
+        // Current points within range.
+        let r2 = o.max_range * o.max_range;
+        s.pts.clear();
+        s.ranges.clear();
+        let sp2 = o.point_spacing * o.point_spacing;
+        let mut last = [f64::INFINITY; 2];
+        for (&x, &y) in current.x().iter().zip(current.y()) {
+            let d2 = x * x + y * y;
+            if d2 <= r2 && (x - last[0]).powi(2) + (y - last[1]).powi(2) >= sp2 {
+                s.pts.push([x, y]);
+                s.ranges.push(d2.sqrt());
+                last = [x, y];
+            }
+        }
+        let n = s.pts.len();
+        if n < 3 {
+            return Err(no_match);
+        }
+        let step = if o.angular_step > 0.0 {
+            o.angular_step
+        } else {
+            let i = ((n as f64 * 0.9) as usize).min(n - 1);
+            let (_, r90, _) = s.ranges.select_nth_unstable_by(i, |a, b| a.total_cmp(b));
+            (res / r90.max(res)).clamp(0.1f64.to_radians(), 1f64.to_radians())
+        };
+        let kmax = (o.window_rotation / step).floor() as i32;
+        let nk = (2 * kmax + 1) as usize;
+        // Rotated and guess-translated current points, in cells.
+        s.cells.clear();
+        s.cells.reserve(nk * n);
+        let inv_res = 1.0 / res;
+        for k in -kmax..=kmax {
+            let (sn, cs) = (initial.theta() + k as f64 * step).sin_cos();
+            for &[x, y] in &s.pts {
+                let qx = cs * x - sn * y + initial.x();
+                let qy = sn * x + cs * y + initial.y();
+                s.cells.push([
+                    floor_i32((qx - raster.ox) * inv_res),
+                    floor_i32((qy - raster.oy) * inv_res),
+                ]);
+            }
+        }
+        let wmax = (o.window_translation / res).ceil() as i32;
+        let top_level = o.depth - 1;
+        let block = 1i32 << top_level;
+        s.top.clear();
+        for k in 0..nk as i32 {
+            let mut dx = -wmax;
+            while dx <= wmax {
+                let mut dy = -wmax;
+                while dy <= wmax {
+                    let score = score(&s.levels[top_level], &raster, cells_of(s, k, n), dx, dy);
+                    s.top.push(Candidate { k, dx, dy, score });
+                    dy += block;
+                }
+                dx += block;
+            }
+        }
+        // Best-first branch and bound: the node with the highest bound is expanded
+        // next, so the first exact (level-0) node popped is the optimum and only
+        // nodes bounding above it are ever expanded. Scores are sums of u8 field
+        // values: the threshold in the same units.
+        let min = (o.min_score * 255.0 * n as f64).ceil() as u32;
+        let near = |k: i32, dx: i32, dy: i32| ((k - kmax).abs() + dx.abs() + dy.abs()) as u32;
+        let heap = &mut s.heap;
+        heap.clear();
+        for c in s.top.iter().filter(|c| c.score >= min) {
+            heap.push(Node::new(*c, top_level, near(c.k, c.dx, c.dy)));
+        }
+        let mut best = None;
+        while let Some(node) = heap.pop() {
+            let c = node.candidate();
+            if node.level == 0 {
+                best = Some(c);
+                break;
+            }
+            let h = node.level as usize;
+            let half = 1i32 << (h - 1);
+            let cells = &s.cells[c.k as usize * n..(c.k as usize + 1) * n];
+            for dx in [c.dx, c.dx + half] {
+                for dy in [c.dy, c.dy + half] {
+                    if dx > wmax || dy > wmax {
+                        continue;
+                    }
+                    let sc = score(&s.levels[h - 1], &raster, cells, dx, dy);
+                    if sc >= min {
+                        let kid = Candidate {
+                            k: c.k,
+                            dx,
+                            dy,
+                            score: sc,
+                        };
+                        heap.push(Node::new(kid, h - 1, near(c.k, dx, dy)));
+                    }
+                }
+            }
+        }
+        let Some(best) = best else {
+            return Err(no_match);
+        };
+        let theta = initial.theta() + (best.k - kmax) as f64 * step;
+        let pose = Pose2::new(
+            initial.x() + best.dx as f64 * res,
+            initial.y() + best.dy as f64 * res,
+            glm_fit::wrap_angle(theta),
+        );
+        let covariance = self.surface_covariance(s, &raster, n, kmax, best, step);
+        Ok(CorrelativeMatch {
+            pose,
+            score: best.score as f64 / (255.0 * n as f64),
+            covariance,
+            angular_step: step,
+        })
+    }
+
+    /// Olson §IV: the moments of the pose distribution over the neighbourhood of the
+    /// best pose, `p ∝ exp(N · (score − best))`.
+    fn surface_covariance(
+        &self,
+        s: &Scratch,
+        raster: &Raster,
+        n: usize,
+        kmax: i32,
+        best: Candidate,
+        step: f64,
+    ) -> Matrix3<f64> {
+        let c = self.options.covariance_steps as i32;
+        let res = self.options.resolution;
+        let nk = 2 * kmax + 1;
+        let best_s = best.score as f64 / 255.0;
+        let (mut sw, mut su, mut sk) = (0.0, Vector3::zeros(), Matrix3::zeros());
+        for dk in -c..=c {
+            let k = best.k + dk;
+            if k < 0 || k >= nk {
+                continue;
+            }
+            for dx in -c..=c {
+                for dy in -c..=c {
+                    let v = score(
+                        &s.levels[0],
+                        raster,
+                        cells_of(s, k, n),
+                        best.dx + dx,
+                        best.dy + dy,
+                    ) as f64
+                        / 255.0;
+                    // N · (mean − best mean) = sum − best sum.
+                    let p = (v - best_s).min(0.0).exp();
+                    let u = Vector3::new(dx as f64 * res, dy as f64 * res, dk as f64 * step);
+                    sw += p;
+                    su += p * u;
+                    sk += p * u * u.transpose();
+                }
+            }
+        }
+        let mean = su / sw;
+        let mut cov = sk / sw - mean * mean.transpose();
+        cov[(0, 0)] += res * res / 12.0;
+        cov[(1, 1)] += res * res / 12.0;
+        cov[(2, 2)] += step * step / 12.0;
+        cov
+    }
+
+    /// The likelihood field of the reference points within range and its max-pooled
+    /// pyramid; `None` without such points.
+    fn rasterise(&self, reference: &Keyframe, s: &mut Scratch) -> Option<Raster> {
+        let o = &self.options;
+        let res = o.resolution;
+        let r2 = o.max_range * o.max_range;
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        let mut any = false;
+        for (&x, &y) in reference.x().iter().zip(reference.y()) {
+            if x * x + y * y <= r2 {
+                any = true;
+                x0 = x0.min(x);
+                y0 = y0.min(y);
+                x1 = x1.max(x);
+                y1 = y1.max(y);
+            }
+        }
+        if !any {
+            return None;
+        }
+        let radius = (3.0 * o.sigma / res).ceil() as i64;
+        // Zero cells below the data: a top-level block starting left of the raster
+        // holds no data.
+        let pad = (1i64 << (o.depth - 1)) + radius + 1;
+        let ox = x0 - pad as f64 * res;
+        let oy = y0 - pad as f64 * res;
+        let w = ((x1 - x0) / res).ceil() as usize + (pad + radius + 2) as usize;
+        let h = ((y1 - y0) / res).ceil() as usize + (pad + radius + 2) as usize;
+        let raster = Raster { ox, oy, w, h };
+        s.levels.resize_with(o.depth, Vec::new);
+        let base = &mut s.levels[0];
+        base.clear();
+        base.resize(w * h, 0);
+        let inv = -0.5 / (o.sigma * o.sigma);
+        // exp(−(cx² + cy²)/2σ²) = exp(−cx²/2σ²) · exp(−cy²/2σ²): one row and one
+        // column of factors per point.
+        let side = (2 * radius + 1) as usize;
+        let (mut fx, mut fy) = ([0.0f64; 64], [0.0f64; 64]);
+        let side = side.min(64);
+        for (&x, &y) in reference.x().iter().zip(reference.y()) {
+            if x * x + y * y > r2 {
+                continue;
+            }
+            let ci = floor_i32((x - ox) / res) as i64 - radius;
+            let cj = floor_i32((y - oy) / res) as i64 - radius;
+            for t in 0..side {
+                let cx = ox + ((ci + t as i64) as f64 + 0.5) * res - x;
+                let cy = oy + ((cj + t as i64) as f64 + 0.5) * res - y;
+                fx[t] = (cx * cx * inv).exp();
+                fy[t] = 255.0 * (cy * cy * inv).exp();
+            }
+            for (tj, &gy) in fy[..side].iter().enumerate() {
+                let j = cj + tj as i64;
+                if j < 0 || j >= h as i64 {
+                    continue;
+                }
+                let row = j as usize * w;
+                for (ti, &gx) in fx[..side].iter().enumerate() {
+                    let i = ci + ti as i64;
+                    if i < 0 || i >= w as i64 {
+                        continue;
+                    }
+                    let v = (gx * gy + 0.5) as u8;
+                    let cell = &mut base[row + i as usize];
+                    *cell = (*cell).max(v);
+                }
+            }
+        }
+        // Level l: max over [i, i + 2^l) × [j, j + 2^l), from level l − 1 by a row
+        // pass and a column pass with shift 2^(l−1).
+        for l in 1..o.depth {
+            let sh = 1usize << (l - 1);
+            let (lower, upper) = s.levels.split_at_mut(l);
+            let prev = &lower[l - 1];
+            let tmp = &mut s.tmp;
+            tmp.clear();
+            tmp.extend_from_slice(prev);
+            if sh < w {
+                for j in 0..h {
+                    let row = &prev[j * w..(j + 1) * w];
+                    let out = &mut tmp[j * w..(j + 1) * w - sh];
+                    for (t, &b) in out.iter_mut().zip(&row[sh..]) {
+                        *t = (*t).max(b);
+                    }
+                }
+            }
+            let cur = &mut upper[0];
+            cur.clear();
+            cur.extend_from_slice(tmp);
+            if sh < h {
+                let tail = &tmp[sh * w..];
+                for (t, &b) in cur[..(h - sh) * w].iter_mut().zip(tail) {
+                    *t = (*t).max(b);
+                }
+            }
+        }
+        Some(raster)
+    }
+}
+
+/// `⌊v⌋` as i32 (saturating), without the libm call `f64::floor` is on baseline x86-64.
+#[inline]
+fn floor_i32(v: f64) -> i32 {
+    let t = v as i32;
+    t - ((t as f64) > v) as i32
+}
+
+fn cells_of(s: &Scratch, k: i32, n: usize) -> &[[i32; 2]] {
+    &s.cells[k as usize * n..(k as usize + 1) * n]
+}
+
+/// Σ of `grid` at the cells shifted by (dx, dy); 0 outside.
+#[inline]
+fn score(grid: &[u8], r: &Raster, cells: &[[i32; 2]], dx: i32, dy: i32) -> u32 {
+    let (w, h) = (r.w as u32, r.h as u32);
+    let mut sum = 0u32;
+    for &[i, j] in cells {
+        let (x, y) = ((i + dx) as u32, (j + dy) as u32);
+        if x < w && y < h {
+            sum += grid[(y * w + x) as usize] as u32;
+        }
+    }
+    sum
+}
+
+impl ScanMatcher for Correlative {
+    fn name(&self) -> &str {
+        "correlative"
+    }
+
+    /// The search's best pose, assessed like every matcher (inlier ratio and
+    /// degeneracy from the point-to-line information), with the covariance of the
+    /// score surface; `residual` is the RMS nearest-point distance of the inliers.
+    fn align(
+        &self,
+        reference: &Keyframe,
+        current: &Keyframe,
+        initial: Pose2,
+    ) -> Result<Alignment, MatchError> {
+        let m = self.search(reference, current, initial)?;
+        let o = &self.options.local;
+        let (mut sum, mut cnt) = (0.0, 0usize);
+        for (_, _, d2) in nearest_pairs(reference, current, &m.pose, o.inlier_distance) {
+            sum += d2;
+            cnt += 1;
+        }
+        let residual = if cnt > 0 {
+            (sum / cnt as f64).sqrt()
+        } else {
+            0.0
+        };
+        let mut a = assess(reference, current, m.pose, 1, residual, o);
+        a.covariance = m.covariance;
+        Ok(a)
+    }
+}
