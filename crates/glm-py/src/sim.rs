@@ -118,7 +118,7 @@ pub fn simulate(
         .map_err(value_error)?;
     let mut scans = Vec::with_capacity(sim.scans.len());
     for (k, shot) in sim.scans.iter().enumerate() {
-        let scan = glm_extract::Scan::from_sim(shot, &sim.laser).map_err(value_error)?;
+        let scan = glm_eval::scan_from_sim(shot, &sim.laser).map_err(value_error)?;
         let mut s = LogScan::new(k, scan);
         s.pose = Some(shot.pose);
         s.odometry = Some(shot.odometry);
