@@ -8,8 +8,8 @@
 //! round trip) and the strings `"inf"`, `"-inf"`, `"nan"` as those floats.
 use glm_extract::{
     Clus, ClusOptions, EmExtractor, EmOptions, Extractor, HoughExtractor, HoughOptions, Iepf,
-    IepfOptions, LineTracking, LtOptions, RansacOptions, Rlf, SequentialRansac, Smsm, SmsmOptions,
-    Wsac, WsacGe, WsacGeOptions, WsacOptions,
+    IepfOptions, LineTracking, LtOptions, OptionsError, RansacOptions, Rlf, SequentialRansac, Smsm,
+    SmsmOptions, Wsac, WsacGe, WsacGeOptions, WsacOptions,
 };
 use serde::de::value::{MapDeserializer, SeqDeserializer};
 use serde::de::{DeserializeOwned, IntoDeserializer, Visitor};
@@ -42,53 +42,34 @@ pub fn build_extractor(method: &str, overrides: &Overrides) -> Result<Box<dyn Ex
     };
     let (clus, o) = clus;
     let boxed: Box<dyn Extractor> = match (inner, clus) {
-        ("lt", None) => Box::new(LineTracking::new(set(LtOptions::default(), &o, method)?)),
-        ("lt", Some(c)) => Box::new(Clus::new(
-            LineTracking::new(set(LtOptions::default(), &o, method)?),
-            c,
-        )),
-        ("iepf", None) => Box::new(Iepf::new(set(IepfOptions::default(), &o, method)?)),
-        ("rlf", None) => Box::new(Rlf::new(set(IepfOptions::default(), &o, method)?)),
-        ("smsm", None) => Box::new(Smsm::new(set(SmsmOptions::default(), &o, method)?)),
-        ("ht", None) => Box::new(HoughExtractor::new(set(
-            HoughOptions::default(),
-            &o,
-            method,
-        )?)),
-        ("ht", Some(c)) => Box::new(Clus::new(
+        ("lt", c) => boxed(LineTracking::new(set(LtOptions::default(), &o, method)?), c)?,
+        ("iepf", None) => boxed(Iepf::new(set(IepfOptions::default(), &o, method)?), None)?,
+        ("rlf", None) => boxed(Rlf::new(set(IepfOptions::default(), &o, method)?), None)?,
+        ("smsm", None) => boxed(Smsm::new(set(SmsmOptions::default(), &o, method)?), None)?,
+        ("ht", c) => boxed(
             HoughExtractor::new(set(HoughOptions::default(), &o, method)?),
             c,
-        )),
-        ("em", None) => Box::new(EmExtractor::new(set(EmOptions::default(), &o, method)?)),
-        ("em", Some(c)) => Box::new(Clus::new(
-            EmExtractor::new(set(EmOptions::default(), &o, method)?),
-            c,
-        )),
-        ("ransac", None) => Box::new(SequentialRansac::new(set(
-            RansacOptions::default(),
-            &o,
-            method,
-        )?)),
-        ("ransac", Some(c)) => Box::new(Clus::new(
+        )?,
+        ("em", c) => boxed(EmExtractor::new(set(EmOptions::default(), &o, method)?), c)?,
+        ("ransac", c) => boxed(
             SequentialRansac::new(set(RansacOptions::default(), &o, method)?),
             c,
-        )),
-        ("wsac", None) => Box::new(
-            Wsac::new(set(WsacOptions::default(), &o, method)?).map_err(|e| e.to_string())?,
-        ),
-        ("wsac-ge", None) => Box::new(
-            WsacGe::new(set(WsacGeOptions::default(), &o, method)?).map_err(|e| e.to_string())?,
-        ),
+        )?,
+        ("wsac", None) => boxed(Wsac::new(set(WsacOptions::default(), &o, method)?), None)?,
+        ("wsac-ge", None) => boxed(
+            WsacGe::new(set(WsacGeOptions::default(), &o, method)?),
+            None,
+        )?,
         (name @ ("wsac-ge/window" | "wsac-ge/no-penalty" | "wsac-ge/no-similar"), None) => {
             let preset = match name {
                 "wsac-ge/window" => WsacGe::window_ablation(),
                 "wsac-ge/no-penalty" => WsacGe::no_penalty_ablation(),
                 _ => WsacGe::no_similar_ablation(),
             };
-            Box::new(
-                WsacGe::named(name, set(*preset.options(), &o, method)?)
-                    .map_err(|e| e.to_string())?,
-            )
+            boxed(
+                WsacGe::named(name, set(*preset.options(), &o, method)?),
+                None,
+            )?
         }
         _ => {
             // Unknown names get the registry's message; known ones without options here
@@ -98,6 +79,19 @@ pub fn build_extractor(method: &str, overrides: &Overrides) -> Result<Box<dyn Ex
         }
     };
     Ok(boxed)
+}
+
+/// The extractor a fallible constructor built, wrapped in `Clus` when `clus` is set;
+/// an invalid option is an error naming its field.
+fn boxed<E: Extractor + 'static>(
+    built: Result<E, OptionsError>,
+    clus: Option<ClusOptions>,
+) -> Result<Box<dyn Extractor>, String> {
+    let inner = built.map_err(|e| e.to_string())?;
+    Ok(match clus {
+        None => Box::new(inner),
+        Some(c) => Box::new(Clus::new(inner, c).map_err(|e| e.to_string())?),
+    })
 }
 
 /// The default options of `method` as a JSON tree (`null` for ∞), with a `clus` entry
