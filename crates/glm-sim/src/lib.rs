@@ -19,6 +19,8 @@
 //! - [`Robot`], [`OdometryNoise`]: true pose plus noisy odometry.
 //! - [`Laser`], [`Case`]: the laser model with reading cases A/B/C.
 //! - [`Trajectory`], [`Plan`], [`Action`], [`Command`]: macros and waypoint paths.
+//! - [`Rig`], [`MountedLaser`], [`SonarRing`]: several mounted lasers and a sonar ring
+//!   ([`simulate_rig`] → [`RigShot`]; [`first_return`] inside a sonar cone).
 //! ## Simulation
 //! - [`simulate`], [`simulate_with_rng`], [`Simulator`] → [`Simulation`], [`SimScan`].
 //! - [`benchmark`]: the embedded office world of the thesis test ([`Benchmark`]).
@@ -27,14 +29,17 @@
 //! (`glm_io::write_dat_shot`, `glm_io::DatShotReader`).
 //! - `truth.json`: [`Truth`], [`TruthScan`], [`TruthWall`], [`PoseRecord`].
 //! ## Errors
-//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`TruthError`], [`SimError`].
+//! [`WorldError`], [`LaserError`], [`TrajectoryError`], [`TruthError`], [`SimError`],
+//! [`RigError`], [`SonarError`].
 #![warn(missing_docs)]
 
 mod benchmark;
 mod error;
 mod laser;
+mod rig;
 mod robot;
 mod simulate;
+mod sonar;
 mod trajectory;
 mod truth;
 mod world;
@@ -45,8 +50,10 @@ pub use benchmark::{
 };
 pub use error::{LaserError, SimError, TrajectoryError, TruthError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
+pub use rig::{MAX_RIG_LASERS, MountedLaser, Rig, RigError, RigShot, simulate_rig};
 pub use robot::{OdometryNoise, Robot};
 pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};
+pub use sonar::{MAX_SONARS, SonarError, SonarReading, SonarRing, first_return};
 pub use trajectory::{Action, Command, Plan, Trajectory};
 pub use truth::{PoseRecord, Truth, TruthScan, TruthWall};
 pub use world::{BeamFan, Hit, Wall, World};
