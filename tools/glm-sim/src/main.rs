@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use svg::{SvgOptions, SvgScan};
 
+mod serve;
 mod svg;
 
 #[derive(Parser)]
@@ -76,6 +77,21 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The graphical editor: a local web server (one page + a JSON API), see docs/simulator.md.
+    Serve {
+        /// Port (0: any free port; the address is printed on stdout).
+        #[arg(long, default_value_t = 8718)]
+        port: u16,
+        /// Address to bind; keep the default loopback unless you mean to expose it.
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// World file to open in the editor.
+        #[arg(long)]
+        world: Option<PathBuf>,
+        /// Open the page in the desktop's browser.
+        #[arg(long)]
+        open: bool,
+    },
 }
 
 fn main() {
@@ -126,6 +142,16 @@ fn run(cli: Cli) -> Result<()> {
             scan,
             out,
         } => render(&world, truth.as_deref(), scan, &out),
+        Cmd::Serve {
+            port,
+            bind,
+            world,
+            open,
+        } => serve::serve(serve::ServeOptions {
+            addr: std::net::SocketAddr::new(bind, port),
+            world: world.map(|p| p.display().to_string()),
+            open,
+        }),
     }
 }
 
