@@ -28,7 +28,7 @@ const S = {
   drag: null, poly: null, hover: null,
   planned: null, run: null, scan: 0, playing: null, runInputs: null,
 };
-window.glm = { state: S };
+window.glm = { state: S }; // read by the browser tests
 
 // ---------- errors and status ----------
 function showError(msg) { const e = $('error'); e.textContent = msg; e.hidden = false; }
@@ -606,6 +606,7 @@ $('play').onclick = () => {
 $('prev').onclick = () => showScan(S.scan - 1);
 $('next').onclick = () => showScan(S.scan + 1);
 $('scan-slider').oninput = () => showScan(Number($('scan-slider').value));
+window.glm.showScan = showScan;
 $('run').onclick = async () => {
   stopPlay(); clearError();
   const btn = $('run'); btn.disabled = true;

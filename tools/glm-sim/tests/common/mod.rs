@@ -1,6 +1,7 @@
 //! Test helpers: a `glm-sim serve` child process on an ephemeral port and a minimal
 //! HTTP/1.1 client (std only) for the API and WebDriver tests.
 #![allow(dead_code)]
+pub mod webdriver;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
@@ -62,8 +63,20 @@ pub fn http(method: &str, host: &str, path: &str, body: Option<&[u8]>) -> (u16, 
     s.write_all(head.as_bytes()).unwrap();
     // A server may answer (413) before reading a large body; ignore write errors.
     let _ = s.write_all(body);
+    // Read until the response is complete (Content-Length or the last chunk): some
+    // peers (chromedriver) keep the connection open despite `Connection: close`.
     let mut raw = Vec::new();
-    let _ = s.read_to_end(&mut raw);
+    let mut buf = [0u8; 65536];
+    loop {
+        if let Some(done) = complete(&raw) {
+            raw.truncate(done);
+            break;
+        }
+        match s.read(&mut buf) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => raw.extend_from_slice(&buf[..n]),
+        }
+    }
     let split = raw
         .windows(4)
         .position(|w| w == b"\r\n\r\n")
@@ -71,11 +84,41 @@ pub fn http(method: &str, host: &str, path: &str, body: Option<&[u8]>) -> (u16, 
     let head = String::from_utf8_lossy(&raw[..split]).to_string();
     let status: u16 = head.split(' ').nth(1).and_then(|c| c.parse().ok()).expect("status");
     let rest = &raw[split + 4..];
-    let chunked = head
-        .lines()
-        .any(|l| l.to_ascii_lowercase().starts_with("transfer-encoding:") && l.contains("chunked"));
-    let body = if chunked { dechunk(rest) } else { rest.to_vec() };
+    let body = if is_chunked(&head) { dechunk(rest) } else { rest.to_vec() };
     (status, body)
+}
+
+fn is_chunked(head: &str) -> bool {
+    head.lines()
+        .any(|l| l.to_ascii_lowercase().starts_with("transfer-encoding:") && l.contains("chunked"))
+}
+
+/// The length of a complete response in `raw`, or `None` while more is needed.
+fn complete(raw: &[u8]) -> Option<usize> {
+    let split = raw.windows(4).position(|w| w == b"\r\n\r\n")?;
+    let head = String::from_utf8_lossy(&raw[..split]).to_ascii_lowercase();
+    let body = split + 4;
+    if is_chunked(&head) {
+        // Complete once the zero-size chunk has been read.
+        let mut at = body;
+        loop {
+            let eol = raw[at..].windows(2).position(|w| w == b"\r\n")? + at;
+            let text = String::from_utf8_lossy(&raw[at..eol]);
+            let size = usize::from_str_radix(text.split(';').next()?.trim(), 16).ok()?;
+            if size == 0 {
+                return Some(raw.len());
+            }
+            at = eol + 2 + size + 2;
+            if at > raw.len() {
+                return None;
+            }
+        }
+    }
+    let len = head
+        .lines()
+        .find_map(|l| l.strip_prefix("content-length:").map(|v| v.trim().parse::<usize>()))?
+        .ok()?;
+    (raw.len() >= body + len).then_some(body + len)
 }
 
 fn dechunk(mut b: &[u8]) -> Vec<u8> {
