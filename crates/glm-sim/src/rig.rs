@@ -207,7 +207,8 @@ pub fn simulate_rig(
         .map(|i| rng_from_seed(scan_seed(seed, "laser", i)))
         .collect();
     let mut sonar_rng = rng_from_seed(scan_seed(seed, "sonar", 0));
-    let mut robot = Robot::new(trajectory.start(), trajectory.odometry()).map_err(SimError::from)?;
+    let mut robot =
+        Robot::new(trajectory.start(), trajectory.odometry()).map_err(SimError::from)?;
     let commands = trajectory.commands();
     let total = crate::trajectory::fire_count(&commands);
     let mut shots = Vec::with_capacity(total);
@@ -277,8 +278,8 @@ mod tests {
             sonar: Some(SonarRing::default()),
         };
         let shots = simulate_rig(&b.world, &b.trajectory, &two, 7, |_, _| {}).unwrap();
-        let one = simulate_rig(&b.world, &b.trajectory, &Rig::single(b.laser), 7, |_, _| {})
-            .unwrap();
+        let one =
+            simulate_rig(&b.world, &b.trajectory, &Rig::single(b.laser), 7, |_, _| {}).unwrap();
         assert_eq!(shots.len(), 350);
         for (s, o) in shots.iter().zip(&one) {
             // Laser 0 is unchanged by the extra sensors.
@@ -289,7 +290,9 @@ mod tests {
             assert_eq!(s.lasers[1].pose, pose);
             for k in [0, 180, 360] {
                 let a = pose.theta() + s.lasers[1].angles[k];
-                let hit = b.world.cast_ray(glm_fit::Point2::new(pose.x(), pose.y()), a);
+                let hit = b
+                    .world
+                    .cast_ray(glm_fit::Point2::new(pose.x(), pose.y()), a);
                 let expect = hit.map_or(32.0, |h| h.distance.min(32.0));
                 assert!((s.lasers[1].ranges[k] - expect).abs() < 1e-9);
             }
@@ -322,6 +325,12 @@ mod tests {
                 ..Default::default()
             }),
         };
-        assert!(bad_sonar.validate().unwrap_err().to_string().contains("count"));
+        assert!(
+            bad_sonar
+                .validate()
+                .unwrap_err()
+                .to_string()
+                .contains("count")
+        );
     }
 }

@@ -291,7 +291,10 @@ mod tests {
                 sampled = sampled.min(h.distance);
             }
         }
-        assert!(sampled >= d - 1e-12 && sampled - d < 1e-4, "{sampled} vs {d}");
+        assert!(
+            sampled >= d - 1e-12 && sampled - d < 1e-4,
+            "{sampled} vs {d}"
+        );
     }
 
     #[test]
@@ -313,7 +316,12 @@ mod tests {
             ..Default::default()
         };
         let mut out = Vec::new();
-        ring.fire_into(&world, &Pose2::identity(), &mut glm_fit::rng_from_seed(2), &mut out);
+        ring.fire_into(
+            &world,
+            &Pose2::identity(),
+            &mut glm_fit::rng_from_seed(2),
+            &mut out,
+        );
         assert_eq!(out[0].range, 0.5);
         assert_eq!(out[0].hit, None);
     }
@@ -326,8 +334,14 @@ mod tests {
             SonarRing { count: 5000, ..ok },
             SonarRing { radius: -1.0, ..ok },
             SonarRing { cone: 0.0, ..ok },
-            SonarRing { sigma: f64::NAN, ..ok },
-            SonarRing { max_range: 0.0, ..ok },
+            SonarRing {
+                sigma: f64::NAN,
+                ..ok
+            },
+            SonarRing {
+                max_range: 0.0,
+                ..ok
+            },
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }

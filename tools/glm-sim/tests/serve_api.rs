@@ -25,17 +25,29 @@ fn cli_benchmark(seed: u64) -> tempfile::TempDir {
 #[test]
 fn page_and_assets_are_embedded_and_self_contained() {
     let s = Server::start(&[]);
-    for (path, needle) in [("/", "<canvas"), ("/app.js", "api/run"), ("/app.css", "#canvas")] {
+    for (path, needle) in [
+        ("/", "<canvas"),
+        ("/app.js", "api/run"),
+        ("/app.css", "#canvas"),
+    ] {
         let (status, body) = http("GET", s.host(), path, None);
         let text = String::from_utf8(body).unwrap();
         assert_eq!(status, 200, "{path}");
         assert!(text.contains(needle), "{path} lacks {needle}");
         // No external network resources.
-        assert!(!text.contains("http://") && !text.contains("https://"), "{path} links outside");
+        assert!(
+            !text.contains("http://") && !text.contains("https://"),
+            "{path} links outside"
+        );
     }
     let (status, info) = json("GET", s.host(), "/api/info", &Value::Null);
     assert_eq!(status, 200);
-    let names: Vec<&str> = info["extractors"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    let names: Vec<&str> = info["extractors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
     assert_eq!(names, glm_extract::names());
     assert_eq!(info["limits"]["scans"], 5000);
     let (status, w) = json("GET", s.host(), "/api/world", &Value::Null);
@@ -49,9 +61,17 @@ fn exports_match_the_cli_byte_for_byte_and_the_run_streams_progress() {
     let cli = cli_benchmark(7);
     let body = req.to_string();
     for file in ["truth.json", "scans.dat"] {
-        let (status, bytes) = http("POST", s.host(), &format!("/api/export/{file}"), Some(body.as_bytes()));
+        let (status, bytes) = http(
+            "POST",
+            s.host(),
+            &format!("/api/export/{file}"),
+            Some(body.as_bytes()),
+        );
         assert_eq!(status, 200, "{file}");
-        assert!(bytes == std::fs::read(cli.path().join(file)).unwrap(), "{file} differs from the CLI's");
+        assert!(
+            bytes == std::fs::read(cli.path().join(file)).unwrap(),
+            "{file} differs from the CLI's"
+        );
     }
     let mut r = req.clone();
     r["extractor"] = json!("iepf");
@@ -64,7 +84,11 @@ fn exports_match_the_cli_byte_for_byte_and_the_run_streams_progress() {
         .collect();
     let (last, progress) = lines.split_last().unwrap();
     assert!(progress.len() >= 10, "progress lines: {}", progress.len());
-    let done: Vec<u64> = progress.iter().filter(|p| p["progress"]["phase"] == "simulate").map(|p| p["progress"]["done"].as_u64().unwrap()).collect();
+    let done: Vec<u64> = progress
+        .iter()
+        .filter(|p| p["progress"]["phase"] == "simulate")
+        .map(|p| p["progress"]["done"].as_u64().unwrap())
+        .collect();
     assert!(done.windows(2).all(|w| w[0] < w[1]) && done.last() == Some(&350));
     let result = &last["result"];
     assert_eq!(result["scans"], 350);
@@ -77,9 +101,17 @@ fn exports_match_the_cli_byte_for_byte_and_the_run_streams_progress() {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, 7).unwrap();
     for k in [0, 200, 349] {
-        let ranges: Vec<f64> = shots[k]["lasers"][0]["ranges"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let ranges: Vec<f64> = shots[k]["lasers"][0]["ranges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
         assert_eq!(ranges, sim.scans[k].ranges);
-        assert!(!shots[k]["lines"].as_array().unwrap().is_empty(), "scan {k} has no lines");
+        assert!(
+            !shots[k]["lines"].as_array().unwrap().is_empty(),
+            "scan {k} has no lines"
+        );
     }
 }
 
@@ -94,7 +126,12 @@ fn invalid_input_gets_a_4xx_json_error_and_the_server_keeps_serving() {
         assert!(v["error"].as_str().unwrap().contains(has), "{v}");
     };
     // Zero-length wall.
-    let (st, v) = json("POST", h, "/api/world", &json!({"walls": [{"label": 0, "x0": 1, "y0": 1, "x1": 1, "y1": 1}]}));
+    let (st, v) = json(
+        "POST",
+        h,
+        "/api/world",
+        &json!({"walls": [{"label": 0, "x0": 1, "y0": 1, "x1": 1, "y1": 1}]}),
+    );
     expect(st, &v, "world", "zero length");
     // NaN cannot be written in JSON: a bad-JSON 400.
     let (st, bytes) = http("POST", h, "/api/laser", Some(b"{\"angle_min\": NaN}"));
@@ -117,7 +154,8 @@ fn invalid_input_gets_a_4xx_json_error_and_the_server_keeps_serving() {
     let (st, v) = json("POST", h, "/api/run", &r);
     expect(st, &v, "extractor", "unknown extractor");
     let mut r = req.clone();
-    r["robot"] = json!({"lasers": [{"mount": {"x": 0, "y": 0, "theta": 0}, "laser": req["laser"]}]});
+    r["robot"] =
+        json!({"lasers": [{"mount": {"x": 0, "y": 0, "theta": 0}, "laser": req["laser"]}]});
     let (st, v) = json("POST", h, "/api/run", &r);
     expect(st, &v, "request", "not both");
     let mut r = req.clone();
@@ -171,8 +209,16 @@ fn a_robot_with_two_lasers_and_a_sonar_ring() {
                    {"mount": {"x": -0.3, "y": 0, "theta": std::f64::consts::PI}, "laser": rear}],
         "sonar": {"count": 12, "radius": 0.2, "cone": 0.3, "sigma": 0.01, "max_range": 5}});
     let (st, v) = json("POST", s.host(), "/api/robot", &req["robot"]);
-    assert_eq!((st, &v["beams"], &v["sonars"]), (200, &json!([361, 181]), &json!(12)));
-    let (st, bytes) = http("POST", s.host(), "/api/run", Some(req.to_string().as_bytes()));
+    assert_eq!(
+        (st, &v["beams"], &v["sonars"]),
+        (200, &json!([361, 181]), &json!(12))
+    );
+    let (st, bytes) = http(
+        "POST",
+        s.host(),
+        "/api/run",
+        Some(req.to_string().as_bytes()),
+    );
     assert_eq!(st, 200);
     let text = String::from_utf8(bytes).unwrap();
     let result: Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
@@ -181,9 +227,18 @@ fn a_robot_with_two_lasers_and_a_sonar_ring() {
     assert_eq!(shot["lasers"][1]["ranges"].as_array().unwrap().len(), 181);
     let sonar = shot["sonar"].as_array().unwrap();
     assert_eq!(sonar.len(), 12);
-    assert!(sonar.iter().all(|r| (0.0..=5.0).contains(&r.as_f64().unwrap())));
+    assert!(
+        sonar
+            .iter()
+            .all(|r| (0.0..=5.0).contains(&r.as_f64().unwrap()))
+    );
     // Laser 0's files are the single-laser run's.
-    let (_, truth) = http("POST", s.host(), "/api/export/truth.json", Some(req.to_string().as_bytes()));
+    let (_, truth) = http(
+        "POST",
+        s.host(),
+        "/api/export/truth.json",
+        Some(req.to_string().as_bytes()),
+    );
     let cli = cli_benchmark(7);
     assert!(truth == std::fs::read(cli.path().join("truth.json")).unwrap());
 }
@@ -192,7 +247,11 @@ fn a_robot_with_two_lasers_and_a_sonar_ring() {
 fn serve_opens_a_world_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("w.json");
-    std::fs::write(&path, r#"{"walls": [{"label": 3, "x0": 0, "y0": 0, "x1": 2, "y1": 0, "name": "south"}]}"#).unwrap();
+    std::fs::write(
+        &path,
+        r#"{"walls": [{"label": 3, "x0": 0, "y0": 0, "x1": 2, "y1": 0, "name": "south"}]}"#,
+    )
+    .unwrap();
     let s = Server::start(&["--world", path.to_str().unwrap()]);
     let (st, v) = json("GET", s.host(), "/api/world", &Value::Null);
     assert_eq!(st, 200);

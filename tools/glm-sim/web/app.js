@@ -209,6 +209,15 @@ function draw() {
   ctx.strokeStyle = '#9aa6b2'; ctx.setLineDash([6, 4]);
   line(0, 0, S.env.w, 0); line(S.env.w, 0, S.env.w, S.env.h); line(S.env.w, S.env.h, 0, S.env.h); line(0, S.env.h, 0, 0);
   ctx.setLineDash([]);
+  // Walls.
+  ctx.font = '10px system-ui';
+  S.walls.forEach((w, i) => {
+    const sel = i === S.selected;
+    ctx.strokeStyle = sel ? '#f08c00' : (S.run ? '#5d6873' : '#1d232b'); ctx.lineWidth = sel ? 4 : 2.2;
+    line(w.x0, w.y0, w.x1, w.y1);
+    if (S.view.scale > 25) { ctx.fillStyle = '#6b7580'; const a = toScreen((w.x0 + w.x1) / 2, (w.y0 + w.y1) / 2); ctx.fillText(String(w.label), a[0] + 3, a[1] - 3); }
+    if (sel) { ctx.fillStyle = '#f08c00'; dot(w.x0, w.y0, 5); dot(w.x1, w.y1, 5); }
+  });
   // Planned trajectory.
   if (S.planned) {
     ctx.strokeStyle = 'rgba(47,111,208,0.55)'; ctx.lineWidth = 1.5;
@@ -225,15 +234,6 @@ function draw() {
   }
   // Scan of the run.
   drawScan();
-  // Walls.
-  ctx.font = '10px system-ui';
-  S.walls.forEach((w, i) => {
-    const sel = i === S.selected;
-    ctx.strokeStyle = sel ? '#f08c00' : '#1d232b'; ctx.lineWidth = sel ? 4 : 2.2;
-    line(w.x0, w.y0, w.x1, w.y1);
-    if (S.view.scale > 25) { ctx.fillStyle = '#6b7580'; const a = toScreen((w.x0 + w.x1) / 2, (w.y0 + w.y1) / 2); ctx.fillText(String(w.label), a[0] + 3, a[1] - 3); }
-    if (sel) { ctx.fillStyle = '#f08c00'; dot(w.x0, w.y0, 5); dot(w.x1, w.y1, 5); }
-  });
   // Line or polygon in progress.
   ctx.strokeStyle = '#2f6fd0'; ctx.lineWidth = 2; ctx.setLineDash([5, 3]);
   if (S.drag && S.drag.kind === 'line') line(S.drag.a[0], S.drag.a[1], S.drag.b[0], S.drag.b[1]);
@@ -274,7 +274,7 @@ function drawScan() {
       ctx.closePath(); ctx.fill(); ctx.stroke();
     });
   }
-  ctx.strokeStyle = '#c62828'; ctx.lineWidth = 3;
+  ctx.strokeStyle = 'rgba(211,32,32,0.9)'; ctx.lineWidth = 3.5; ctx.lineCap = 'round';
   for (const l of shot.lines) line(l[0], l[1], l[2], l[3]);
   robotGlyph(shot.robot[0], shot.robot[1], shot.robot[2], '#0b5d2c');
 }

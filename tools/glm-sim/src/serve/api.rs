@@ -56,8 +56,13 @@ pub(crate) async fn info(State(state): State<Arc<AppState>>) -> Json<Value> {
 /// `GET /api/benchmark`: the embedded files, as the page loads them.
 pub(crate) async fn benchmark() -> Result<Json<Value>, ApiError> {
     let parse = |text: &str| {
-        serde_json::from_str::<Value>(text)
-            .map_err(|e| ApiError::new(axum::http::StatusCode::INTERNAL_SERVER_ERROR, "benchmark", e.to_string()))
+        serde_json::from_str::<Value>(text).map_err(|e| {
+            ApiError::new(
+                axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+                "benchmark",
+                e.to_string(),
+            )
+        })
     };
     Ok(Json(json!({
         "world": parse(glm_sim::OFFICE_WORLD_JSON)?,
@@ -130,7 +135,10 @@ pub(crate) fn parse_trajectory(v: &Value, limits: &Limits) -> Result<Trajectory,
     let over = || {
         ApiError::invalid(
             "trajectory",
-            format!("the trajectory fires more than {} scans, the editor's limit", limits.scans),
+            format!(
+                "the trajectory fires more than {} scans, the editor's limit",
+                limits.scans
+            ),
         )
     };
     if planned > 4.0 * limits.scans as f64 + 1000.0 {
@@ -174,12 +182,16 @@ pub(crate) async fn validate_world(
     })))
 }
 
-pub(crate) async fn validate_laser(body: Result<Bytes, BytesRejection>) -> Result<Json<Value>, ApiError> {
+pub(crate) async fn validate_laser(
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Json<Value>, ApiError> {
     let laser = parse_laser(&parse_body(body)?)?;
     Ok(Json(json!({"ok": true, "beams": laser.beam_count()})))
 }
 
-pub(crate) async fn validate_robot(body: Result<Bytes, BytesRejection>) -> Result<Json<Value>, ApiError> {
+pub(crate) async fn validate_robot(
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Json<Value>, ApiError> {
     let rig = parse_robot(&parse_body(body)?)?;
     let beams: Vec<usize> = rig.lasers.iter().map(|m| m.laser.beam_count()).collect();
     Ok(Json(json!({
@@ -195,5 +207,7 @@ pub(crate) async fn validate_trajectory(
 ) -> Result<Json<Value>, ApiError> {
     let t = parse_trajectory(&parse_body(body)?, &state.limits)?;
     let (shots, path) = planned_poses(&t);
-    Ok(Json(json!({"ok": true, "scans": shots.len(), "shots": shots, "path": path})))
+    Ok(Json(
+        json!({"ok": true, "scans": shots.len(), "shots": shots, "path": path}),
+    ))
 }

@@ -112,21 +112,34 @@ pub(crate) fn router(initial_world: Option<Value>) -> Router {
         limits,
     });
     Router::new()
-        .route("/", get(|| async { page(INDEX_HTML, "text/html; charset=utf-8") }))
-        .route("/index.html", get(|| async { page(INDEX_HTML, "text/html; charset=utf-8") }))
-        .route("/app.js", get(|| async { page(APP_JS, "text/javascript; charset=utf-8") }))
-        .route("/app.css", get(|| async { page(APP_CSS, "text/css; charset=utf-8") }))
+        .route(
+            "/",
+            get(|| async { page(INDEX_HTML, "text/html; charset=utf-8") }),
+        )
+        .route(
+            "/index.html",
+            get(|| async { page(INDEX_HTML, "text/html; charset=utf-8") }),
+        )
+        .route(
+            "/app.js",
+            get(|| async { page(APP_JS, "text/javascript; charset=utf-8") }),
+        )
+        .route(
+            "/app.css",
+            get(|| async { page(APP_CSS, "text/css; charset=utf-8") }),
+        )
         .route("/api/info", get(api::info))
         .route("/api/benchmark", get(api::benchmark))
-        .route("/api/world", get(initial_world_route).post(api::validate_world))
+        .route(
+            "/api/world",
+            get(initial_world_route).post(api::validate_world),
+        )
         .route("/api/laser", post(api::validate_laser))
         .route("/api/robot", post(api::validate_robot))
         .route("/api/trajectory", post(api::validate_trajectory))
         .route("/api/run", post(run::run))
         .route("/api/export/{file}", post(run::export))
-        .fallback(|| async {
-            ApiError::new(StatusCode::NOT_FOUND, "request", "no such route")
-        })
+        .fallback(|| async { ApiError::new(StatusCode::NOT_FOUND, "request", "no such route") })
         .layer(DefaultBodyLimit::max(limits.body_bytes))
         .with_state(state)
 }
@@ -151,7 +164,8 @@ fn page(text: &'static str, mime: &'static str) -> Response {
 pub fn serve(options: ServeOptions) -> Result<()> {
     let initial = match &options.world {
         Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
             let world = glm_sim::World::from_json(&text).with_context(|| path.to_string())?;
             Some(serde_json::from_str::<Value>(&world.to_json())?)
         }
@@ -185,7 +199,11 @@ pub fn serve(options: ServeOptions) -> Result<()> {
 
 /// Opens `url` with the desktop's opener; a missing opener is only a warning.
 fn open_browser(url: &str) {
-    let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+    let opener = if cfg!(target_os = "macos") {
+        "open"
+    } else {
+        "xdg-open"
+    };
     match std::process::Command::new(opener).arg(url).spawn() {
         Ok(_) => tracing::info!("opened {url} with {opener}"),
         Err(e) => eprintln!("glm-sim serve: cannot run {opener} ({e}); open {url} by hand"),

@@ -30,23 +30,40 @@ struct RunRequest {
 }
 
 fn parse_request(v: &Value, state: &AppState) -> Result<RunRequest, ApiError> {
-    let obj = v
-        .as_object()
-        .ok_or_else(|| ApiError::new(StatusCode::BAD_REQUEST, "request", "the body must be a JSON object"))?;
+    let obj = v.as_object().ok_or_else(|| {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "request",
+            "the body must be a JSON object",
+        )
+    })?;
     for key in obj.keys() {
         if !["world", "trajectory", "laser", "robot", "seed", "extractor"].contains(&key.as_str()) {
-            return Err(ApiError::new(StatusCode::BAD_REQUEST, "request", format!("unknown field {key:?}")));
+            return Err(ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "request",
+                format!("unknown field {key:?}"),
+            ));
         }
     }
     let need = |k: &str| {
-        obj.get(k)
-            .ok_or_else(|| ApiError::new(StatusCode::BAD_REQUEST, "request", format!("missing field {k:?}")))
+        obj.get(k).ok_or_else(|| {
+            ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "request",
+                format!("missing field {k:?}"),
+            )
+        })
     };
     let world = parse_world(need("world")?, &state.limits)?;
     let trajectory = parse_trajectory(need("trajectory")?, &state.limits)?;
     let rig = match (obj.get("laser"), obj.get("robot")) {
         (Some(_), Some(_)) => {
-            return Err(ApiError::new(StatusCode::BAD_REQUEST, "request", "give \"laser\" or \"robot\", not both"));
+            return Err(ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "request",
+                "give \"laser\" or \"robot\", not both",
+            ));
         }
         (Some(l), None) => Rig::single(parse_laser(l)?),
         (None, Some(r)) => parse_robot(r)?,
@@ -54,18 +71,24 @@ fn parse_request(v: &Value, state: &AppState) -> Result<RunRequest, ApiError> {
     };
     let seed = match obj.get("seed") {
         None => glm_sim::BENCHMARK_SEED,
-        Some(s) => s
-            .as_u64()
-            .ok_or_else(|| ApiError::invalid("seed", "the seed must be an integer in 0 ..= 2^64 − 1"))?,
+        Some(s) => s.as_u64().ok_or_else(|| {
+            ApiError::invalid("seed", "the seed must be an integer in 0 ..= 2^64 − 1")
+        })?,
     };
     let extractor = match obj.get("extractor") {
         None | Some(Value::Null) => None,
         Some(Value::String(name)) if name.is_empty() || name == "none" => None,
         Some(Value::String(name)) => {
-            glm_extract::extractor(name).map_err(|e| ApiError::invalid("extractor", e.to_string()))?;
+            glm_extract::extractor(name)
+                .map_err(|e| ApiError::invalid("extractor", e.to_string()))?;
             Some(name.clone())
         }
-        Some(_) => return Err(ApiError::invalid("extractor", "the extractor must be a name")),
+        Some(_) => {
+            return Err(ApiError::invalid(
+                "extractor",
+                "the extractor must be a name",
+            ));
+        }
     };
     let scans = trajectory.scan_count();
     let beams: usize = rig.lasers.iter().map(|m| m.laser.beam_count()).sum();
@@ -89,12 +112,19 @@ fn parse_request(v: &Value, state: &AppState) -> Result<RunRequest, ApiError> {
 }
 
 fn permit(state: &AppState) -> Result<OwnedSemaphorePermit, ApiError> {
-    Arc::clone(&state.runs)
-        .try_acquire_owned()
-        .map_err(|_| ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "run", "the server is busy with other runs; try again"))
+    Arc::clone(&state.runs).try_acquire_owned().map_err(|_| {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "run",
+            "the server is busy with other runs; try again",
+        )
+    })
 }
 
-fn simulate(req: &RunRequest, progress: impl FnMut(usize, usize)) -> Result<Vec<RigShot>, ApiError> {
+fn simulate(
+    req: &RunRequest,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<RigShot>, ApiError> {
     glm_sim::simulate_rig(&req.world, &req.trajectory, &req.rig, req.seed, progress)
         .map_err(|e| ApiError::invalid("run", e.to_string()))
 }
@@ -120,12 +150,16 @@ pub(crate) async fn run(
             if done == total || done >= *last + step {
                 *last = done;
                 // A closed channel (the page went away) just drops the lines.
-                let _ = tx.blocking_send(line(json!({"progress": {"phase": phase, "done": done, "total": total}})));
+                let _ = tx.blocking_send(line(
+                    json!({"progress": {"phase": phase, "done": done, "total": total}}),
+                ));
             }
         };
         let mut last = 0;
         let out = match simulate(&req, |d, t| send_progress("simulate", d, t, &mut last)) {
-            Ok(shots) => result_json(&req, &shots, |d, t, last: &mut usize| send_progress("extract", d, t, last)),
+            Ok(shots) => result_json(&req, &shots, |d, t, last: &mut usize| {
+                send_progress("extract", d, t, last)
+            }),
             Err(e) => json!({"error": e.message, "part": e.part}),
         };
         let _ = tx.blocking_send(line(out));
@@ -134,7 +168,10 @@ pub(crate) async fn run(
         rx.recv().await.map(|b| (Ok::<Bytes, Infallible>(b), rx))
     });
     Ok((
-        [(header::CONTENT_TYPE, "application/x-ndjson"), (header::CACHE_CONTROL, "no-store")],
+        [
+            (header::CONTENT_TYPE, "application/x-ndjson"),
+            (header::CACHE_CONTROL, "no-store"),
+        ],
         Body::from_stream(stream),
     )
         .into_response())
@@ -152,7 +189,10 @@ fn result_json(
     mut progress: impl FnMut(usize, usize, &mut usize),
 ) -> Value {
     let primary = req.rig.lasers[0].laser;
-    let extractor = req.extractor.as_deref().and_then(|n| glm_extract::extractor(n).ok());
+    let extractor = req
+        .extractor
+        .as_deref()
+        .and_then(|n| glm_extract::extractor(n).ok());
     let geometry = ScanGeometry {
         angle_min: primary.angle_min,
         angle_increment: primary.resolution,
@@ -214,7 +254,11 @@ pub(crate) async fn export(
     body: Result<Bytes, BytesRejection>,
 ) -> Result<Response, ApiError> {
     if file != "scans.dat" && file != "truth.json" {
-        return Err(ApiError::new(StatusCode::NOT_FOUND, "request", format!("no export {file:?}; try scans.dat or truth.json")));
+        return Err(ApiError::new(
+            StatusCode::NOT_FOUND,
+            "request",
+            format!("no export {file:?}; try scans.dat or truth.json"),
+        ));
     }
     let is_truth = file == "truth.json";
     let req = parse_request(&parse_body(body)?, &state)?;
@@ -225,7 +269,10 @@ pub(crate) async fn export(
         let sim = Simulation {
             seed: req.seed,
             laser: req.rig.lasers[0].laser,
-            scans: shots.into_iter().map(|mut s| s.lasers.swap_remove(0)).collect(),
+            scans: shots
+                .into_iter()
+                .map(|mut s| s.lasers.swap_remove(0))
+                .collect(),
         };
         if is_truth {
             return Ok(Truth::new(&req.world, &sim).to_json().into_bytes());
@@ -233,8 +280,9 @@ pub(crate) async fn export(
         let mut dat = Vec::new();
         let format = glm_io::DatFormat::default();
         for s in &sim.scans {
-            glm_io::write_dat_shot(&mut dat, &s.pose, &s.angles, &s.ranges, &format)
-                .map_err(|e| ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "export", e.to_string()))?;
+            glm_io::write_dat_shot(&mut dat, &s.pose, &s.angles, &s.ranges, &format).map_err(
+                |e| ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "export", e.to_string()),
+            )?;
         }
         Ok(dat)
     })
@@ -247,7 +295,10 @@ pub(crate) async fn export(
     };
     let disposition = format!("attachment; filename=\"{name}\"");
     Ok((
-        [(header::CONTENT_TYPE, mime.to_string()), (header::CONTENT_DISPOSITION, disposition)],
+        [
+            (header::CONTENT_TYPE, mime.to_string()),
+            (header::CONTENT_DISPOSITION, disposition),
+        ],
         bytes,
     )
         .into_response())

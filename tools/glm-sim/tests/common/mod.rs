@@ -82,9 +82,17 @@ pub fn http(method: &str, host: &str, path: &str, body: Option<&[u8]>) -> (u16, 
         .position(|w| w == b"\r\n\r\n")
         .unwrap_or_else(|| panic!("no header end in {:?}", String::from_utf8_lossy(&raw)));
     let head = String::from_utf8_lossy(&raw[..split]).to_string();
-    let status: u16 = head.split(' ').nth(1).and_then(|c| c.parse().ok()).expect("status");
+    let status: u16 = head
+        .split(' ')
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .expect("status");
     let rest = &raw[split + 4..];
-    let body = if is_chunked(&head) { dechunk(rest) } else { rest.to_vec() };
+    let body = if is_chunked(&head) {
+        dechunk(rest)
+    } else {
+        rest.to_vec()
+    };
     (status, body)
 }
 
@@ -116,19 +124,20 @@ fn complete(raw: &[u8]) -> Option<usize> {
     }
     let len = head
         .lines()
-        .find_map(|l| l.strip_prefix("content-length:").map(|v| v.trim().parse::<usize>()))?
+        .find_map(|l| {
+            l.strip_prefix("content-length:")
+                .map(|v| v.trim().parse::<usize>())
+        })?
         .ok()?;
     (raw.len() >= body + len).then_some(body + len)
 }
 
 fn dechunk(mut b: &[u8]) -> Vec<u8> {
     let mut out = Vec::new();
-    loop {
-        let Some(eol) = b.windows(2).position(|w| w == b"\r\n") else {
-            break;
-        };
+    while let Some(eol) = b.windows(2).position(|w| w == b"\r\n") {
         let size_text = String::from_utf8_lossy(&b[..eol]);
-        let size = usize::from_str_radix(size_text.split(';').next().unwrap().trim(), 16).unwrap_or(0);
+        let size =
+            usize::from_str_radix(size_text.split(';').next().unwrap().trim(), 16).unwrap_or(0);
         if size == 0 {
             break;
         }
@@ -140,9 +149,18 @@ fn dechunk(mut b: &[u8]) -> Vec<u8> {
 }
 
 /// `http` with a JSON body and a JSON answer.
-pub fn json(method: &str, host: &str, path: &str, body: &serde_json::Value) -> (u16, serde_json::Value) {
+pub fn json(
+    method: &str,
+    host: &str,
+    path: &str,
+    body: &serde_json::Value,
+) -> (u16, serde_json::Value) {
     let (status, bytes) = http(method, host, path, Some(body.to_string().as_bytes()));
-    let v = serde_json::from_slice(&bytes)
-        .unwrap_or_else(|e| panic!("{path}: not JSON ({e}): {}", String::from_utf8_lossy(&bytes)));
+    let v = serde_json::from_slice(&bytes).unwrap_or_else(|e| {
+        panic!(
+            "{path}: not JSON ({e}): {}",
+            String::from_utf8_lossy(&bytes)
+        )
+    });
     (status, v)
 }

@@ -39,7 +39,12 @@ pub struct Browser {
 impl Browser {
     /// Starts chromedriver and a headless chromium session with a fresh profile that
     /// downloads into `downloads`.
-    pub fn start(chromium: &Path, chromedriver: &Path, profile: &Path, downloads: &Path) -> Browser {
+    pub fn start(
+        chromium: &Path,
+        chromedriver: &Path,
+        profile: &Path,
+        downloads: &Path,
+    ) -> Browser {
         let port = std::net::TcpListener::bind("127.0.0.1:0")
             .unwrap()
             .local_addr()
@@ -54,7 +59,10 @@ impl Browser {
         let host = format!("127.0.0.1:{port}");
         let t0 = Instant::now();
         while std::net::TcpStream::connect(&host).is_err() {
-            assert!(t0.elapsed() < Duration::from_secs(20), "chromedriver did not start");
+            assert!(
+                t0.elapsed() < Duration::from_secs(20),
+                "chromedriver did not start"
+            );
             std::thread::sleep(Duration::from_millis(50));
         }
         let args = [
@@ -105,8 +113,17 @@ impl Browser {
     /// One WebDriver command on the session; panics on a WebDriver error.
     pub fn cmd(&self, method: &str, path: &str, body: Value) -> Value {
         let url = format!("/session/{}/{path}", self.session);
-        let payload = if method == "GET" { None } else { Some(body.to_string()) };
-        let (status, bytes) = http(method, &self.host, &url, payload.as_deref().map(str::as_bytes));
+        let payload = if method == "GET" {
+            None
+        } else {
+            Some(body.to_string())
+        };
+        let (status, bytes) = http(
+            method,
+            &self.host,
+            &url,
+            payload.as_deref().map(str::as_bytes),
+        );
         let v: Value = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
         assert_eq!(status, 200, "{method} {path}: {v}");
         v["value"].clone()
@@ -118,11 +135,19 @@ impl Browser {
 
     /// Runs `script` (a function body; `arguments` holds `args`) and returns its value.
     pub fn js(&self, script: &str, args: Value) -> Value {
-        self.cmd("POST", "execute/sync", json!({"script": script, "args": args}))
+        self.cmd(
+            "POST",
+            "execute/sync",
+            json!({"script": script, "args": args}),
+        )
     }
 
     pub fn find(&self, css: &str) -> String {
-        let v = self.cmd("POST", "element", json!({"using": "css selector", "value": css}));
+        let v = self.cmd(
+            "POST",
+            "element",
+            json!({"using": "css selector", "value": css}),
+        );
         v[ELEMENT].as_str().unwrap().to_string()
     }
 
@@ -153,7 +178,11 @@ impl Browser {
             a.push(json!({"type": "keyDown", "value": k}));
             a.push(json!({"type": "keyUp", "value": k}));
         }
-        self.cmd("POST", "actions", json!({"actions": [{"type": "key", "id": "kbd", "actions": a}]}));
+        self.cmd(
+            "POST",
+            "actions",
+            json!({"actions": [{"type": "key", "id": "kbd", "actions": a}]}),
+        );
     }
 
     /// Polls `script` until it returns a truthy value (returned), or panics after `secs`.
@@ -161,13 +190,15 @@ impl Browser {
         let t0 = Instant::now();
         loop {
             let v = self.js(script, json!([]));
-            let truthy = !matches!(&v, Value::Null | Value::Bool(false))
-                && v != json!("")
-                && v != json!(0);
+            let truthy =
+                !matches!(&v, Value::Null | Value::Bool(false)) && v != json!("") && v != json!(0);
             if truthy {
                 return v;
             }
-            assert!(t0.elapsed() < Duration::from_secs(secs), "timed out waiting for {what}");
+            assert!(
+                t0.elapsed() < Duration::from_secs(secs),
+                "timed out waiting for {what}"
+            );
             std::thread::sleep(Duration::from_millis(50));
         }
     }
@@ -181,7 +212,12 @@ impl Browser {
 
 impl Drop for Browser {
     fn drop(&mut self) {
-        let _ = http("DELETE", &self.host, &format!("/session/{}", self.session), None);
+        let _ = http(
+            "DELETE",
+            &self.host,
+            &format!("/session/{}", self.session),
+            None,
+        );
         let _ = self.driver.kill();
         let _ = self.driver.wait();
     }
