@@ -213,6 +213,48 @@ fn the_editor_in_headless_chromium() {
         "(3)"
     );
 
+    // A line: press, drag, release. Then move it by dragging, and edit it in the list.
+    b.click("[data-mode=line]");
+    let (ax, ay) = client(&b, 2.0, 4.5);
+    let (bx, by) = client(&b, 5.0, 4.5);
+    b.mouse(vec![
+        move_to(ax, ay, 10),
+        button(true, 0),
+        move_to(bx, by, 100),
+        button(false, 0),
+    ]);
+    let last = "const w = glm.state.walls[glm.state.walls.length - 1]; return [w.label, w.x0, w.y0, w.x1, w.y1];";
+    assert_eq!(b.js(last, json!([])), json!([4, 2, 4.5, 5, 4.5]));
+    b.click("[data-mode=select]");
+    let (mx, my) = client(&b, 3.5, 4.5);
+    let (nx, ny) = client(&b, 3.5, 4.0);
+    b.mouse(vec![
+        move_to(mx, my, 10),
+        button(true, 0),
+        move_to(nx, ny, 100),
+        button(false, 0),
+    ]);
+    assert_eq!(b.js(last, json!([])), json!([4, 2, 4, 5, 4]));
+    b.type_into("#walls tbody tr:last-child input[data-k=x1]", "5.5");
+    b.click("#laser-beams");
+    assert_eq!(b.js(last, json!([])), json!([4, 2, 4, 5.5, 4]));
+
+    // A sonar ring from the robot extras: the run returns its readings.
+    b.click("#side details:nth-of-type(4) summary");
+    b.click("#sonar-on");
+    b.wait_for(
+        "the sonar fields",
+        "return document.getElementById('sonar-count');",
+        5,
+    );
+    b.click("#run");
+    b.wait_for(
+        "the sonar run",
+        "const r = glm.state.run; return r && r.robot.sonar && r.shots[0].sonar.length === 16;",
+        20,
+    );
+    b.click("#sonar-on");
+
     // A bad laser field shows the server's message next to it, and a run is refused.
     b.type_into("#laser-resolution", "0");
     let msg = b.wait_for(

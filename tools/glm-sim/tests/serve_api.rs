@@ -28,6 +28,7 @@ fn page_and_assets_are_embedded_and_self_contained() {
     for (path, needle) in [
         ("/", "<canvas"),
         ("/app.js", "api/run"),
+        ("/view.js", "pointerdown"),
         ("/app.css", "#canvas"),
     ] {
         let (status, body) = http("GET", s.host(), path, None);

@@ -6,7 +6,7 @@
 //!
 //! | route | what |
 //! |---|---|
-//! | `GET /` , `/app.js`, `/app.css` | the page |
+//! | `GET /`, `/app.js`, `/view.js`, `/app.css` | the page |
 //! | `GET /api/info` | version, registry extractors, limits, default laser and sonar ring |
 //! | `GET /api/benchmark` | the embedded benchmark world, trajectory and laser |
 //! | `GET /api/world` | the world given with `--world` (or `null`) |
@@ -38,6 +38,7 @@ pub use api::Limits;
 
 const INDEX_HTML: &str = include_str!("../../web/index.html");
 const APP_JS: &str = include_str!("../../web/app.js");
+const VIEW_JS: &str = include_str!("../../web/view.js");
 const APP_CSS: &str = include_str!("../../web/app.css");
 
 /// Options of `glm-sim serve`.
@@ -123,6 +124,10 @@ pub(crate) fn router(initial_world: Option<Value>) -> Router {
         .route(
             "/app.js",
             get(|| async { page(APP_JS, "text/javascript; charset=utf-8") }),
+        )
+        .route(
+            "/view.js",
+            get(|| async { page(VIEW_JS, "text/javascript; charset=utf-8") }),
         )
         .route(
             "/app.css",
