@@ -56,4 +56,7 @@ pub enum EvalError {
     /// The matcher name is not registered in glm-slam.
     #[error(transparent)]
     UnknownMatcher(#[from] glm_slam::UnknownMatcher),
+    /// The pose graph could not be optimised.
+    #[error(transparent)]
+    Graph(#[from] glm_slam::GraphError),
 }

@@ -24,7 +24,8 @@
 //!
 //! # Scan matching
 //! - [`slam`]: the mapper chain of glm-slam against reference poses (SPEC §5), the
-//!   rows of `results.json` under `"slam"`.
+//!   rows of `results.json` under `"slam"`; [`slam_global`]: pose-graph SLAM with
+//!   loop closure (ATE with and without loops, the fused line map).
 //!
 //! The `glm-eval` command-line tool over this library is `tools/glm-eval`.
 #![warn(missing_docs)]
@@ -37,6 +38,7 @@ mod run;
 mod score;
 mod sim;
 pub mod slam;
+pub mod slam_global;
 mod visibility;
 
 pub use error::EvalError;

@@ -46,6 +46,7 @@ mod csm;
 mod dat;
 mod error;
 mod foxglove;
+mod global_map;
 mod linemap_out;
 mod log;
 mod marker;
@@ -70,6 +71,7 @@ pub use foxglove::{
     DEFAULT_SENSOR_FRAME, FOXGLOVE_LASER_SCAN, FoxgloveMcapWriter, WORLD_FRAME,
     scene_update_segments,
 };
+pub use global_map::{GlobalLineMap, GlobalLineRecord, RosMap};
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use marker::{LineListMarker, MARKER_ARRAY_TYPE};

@@ -12,6 +12,7 @@ use crate::{
 use glm_extract::{LineMap, Scan};
 use glm_fit::{Line, LineSimilarity, Moments, Point2, Pose2, Segment, Vector2};
 use std::collections::HashSet;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The guess for the next relative motion when the log has no odometry.
@@ -53,6 +54,9 @@ pub struct MapperOptions {
     /// The initial guesses tried, the fitness that picks one, and the limits that
     /// reject an alignment.
     pub hypotheses: HypothesisOptions,
+    /// Build the global point and line maps (false: the trajectory only, as when a
+    /// pose graph builds the maps from optimised poses). Default true.
+    pub build_maps: bool,
 }
 
 impl Default for MapperOptions {
@@ -66,6 +70,7 @@ impl Default for MapperOptions {
             guess_along_weak_direction: true,
             keyframe: KeyframeOptions::default(),
             hypotheses: HypothesisOptions::default(),
+            build_maps: true,
         }
     }
 }
@@ -159,7 +164,7 @@ pub struct Mapper {
     matcher: Box<dyn ScanMatcher>,
     options: MapperOptions,
     trajectory: Vec<Pose2>,
-    previous: Option<Keyframe>,
+    previous: Option<Arc<Keyframe>>,
     previous_odometry: Option<Pose2>,
     last_motion: Pose2,
     /// False after a rejection: the last motion is no prior.
@@ -305,8 +310,10 @@ impl Mapper {
             step.world_from_scan = self.trajectory[index - 1] * motion;
         }
         self.trajectory.push(step.world_from_scan);
-        self.add_to_maps(scan, lines, &step.world_from_scan);
-        self.previous = Some(kf);
+        if self.options.build_maps {
+            self.add_to_maps(scan, lines, &step.world_from_scan);
+        }
+        self.previous = Some(Arc::new(kf));
         self.previous_odometry = odometry;
         step
     }
@@ -432,6 +439,16 @@ impl Mapper {
     /// The matcher's name.
     pub fn matcher_name(&self) -> &str {
         self.matcher.name()
+    }
+
+    /// The matcher.
+    pub(crate) fn matcher(&self) -> &dyn ScanMatcher {
+        self.matcher.as_ref()
+    }
+
+    /// The keyframe of the last scan added.
+    pub(crate) fn last_keyframe(&self) -> Option<Arc<Keyframe>> {
+        self.previous.clone()
     }
 }
 

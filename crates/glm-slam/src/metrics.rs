@@ -76,6 +76,30 @@ pub fn rpe(estimate: &[Pose2], truth: &[Pose2]) -> Vec<PoseError> {
 /// ```
 pub fn ate(estimate: &[Pose2], truth: &[Pose2]) -> Option<f64> {
     let n = estimate.len().min(truth.len());
+    let truth_from_est = align_se2(estimate, truth)?;
+    let sum: f64 = (0..n)
+        .map(|i| {
+            let (x, y) = truth_from_est.transform_xy(estimate[i].x(), estimate[i].y());
+            (x - truth[i].x()).powi(2) + (y - truth[i].y()).powi(2)
+        })
+        .sum();
+    Some((sum / n as f64).sqrt())
+}
+
+/// The rigid transform `truth_from_estimate` that best aligns the estimated
+/// positions to the true ones (least squares, closed form), over the common prefix;
+/// `None` with fewer than two distinct positions.
+///
+/// ```
+/// use glm_fit::Pose2;
+/// let t: Vec<Pose2> = (0..5).map(|i| Pose2::new(i as f64, 0.5 * i as f64, 0.0)).collect();
+/// let moved = Pose2::new(0.5, 2.0, 1.0);
+/// let est: Vec<Pose2> = t.iter().map(|p| moved.inverse() * *p).collect();
+/// let a = glm_slam::align_se2(&est, &t).unwrap();
+/// assert!((a.x() - 0.5).abs() < 1e-9 && (a.theta() - 1.0).abs() < 1e-9);
+/// ```
+pub fn align_se2(estimate: &[Pose2], truth: &[Pose2]) -> Option<Pose2> {
+    let n = estimate.len().min(truth.len());
     let mut s = PointToPoint::new();
     for i in 0..n {
         s.add(
@@ -86,14 +110,7 @@ pub fn ate(estimate: &[Pose2], truth: &[Pose2]) -> Option<f64> {
             1.0,
         );
     }
-    let truth_from_est = s.solve()?;
-    let sum: f64 = (0..n)
-        .map(|i| {
-            let (x, y) = truth_from_est.transform_xy(estimate[i].x(), estimate[i].y());
-            (x - truth[i].x()).powi(2) + (y - truth[i].y()).powi(2)
-        })
-        .sum();
-    Some((sum / n as f64).sqrt())
+    s.solve()
 }
 
 /// Mean and (population) standard deviation; `(NaN, NaN)` when empty.

@@ -14,6 +14,7 @@ use std::time::Instant;
 
 mod names;
 mod slam;
+mod slam_global;
 mod tune;
 
 /// How the README runs this tool (the package is `glm-eval-cli`; the library keeps

@@ -63,6 +63,9 @@ pub struct SlamArgs {
     /// Seed of the simulation.
     #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
     pub seed: u64,
+    /// Skip the pose-graph runs (loop closure, fused line map, slam-global.json).
+    #[arg(long)]
+    pub no_loops: bool,
 }
 
 fn data_dir(args: &SlamArgs) -> PathBuf {
@@ -251,9 +254,14 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         rows.push(row);
         Ok(())
     };
+    let mut global = Vec::new();
     for d in &datasets {
         for m in &matchers {
             emit(d, m, &mut rows)?;
+        }
+        if !args.no_loops {
+            let walls = glm_eval::walls_of(&glm_sim::benchmark().world)?;
+            global.push(crate::slam_global::run(d, Some(&walls), &args.out)?);
         }
     }
     for path in &logs {
@@ -262,6 +270,9 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         let beams = d.scans.first().map(|s| s.0.len()).unwrap_or(0);
         for m in &matchers {
             emit(&d, m, &mut rows)?;
+        }
+        if !args.no_loops {
+            global.push(crate::slam_global::run(&d, None, &args.out)?);
         }
         if !args.no_beam_step && beams % 2 == 0 {
             // Auto is 180°/n for even counts: compare with 180°/(n−1) on the
@@ -278,6 +289,9 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         }
     }
     append_results(&args.out.join("results.json"), &rows)?;
+    if !global.is_empty() {
+        crate::slam_global::write(&args.out, &global)?;
+    }
     if let Some(p) = &args.pairs {
         write_atomic(p, &csv.borrow()).with_context(|| format!("writing {p:?}"))?;
     }
@@ -303,5 +317,6 @@ pub fn run(args: &SlamArgs) -> Result<()> {
             r.rotation_slope
         );
     }
+    crate::slam_global::print(&global);
     Ok(())
 }

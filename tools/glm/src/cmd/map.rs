@@ -1,8 +1,10 @@
-//! `glm map FILE [--matcher glm] [--svg map.svg] [--out trajectory.json|map.mcap]`:
-//! chain registration of every scan of a log (glm-slam's `Mapper`, SPEC §5) into a
-//! trajectory, a global point map and a global line map. With `--out map.mcap` the
-//! scans, their lines, the estimated poses and frames and the global line map go to an
-//! MCAP file with Foxglove schemas.
+//! `glm map FILE [--matcher glm] [--svg map.svg] [--out trajectory.json|map.mcap]
+//! [--lines map.json] [--grid map.pgm] [--no-loops]`: registration of every scan of a
+//! log into a trajectory and global maps. By default a pose graph over keyframes with
+//! loop closure (glm-slam's `GraphSlam`) and a fused line map with covariances
+//! (`FusedLineMap`); `--no-loops` gives the registration chain alone (`Mapper`, SPEC
+//! §5). With `--out map.mcap` the scans, their lines, the estimated poses and frames
+//! and the global line map go to an MCAP file with Foxglove schemas.
 use super::{Ctx, ReadArgs, progress};
 use anyhow::bail;
 use clap::Args;
@@ -38,6 +40,19 @@ pub struct MapArgs {
     /// Seed of the random extractors.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The registration chain only: no pose graph, no loop closure.
+    #[arg(long)]
+    pub no_loops: bool,
+    /// Write the fused global line map (world frame, covariance, observation
+    /// count, spurious flag) as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub lines: Option<PathBuf>,
+    /// Write an occupancy grid for ROS map_server: FILE.pgm and FILE.yaml.
+    #[arg(long, value_name = "FILE.pgm")]
+    pub grid: Option<PathBuf>,
+    /// Cell size of the occupancy grid (metres).
+    #[arg(long, value_name = "M", default_value_t = 0.05)]
+    pub grid_resolution: f64,
     #[command(flatten)]
     pub read: ReadArgs,
 }
@@ -65,6 +80,12 @@ struct TrajectoryOut<'a> {
 
 /// Runs `glm map`.
 pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
+    if !args.no_loops {
+        return super::map_graph::run(ctx, args);
+    }
+    if args.lines.is_some() || args.grid.is_some() {
+        bail!("--lines and --grid need the pose graph (drop --no-loops)");
+    }
     let matcher = glm_slam::matcher(&args.matcher)?;
     let method = args.method.as_deref().unwrap_or("wsac-ge");
     // No fallback: mapping with another extractor than the one asked for would

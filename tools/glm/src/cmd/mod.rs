@@ -17,6 +17,7 @@ pub mod convert;
 pub mod extract;
 pub mod info;
 pub mod map;
+pub mod map_graph;
 pub mod sink;
 pub mod values;
 

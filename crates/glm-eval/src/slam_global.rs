@@ -1,0 +1,217 @@
+//! Global metrics of pose-graph SLAM (SPEC §5; thesis §6.2): glm-slam's
+//! [`GraphSlam`] over a dataset without odometry, with and without loop closure;
+//! ATE after the best SE(2) alignment against the reference poses; the fused line
+//! map's size beside the chain's; on simulated data the fused lines against the true
+//! walls (|Δr| at each line's midpoint, |Δα|) with their predicted σ.
+use crate::slam::SlamDataset;
+use crate::{EvalError, LabelledWall};
+use glm_fit::{Point2, Pose2, wrap_angle};
+use glm_io::SvgFigure;
+use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, SlamOptions, align_se2, ate, matcher};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// The fused map's lines against the true walls.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct LineAccuracy {
+    /// Confirmed map lines with a corresponding wall (|Δα| ≤ 5°, distance ≤ 10 cm,
+    /// overlap ≥ 50 %).
+    pub matched: usize,
+    /// Confirmed map lines.
+    pub confirmed: usize,
+    /// Mean |Δr| over the matched lines: the distance of the line from the wall at
+    /// the line's midpoint, millimetres.
+    pub mean_abs_dr_mm: f64,
+    /// Mean |Δα|, degrees.
+    pub mean_abs_da_deg: f64,
+    /// RMS of the observed Δr, millimetres.
+    pub rms_dr_mm: f64,
+    /// RMS of the predicted σ of Δr (from each line's covariance), millimetres.
+    pub rms_predicted_dr_mm: f64,
+    /// RMS of the observed Δα, degrees.
+    pub rms_da_deg: f64,
+    /// RMS of the predicted σ of Δα, degrees.
+    pub rms_predicted_da_deg: f64,
+}
+
+/// One dataset's global SLAM figures (`slam-global.json` of `glm-eval slam`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct GlobalRow {
+    /// Dataset name.
+    pub dataset: String,
+    /// Matcher registry name.
+    pub matcher: String,
+    /// Scans registered.
+    pub scans: usize,
+    /// Keyframes (graph nodes).
+    pub keyframes: usize,
+    /// ATE of the registration chain, metres.
+    pub ate_chain_m: Option<f64>,
+    /// ATE with loop closure, metres.
+    pub ate_loops_m: Option<f64>,
+    /// Loop candidates verified.
+    pub loops_tried: usize,
+    /// Loops accepted.
+    pub loops_accepted: usize,
+    /// Loops refused by verification.
+    pub loops_rejected: usize,
+    /// Accepted loops the robust kernel switched off.
+    pub loops_down_weighted: usize,
+    /// Lines of the fused map on the optimised poses (spurious included).
+    pub map_lines: usize,
+    /// Of which seen by at least two keyframes.
+    pub map_lines_confirmed: usize,
+    /// Lines of the fused map on the chain's poses.
+    pub chain_map_lines: usize,
+    /// Of which confirmed.
+    pub chain_map_lines_confirmed: usize,
+    /// Wall time of registration, loop closure, optimisation and fusion, seconds
+    /// (line extraction excluded: `extract_seconds`).
+    pub seconds: f64,
+    /// Wall time of the line extraction of every scan, seconds.
+    pub extract_seconds: f64,
+    /// The fused lines against the true walls (simulated data).
+    pub lines: Option<LineAccuracy>,
+}
+
+/// What [`run_global`] returns besides the row.
+pub struct GlobalRun {
+    /// The run with loop closure.
+    pub slam: GraphSlam,
+    /// Its fused map.
+    pub fused: FusedLineMap,
+}
+
+fn fuse(slam: &GraphSlam, poses: &[Pose2]) -> Result<FusedLineMap, EvalError> {
+    let mut m = FusedLineMap::new(FusedOptions::default())?;
+    for (i, _, _, lines) in slam.keyframes() {
+        m.add(&poses[i], lines);
+    }
+    Ok(m)
+}
+
+/// Runs [`GraphSlam`] with `matcher_name` over `d` (no odometry) with loop
+/// closure and without; `walls` (world frame, simulated data) scores the fused lines.
+pub fn run_global(
+    d: &SlamDataset,
+    matcher_name: &str,
+    walls: Option<&[LabelledWall]>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(GlobalRow, GlobalRun), EvalError> {
+    let t0 = Instant::now();
+    let mut slam = GraphSlam::new(matcher(matcher_name)?, SlamOptions::default())?;
+    for (scan, lines) in &d.scans {
+        slam.add(scan, lines, None);
+        progress();
+    }
+    slam.finish()?;
+    let traj = slam.trajectory();
+    let fused = fuse(&slam, &traj)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let chain = slam.chain_trajectory().to_vec();
+    let chain_map = fuse(&slam, &chain)?;
+    let s = slam.summary();
+    let lines = walls.and_then(|w| line_accuracy(&fused, &traj, &d.truth, w));
+    let row = GlobalRow {
+        dataset: d.name.clone(),
+        matcher: matcher_name.to_string(),
+        scans: traj.len(),
+        keyframes: s.keyframes,
+        ate_chain_m: ate(&chain, &d.truth),
+        ate_loops_m: ate(&traj, &d.truth),
+        loops_tried: s.loops_tried,
+        loops_accepted: s.loops_accepted,
+        loops_rejected: s.loops_rejected,
+        loops_down_weighted: s.loops_down_weighted,
+        map_lines: fused.lines().len(),
+        map_lines_confirmed: fused.confirmed().count(),
+        chain_map_lines: chain_map.lines().len(),
+        chain_map_lines_confirmed: chain_map.confirmed().count(),
+        seconds,
+        extract_seconds: d.extract_mean_ms * d.scans.len() as f64 / 1e3,
+        lines,
+    };
+    Ok((row, GlobalRun { slam, fused }))
+}
+
+/// The confirmed fused lines (moved into the truth's frame by the trajectory's
+/// SE(2) alignment) against the walls.
+fn line_accuracy(
+    fused: &FusedLineMap,
+    traj: &[Pose2],
+    truth: &[Pose2],
+    walls: &[LabelledWall],
+) -> Option<LineAccuracy> {
+    let truth_from_est = align_se2(traj, truth)?;
+    let (mut n, mut confirmed) = (0usize, 0usize);
+    let (mut sdr, mut sda, mut sdr2, mut sda2, mut pdr2, mut pda2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for l in fused.confirmed() {
+        confirmed += 1;
+        let seg = l.segment.transformed(&truth_from_est);
+        let line = *seg.line();
+        let mid = seg.midpoint();
+        let best = walls
+            .iter()
+            .filter_map(|w| {
+                let wl = w.segment().line();
+                let da = wrap_angle(line.alpha() - wl.alpha());
+                let da = if da.abs() > std::f64::consts::FRAC_PI_2 {
+                    wrap_angle(da + std::f64::consts::PI)
+                } else {
+                    da
+                };
+                let dr = wl.signed_distance(&mid);
+                let overlap = seg.overlap_on(w.segment()) / seg.length().max(1e-12);
+                (da.abs() <= 5f64.to_radians() && dr.abs() <= 0.10 && overlap >= 0.5)
+                    .then_some((da, dr))
+            })
+            .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        let Some((da, dr)) = best else { continue };
+        n += 1;
+        sdr += dr.abs();
+        sda += da.abs();
+        sdr2 += dr * dr;
+        sda2 += da * da;
+        // σ of the distance at the midpoint: d = x cos α + y sin α − r, so
+        // δd = t δα − δr with t the midpoint's coordinate along the line (in the
+        // frame the covariance is expressed in: the estimate's).
+        let m_est = l.segment.midpoint();
+        let t = -m_est.x * l.line.alpha().sin() + m_est.y * l.line.alpha().cos();
+        let c = l.covariance;
+        pdr2 += t * t * c[(0, 0)] - 2.0 * t * c[(0, 1)] + c[(1, 1)];
+        pda2 += c[(0, 0)];
+    }
+    if n == 0 {
+        return None;
+    }
+    let k = n as f64;
+    Some(LineAccuracy {
+        matched: n,
+        confirmed,
+        mean_abs_dr_mm: 1e3 * sdr / k,
+        mean_abs_da_deg: (sda / k).to_degrees(),
+        rms_dr_mm: 1e3 * (sdr2 / k).sqrt(),
+        rms_predicted_dr_mm: 1e3 * (pdr2 / k).sqrt(),
+        rms_da_deg: (sda2 / k).sqrt().to_degrees(),
+        rms_predicted_da_deg: (pda2 / k).sqrt().to_degrees(),
+    })
+}
+
+/// The SVG of a global map: fused lines (confirmed black, spurious light grey), the
+/// chain's trajectory light blue, the optimised one orange.
+pub fn global_figure(run: &GlobalRun, title: &str) -> String {
+    let mut fig = SvgFigure::default();
+    fig.title(title);
+    let seg = |l: &glm_slam::FusedLine| (l.segment.start(), l.segment.end());
+    let spurious: Vec<(Point2, Point2)> =
+        run.fused.lines().iter().filter(|l| l.spurious).map(seg).collect();
+    fig.segments(spurious, Some("#c8c8c8"));
+    fig.segments(run.fused.confirmed().map(seg).collect::<Vec<_>>(), Some("#000000"));
+    fig.trajectory(run.slam.chain_trajectory(), "#9ecae1");
+    let traj = run.slam.trajectory();
+    fig.trajectory(&traj, "#ff7f0e");
+    if let Some(p) = traj.last() {
+        fig.pose(*p, "#d62728");
+    }
+    fig.render()
+}

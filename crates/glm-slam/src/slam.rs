@@ -1,0 +1,528 @@
+//! Pose-graph SLAM over keyframes (SPEC §5; thesis §6.2's future work): the
+//! [`Mapper`]'s registration chain gives the sequential edges (each with the
+//! matcher's covariance, floored); every keyframe looks for loop closures among
+//! earlier keyframes near its estimate whose place signature is similar, verifies
+//! each by a correlative search refined by the mapper's matcher, and adds the
+//! accepted ones as robust loop edges; the graph is optimised when loops arrive and
+//! at the end.
+use crate::correlative::Correlative;
+use crate::graph::{EdgeKind, GraphError, PoseGraph};
+use crate::matcher::pose_change;
+use crate::options::OptionsError;
+use crate::place::PlaceSignature;
+use crate::{Keyframe, Mapper, MapperStep, ScanMatcher, SlamOptions, fitness};
+use glm_extract::{LineMap, Scan};
+use glm_fit::Pose2;
+use nalgebra::{Matrix3, Vector3};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Why a loop-closure candidate was not accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoopRejection {
+    /// The correlative search found no pose, or the refinement failed.
+    NoMatch,
+    /// The correlative pose and its refinement disagree.
+    Unstable,
+    /// Too few points of either scan fit the other at the refined pose.
+    Unfit,
+    /// The refined alignment is degenerate (a corridor).
+    Degenerate,
+    /// The correction is implausible given the chain's uncertainty.
+    Inconsistent,
+}
+
+/// A verified loop-closure candidate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopAttempt {
+    /// The earlier keyframe (node index).
+    pub reference: usize,
+    /// The current keyframe (node index).
+    pub current: usize,
+    /// Place-signature similarity of the two.
+    pub signature: f64,
+    /// The verified `reference_from_current`, or why it was refused.
+    pub outcome: Result<Pose2, LoopRejection>,
+    /// The smaller of the two fitness shares (0 when not computed).
+    pub fitness: f64,
+}
+
+/// What [`GraphSlam::add`] did with one scan.
+#[derive(Debug, Clone)]
+pub struct SlamStep {
+    /// The registration chain's step.
+    pub chain: MapperStep,
+    /// The node index, when the scan became a keyframe.
+    pub keyframe: Option<usize>,
+    /// Loop-closure candidates verified for it.
+    pub loops: Vec<LoopAttempt>,
+    /// Whether the graph was optimised after it.
+    pub optimised: bool,
+}
+
+/// A node of the graph with what loop closure and the maps need.
+struct Node {
+    scan_index: usize,
+    keyframe: Arc<Keyframe>,
+    signature: PlaceSignature,
+    /// Path length from the first scan (metres, along the chain).
+    path: f64,
+    /// Covariance of the sequential edge into this node (zero for the first).
+    edge_covariance: Matrix3<f64>,
+    /// The sequential edge's measurement (`previous_from_this`).
+    edge_measurement: Pose2,
+}
+
+/// Counts of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GraphSlamSummary {
+    /// Scans added.
+    pub scans: usize,
+    /// Keyframes (graph nodes).
+    pub keyframes: usize,
+    /// Loop candidates verified.
+    pub loops_tried: usize,
+    /// Loops accepted into the graph.
+    pub loops_accepted: usize,
+    /// Loops refused by verification.
+    pub loops_rejected: usize,
+    /// Accepted loops the robust kernel switched off (final weight below 0.5).
+    pub loops_down_weighted: usize,
+    /// Optimisations run.
+    pub optimisations: usize,
+    /// Wall time of loop search and verification, seconds.
+    pub loop_seconds: f64,
+    /// Wall time of the optimisations, seconds.
+    pub optimise_seconds: f64,
+}
+
+/// Pose-graph SLAM: the registration chain, loop closure and a sparse optimiser.
+///
+/// ```
+/// use glm_extract::{LineMap, Scan};
+/// use glm_fit::Point2;
+/// use glm_slam::{GraphSlam, SlamOptions, matcher};
+/// let pts: Vec<Point2> = (0..50).map(|i| Point2::new(2.0, -1.0 + 0.04 * i as f64))
+///     .chain((0..50).map(|i| Point2::new(2.0 - 0.04 * i as f64, 1.0))).collect();
+/// let scan = Scan::from_points(&pts).unwrap();
+/// let mut lines = LineMap::new();
+/// lines.push_fitted(&scan, 0..50, 0.01).unwrap();
+/// lines.push_fitted(&scan, 50..100, 0.01).unwrap();
+/// let mut slam = GraphSlam::new(matcher("glm").unwrap(), SlamOptions::default()).unwrap();
+/// slam.add(&scan, &lines, None);
+/// slam.add(&scan, &lines, None);
+/// slam.finish().unwrap();
+/// assert_eq!(slam.trajectory().len(), 2);
+/// assert_eq!(slam.summary().keyframes, 1);
+/// ```
+pub struct GraphSlam {
+    mapper: Mapper,
+    options: SlamOptions,
+    search: Correlative,
+    graph: PoseGraph,
+    nodes: Vec<Node>,
+    /// For every scan: its node and `node_from_scan`.
+    scans: Vec<(usize, Pose2)>,
+    /// Keyframe scans and their line maps (for the maps), by node.
+    kept: Vec<(Scan, LineMap)>,
+    since: Pose2,
+    since_covariance: Matrix3<f64>,
+    path: f64,
+    pending: bool,
+    last_optimised: usize,
+    summary: GraphSlamSummary,
+}
+
+/// Covariance of `a · b` from those of `a` and `b` (first order).
+pub(crate) fn compose_covariance(
+    a: &Pose2,
+    b: &Pose2,
+    ca: &Matrix3<f64>,
+    cb: &Matrix3<f64>,
+) -> Matrix3<f64> {
+    let (s, c) = a.theta().sin_cos();
+    let ja = Matrix3::new(
+        1.0,
+        0.0,
+        -s * b.x() - c * b.y(),
+        0.0,
+        1.0,
+        c * b.x() - s * b.y(),
+        0.0,
+        0.0,
+        1.0,
+    );
+    let jb = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+    ja * ca * ja.transpose() + jb * cb * jb.transpose()
+}
+
+/// The covariance of a measurement `z`'s coordinates expressed as that of the graph
+/// edge's error (translation in `z`'s own frame): `diag(R_zᵀ, 1) Σ diag(R_z, 1)`.
+fn edge_frame(cov: &Matrix3<f64>, z: &Pose2) -> Matrix3<f64> {
+    let (s, c) = z.theta().sin_cos();
+    let r = Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
+    r * cov * r.transpose()
+}
+
+/// `Σ⁻¹`, or `None` when singular or not finite.
+fn information(cov: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let inv = cov.try_inverse()?;
+    let inv = (inv + inv.transpose()) * 0.5;
+    inv.iter().all(|v| v.is_finite()).then_some(inv)
+}
+
+impl GraphSlam {
+    /// Pose-graph SLAM registering with `matcher`, after [`SlamOptions::validate`].
+    pub fn new(
+        matcher: Box<dyn ScanMatcher>,
+        options: SlamOptions,
+    ) -> Result<GraphSlam, OptionsError> {
+        options.validate()?;
+        Ok(GraphSlam {
+            mapper: Mapper::new(matcher, options.mapper)?,
+            search: Correlative::build(options.loops.correlative),
+            options,
+            graph: PoseGraph::new(),
+            nodes: Vec::new(),
+            scans: Vec::new(),
+            kept: Vec::new(),
+            since: Pose2::identity(),
+            since_covariance: Matrix3::zeros(),
+            path: 0.0,
+            pending: false,
+            last_optimised: 0,
+            summary: GraphSlamSummary::default(),
+        })
+    }
+
+    /// The covariance of a chain step: the matcher's with the floors, or the failed
+    /// step's.
+    fn step_covariance(&self, step: &MapperStep) -> Matrix3<f64> {
+        let o = &self.options;
+        let failed = Matrix3::from_diagonal(&Vector3::new(
+            o.sigma_translation_failed.powi(2),
+            o.sigma_translation_failed.powi(2),
+            o.sigma_rotation_failed.powi(2),
+        ));
+        let floor = Matrix3::from_diagonal(&Vector3::new(
+            o.sigma_translation_floor.powi(2),
+            o.sigma_translation_floor.powi(2),
+            o.sigma_rotation_floor.powi(2),
+        ));
+        match &step.alignment {
+            Some(Ok(a)) if step.accepted && a.covariance.iter().all(|v| v.is_finite()) => {
+                let c = (a.covariance + a.covariance.transpose()) * 0.5 + floor;
+                // Bounded by the failed step's (the unconstrained direction of a
+                // degenerate alignment came from the prior).
+                if c[(0, 0)] + c[(1, 1)] > failed[(0, 0)] + failed[(1, 1)]
+                    || c[(2, 2)] > failed[(2, 2)]
+                {
+                    failed
+                } else {
+                    c
+                }
+            }
+            _ => failed,
+        }
+    }
+
+    /// Registers the next scan (with its line map and, when the log has it, its
+    /// odometry pose); a keyframe looks for loop closures.
+    pub fn add(&mut self, scan: &Scan, lines: &LineMap, odometry: Option<Pose2>) -> SlamStep {
+        let chain = self.mapper.add(scan, lines, odometry);
+        self.summary.scans += 1;
+        let mut out = SlamStep {
+            chain,
+            keyframe: None,
+            loops: Vec::new(),
+            optimised: false,
+        };
+        let index = out.chain.index;
+        let traj = self.mapper.trajectory();
+        if index == 0 {
+            self.new_node(index, scan, lines, Pose2::identity(), Matrix3::zeros());
+            out.keyframe = Some(0);
+            return out;
+        }
+        let motion = traj[index - 1].inverse() * traj[index];
+        let cov = self.step_covariance(&out.chain);
+        self.since_covariance =
+            compose_covariance(&self.since, &motion, &self.since_covariance, &cov);
+        self.since = self.since * motion;
+        self.path += motion.x().hypot(motion.y());
+        let o = &self.options;
+        let is_keyframe = self.since.x().hypot(self.since.y()) >= o.keyframe_translation
+            || glm_fit::wrap_angle(self.since.theta()).abs() >= o.keyframe_rotation;
+        let last = self.nodes.len() - 1;
+        if !is_keyframe {
+            self.scans.push((last, self.since));
+            return out;
+        }
+        let (m, c) = (self.since, self.since_covariance);
+        let k = self.new_node(index, scan, lines, m, c);
+        out.keyframe = Some(k);
+        if self.options.loops.enabled {
+            let t0 = Instant::now();
+            out.loops = self.close_loops(k);
+            self.summary.loop_seconds += t0.elapsed().as_secs_f64();
+            if k >= self.last_optimised + self.options.loops.optimise_every && self.pending {
+                out.optimised = self.optimise().is_ok();
+            }
+        }
+        out
+    }
+
+    fn new_node(
+        &mut self,
+        index: usize,
+        scan: &Scan,
+        lines: &LineMap,
+        previous_from_this: Pose2,
+        covariance: Matrix3<f64>,
+    ) -> usize {
+        let keyframe = self
+            .mapper
+            .last_keyframe()
+            .unwrap_or_else(|| Arc::new(Keyframe::build(scan, lines, &self.options.mapper.keyframe)));
+        let signature = PlaceSignature::of(keyframe.segments());
+        let k = match self.nodes.len() {
+            0 => self.graph.add_node(Pose2::identity()),
+            n => {
+                let world = self.graph.pose(n - 1) * previous_from_this;
+                let k = self.graph.add_node(world);
+                let info = information(&edge_frame(&covariance, &previous_from_this))
+                    .unwrap_or_else(|| Matrix3::identity() * 1e-6);
+                // Indices are valid and the values finite by construction.
+                let _ = self
+                    .graph
+                    .add_edge(n - 1, k, previous_from_this, info, EdgeKind::Sequential);
+                k
+            }
+        };
+        self.nodes.push(Node {
+            scan_index: index,
+            keyframe,
+            signature,
+            path: self.path,
+            edge_covariance: covariance,
+            edge_measurement: previous_from_this,
+        });
+        self.kept.push((scan.clone(), lines.clone()));
+        self.scans.push((k, Pose2::identity()));
+        self.since = Pose2::identity();
+        self.since_covariance = Matrix3::zeros();
+        self.summary.keyframes = self.nodes.len();
+        k
+    }
+
+    /// The chain's covariance of `j_from_k` (the composed sequential edges).
+    fn path_covariance(&self, j: usize, k: usize) -> Matrix3<f64> {
+        let mut rel = Pose2::identity();
+        let mut cov = Matrix3::zeros();
+        for n in &self.nodes[j + 1..=k] {
+            cov = compose_covariance(&rel, &n.edge_measurement, &cov, &n.edge_covariance);
+            rel = rel * n.edge_measurement;
+        }
+        cov
+    }
+
+    /// Searches and verifies loop closures of node `k`; adds the accepted ones.
+    fn close_loops(&mut self, k: usize) -> Vec<LoopAttempt> {
+        let o = self.options.loops;
+        let here = self.graph.pose(k);
+        let node = &self.nodes[k];
+        let mut candidates: Vec<(usize, f64)> = self.nodes[..k]
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| node.path - n.path >= o.min_separation)
+            .filter(|(j, n)| {
+                let radius = (o.search_radius + o.drift_per_metre * (node.path - n.path))
+                    .min(o.max_radius);
+                let p = self.graph.pose(*j);
+                (p.x() - here.x()).hypot(p.y() - here.y()) <= radius
+            })
+            .map(|(j, n)| (j, node.signature.similarity(&n.signature)))
+            .filter(|&(_, s)| s >= o.min_signature)
+            .collect();
+        candidates.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let mut picked: Vec<(usize, f64)> = Vec::new();
+        for c in candidates {
+            if picked.len() >= o.max_candidates {
+                break;
+            }
+            let pc = self.nodes[c.0].path;
+            if picked.iter().all(|p| (self.nodes[p.0].path - pc).abs() >= 2.0) {
+                picked.push(c);
+            }
+        }
+        let mut out = Vec::with_capacity(picked.len());
+        for (j, signature) in picked {
+            let (outcome, fit) = self.verify(j, k);
+            self.summary.loops_tried += 1;
+            match outcome {
+                Ok((z, cov)) => {
+                    self.summary.loops_accepted += 1;
+                    self.pending = true;
+                    let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
+                    let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
+                }
+                Err(_) => self.summary.loops_rejected += 1,
+            }
+            out.push(LoopAttempt {
+                reference: j,
+                current: k,
+                signature,
+                outcome: outcome.map(|(z, _)| z),
+                fitness: fit,
+            });
+        }
+        out
+    }
+
+    /// A matcher's covariance with the floors added.
+    fn floored(&self, cov: &Matrix3<f64>) -> Matrix3<f64> {
+        let o = &self.options;
+        let floor = Matrix3::from_diagonal(&Vector3::new(
+            o.sigma_translation_floor.powi(2),
+            o.sigma_translation_floor.powi(2),
+            o.sigma_rotation_floor.powi(2),
+        ));
+        if cov.iter().all(|v| v.is_finite()) {
+            (cov + cov.transpose()) * 0.5 + floor
+        } else {
+            floor
+        }
+    }
+
+    /// Verifies the loop `j → k`: correlative search around the estimate, refined by
+    /// the mapper's matcher; stable, fit both ways, not degenerate, and consistent
+    /// with the chain's uncertainty.
+    fn verify(&self, j: usize, k: usize) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+        let o = &self.options.loops;
+        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
+        let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
+        let Ok(c) = self.search.search(rj, rk, guess) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let (dt, dr) = pose_change(&a.pose, &c.pose);
+        if dt + dr > o.max_disagreement {
+            return (Err(LoopRejection::Unstable), 0.0);
+        }
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
+        if fit < o.min_fitness {
+            return (Err(LoopRejection::Unfit), fit);
+        }
+        if a.is_degenerate() {
+            return (Err(LoopRejection::Degenerate), fit);
+        }
+        // Both covariances are of `j_from_k`'s coordinates, as is the correction.
+        let e = Vector3::new(
+            a.pose.x() - guess.x(),
+            a.pose.y() - guess.y(),
+            glm_fit::wrap_angle(a.pose.theta() - guess.theta()),
+        );
+        let loop_cov = self.floored(&a.covariance);
+        let cov = self.path_covariance(j, k) + loop_cov;
+        let chi2 = information(&cov).map_or(f64::INFINITY, |i| (e.transpose() * i * e)[(0, 0)]);
+        if chi2 > o.gate {
+            return (Err(LoopRejection::Inconsistent), fit);
+        }
+        (Ok((a.pose, loop_cov)), fit)
+    }
+
+    /// Adds a loop edge from another source (a place recognised by other means):
+    /// `reference_from_current` between nodes `reference` and `current` with its
+    /// covariance; it goes through the robust kernel like the verified loops and is
+    /// used at the next optimisation.
+    pub fn add_loop(
+        &mut self,
+        reference: usize,
+        current: usize,
+        reference_from_current: Pose2,
+        covariance: Matrix3<f64>,
+    ) -> Result<usize, GraphError> {
+        let info = information(&edge_frame(&covariance, &reference_from_current))
+            .ok_or(GraphError::Invalid { what: "covariance" })?;
+        let k = self.graph.add_edge(
+            reference,
+            current,
+            reference_from_current,
+            info,
+            EdgeKind::Loop,
+        )?;
+        self.pending = true;
+        Ok(k)
+    }
+
+    /// Optimises the graph now.
+    pub fn optimise(&mut self) -> Result<(), GraphError> {
+        let t0 = Instant::now();
+        let r = self.graph.optimise(&self.options.graph);
+        self.summary.optimise_seconds += t0.elapsed().as_secs_f64();
+        self.summary.optimisations += 1;
+        self.pending = false;
+        self.last_optimised = self.nodes.len().saturating_sub(1);
+        self.summary.loops_down_weighted = self
+            .graph
+            .edges()
+            .iter()
+            .filter(|e| e.kind == EdgeKind::Loop && e.weight < 0.5)
+            .count();
+        r.map(|_| ())
+    }
+
+    /// Ends the run: optimises when loops arrived since the last optimisation.
+    pub fn finish(&mut self) -> Result<(), GraphError> {
+        if self.pending {
+            self.optimise()?;
+        }
+        Ok(())
+    }
+
+    /// The estimated `world_from_scan` of every scan added (the graph's keyframe
+    /// poses, other scans rigidly attached to their keyframe).
+    pub fn trajectory(&self) -> Vec<Pose2> {
+        self.scans
+            .iter()
+            .map(|(n, rel)| self.graph.pose(*n) * *rel)
+            .collect()
+    }
+
+    /// The registration chain's own trajectory (no loop closure).
+    pub fn chain_trajectory(&self) -> &[Pose2] {
+        self.mapper.trajectory()
+    }
+
+    /// The pose graph.
+    pub fn graph(&self) -> &PoseGraph {
+        &self.graph
+    }
+
+    /// Each keyframe's scan index, `world_from_scan`, scan and line map.
+    pub fn keyframes(&self) -> impl Iterator<Item = (usize, Pose2, &Scan, &LineMap)> {
+        self.nodes
+            .iter()
+            .zip(&self.kept)
+            .enumerate()
+            .map(|(k, (n, (s, l)))| (n.scan_index, self.graph.pose(k), s, l))
+    }
+
+    /// Counts and times of the run so far.
+    pub fn summary(&self) -> GraphSlamSummary {
+        self.summary
+    }
+
+    /// Chain steps whose alignment failed.
+    pub fn failures(&self) -> usize {
+        self.mapper.failures()
+    }
+
+    /// The matcher's name.
+    pub fn matcher_name(&self) -> &str {
+        self.mapper.matcher_name()
+    }
+}

@@ -1,0 +1,175 @@
+//! Options of [`crate::GraphSlam`] (SPEC §5): keyframe spacing, the edges' covariance
+//! floors, loop-closure search and verification, and the solver.
+use crate::options::{OptionsError, at_least, non_negative, positive, unit};
+use crate::{CorrelativeOptions, GraphOptions, MapperOptions};
+
+/// How loop closures are searched for and verified.
+///
+/// ```
+/// let o = glm_slam::LoopOptions::default();
+/// assert!(o.enabled && o.validate().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopOptions {
+    /// Search for loops at all (false: the registration chain only). Default true.
+    pub enabled: bool,
+    /// Path travelled between two keyframes before they may close a loop (metres):
+    /// nearer ones are already tied by the chain. Default 6 m.
+    pub min_separation: f64,
+    /// Keyframes within this distance of the current one (metres, at the current
+    /// estimate) are candidates. Default 2 m.
+    pub search_radius: f64,
+    /// The radius grows by this per metre of path between the two keyframes (the
+    /// chain drifts). Default 0.05.
+    pub drift_per_metre: f64,
+    /// The largest radius (metres). Default 4 m.
+    pub max_radius: f64,
+    /// Candidates below this place-signature similarity ([`crate::PlaceSignature`])
+    /// are skipped. Default 0.5.
+    pub min_signature: f64,
+    /// Candidates verified per keyframe at most (the most similar places first,
+    /// at least 2 m of path apart). Default 2.
+    pub max_candidates: usize,
+    /// A loop is accepted only if the share of each scan's points within 5 cm of
+    /// the other's, at the refined pose, is at least this. Default 0.6.
+    pub min_fitness: f64,
+    /// The correlative search and its refinement must agree within this (metres;
+    /// rotation counted as its arc at 1 m). Default 0.15.
+    pub max_disagreement: f64,
+    /// The loop's correction of the current estimate, as a χ² against the chain's
+    /// covariance between the two keyframes plus the loop's, must be below this.
+    /// Default 25.
+    pub gate: f64,
+    /// Optimise the graph after a loop is found, at most once every this many
+    /// keyframes (and always at the end). Default 10.
+    pub optimise_every: usize,
+    /// The verifying correlative search; its window is centred on the estimate.
+    /// Default: ±2 m, ±45°.
+    pub correlative: CorrelativeOptions,
+}
+
+impl Default for LoopOptions {
+    fn default() -> Self {
+        LoopOptions {
+            enabled: true,
+            min_separation: 6.0,
+            search_radius: 2.0,
+            drift_per_metre: 0.05,
+            max_radius: 4.0,
+            min_signature: 0.5,
+            max_candidates: 2,
+            min_fitness: 0.6,
+            max_disagreement: 0.15,
+            gate: 25.0,
+            optimise_every: 10,
+            correlative: CorrelativeOptions {
+                window_translation: 2.0,
+                window_rotation: 45f64.to_radians(),
+                ..CorrelativeOptions::default()
+            },
+        }
+    }
+}
+
+impl LoopOptions {
+    /// Checks every field: distances and the gate positive (`drift_per_metre`
+    /// non-negative), `max_radius` at least `search_radius`, fractions in [0, 1],
+    /// at least one candidate and one keyframe between optimisations, and the
+    /// correlative options.
+    ///
+    /// ```
+    /// let o = glm_slam::LoopOptions { min_fitness: 1.5, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        non_negative("min_separation", self.min_separation)?;
+        positive("search_radius", self.search_radius)?;
+        non_negative("drift_per_metre", self.drift_per_metre)?;
+        positive("max_radius", self.max_radius)?;
+        if self.max_radius < self.search_radius {
+            return Err(OptionsError::new("max_radius", "must be at least search_radius"));
+        }
+        unit("min_signature", self.min_signature)?;
+        at_least("max_candidates", self.max_candidates, 1)?;
+        unit("min_fitness", self.min_fitness)?;
+        positive("max_disagreement", self.max_disagreement)?;
+        positive("gate", self.gate)?;
+        at_least("optimise_every", self.optimise_every, 1)?;
+        self.correlative
+            .validate()
+            .map_err(|e| e.within("correlative"))
+    }
+}
+
+/// Options of [`crate::GraphSlam`].
+///
+/// ```
+/// let o = glm_slam::SlamOptions::default();
+/// assert_eq!(o.keyframe_translation, 0.3);
+/// assert!(o.validate().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlamOptions {
+    /// The registration chain (its own maps are not built).
+    pub mapper: MapperOptions,
+    /// A scan becomes a keyframe (a node of the graph) once it is this far from the
+    /// last keyframe (metres); 0 makes every scan one. Default 0.3 m.
+    pub keyframe_translation: f64,
+    /// … or turned this much from it (radians). Default 10°.
+    pub keyframe_rotation: f64,
+    /// Standard deviation added in quadrature to the matcher's translation σ of
+    /// every measured edge (metres): the matcher's `σ̂² H⁻¹` ignores systematic
+    /// errors (association, the reference scan's own noise). Default 0.02 m.
+    pub sigma_translation_floor: f64,
+    /// The same for rotation (radians). Default 0.3°.
+    pub sigma_rotation_floor: f64,
+    /// σ of translation of a chain step whose alignment was rejected (the prior
+    /// was used; metres). Default 0.5 m.
+    pub sigma_translation_failed: f64,
+    /// σ of rotation of such a step (radians). Default 10°.
+    pub sigma_rotation_failed: f64,
+    /// Loop closure.
+    pub loops: LoopOptions,
+    /// The solver.
+    pub graph: GraphOptions,
+}
+
+impl Default for SlamOptions {
+    fn default() -> Self {
+        SlamOptions {
+            mapper: MapperOptions {
+                build_maps: false,
+                ..MapperOptions::default()
+            },
+            keyframe_translation: 0.3,
+            keyframe_rotation: 10f64.to_radians(),
+            sigma_translation_floor: 0.02,
+            sigma_rotation_floor: 0.3f64.to_radians(),
+            sigma_translation_failed: 0.5,
+            sigma_rotation_failed: 10f64.to_radians(),
+            loops: LoopOptions::default(),
+            graph: GraphOptions::default(),
+        }
+    }
+}
+
+impl SlamOptions {
+    /// Checks every field: keyframe spacing non-negative, σ's positive, and the
+    /// mapper, loop and graph options.
+    ///
+    /// ```
+    /// let o = glm_slam::SlamOptions { sigma_translation_floor: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "sigma_translation_floor");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        self.mapper.validate().map_err(|e| e.within("mapper"))?;
+        non_negative("keyframe_translation", self.keyframe_translation)?;
+        non_negative("keyframe_rotation", self.keyframe_rotation)?;
+        positive("sigma_translation_floor", self.sigma_translation_floor)?;
+        positive("sigma_rotation_floor", self.sigma_rotation_floor)?;
+        positive("sigma_translation_failed", self.sigma_translation_failed)?;
+        positive("sigma_rotation_failed", self.sigma_rotation_failed)?;
+        self.loops.validate().map_err(|e| e.within("loops"))?;
+        self.graph.validate().map_err(|e| e.within("graph"))
+    }
+}

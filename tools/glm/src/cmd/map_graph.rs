@@ -1,0 +1,206 @@
+//! `glm map` with the pose graph (the default): keyframes, loop closure, the fused
+//! line map and the occupancy grid (glm-slam's `GraphSlam`, `FusedLineMap`,
+//! `OccupancyGrid`; outputs by glm-io's `GlobalLineMap` and `RosMap`).
+use super::map::MapArgs;
+use super::{Ctx, progress};
+use anyhow::{Context, bail};
+use glm_extract::LineMap;
+use glm_io::{
+    AtomicFile, FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle,
+};
+use glm_slam::{
+    FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions,
+};
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct PoseOut {
+    index: usize,
+    timestamp: Option<f64>,
+    x: f64,
+    y: f64,
+    theta: f64,
+    accepted: bool,
+    keyframe: bool,
+}
+
+#[derive(Serialize)]
+struct TrajectoryOut<'a> {
+    source: String,
+    matcher: &'a str,
+    extractor: &'a str,
+    scans: usize,
+    failures: usize,
+    keyframes: usize,
+    loops_accepted: usize,
+    loops_rejected: usize,
+    loops_down_weighted: usize,
+    global_lines: usize,
+    poses: Vec<PoseOut>,
+}
+
+/// The fused map's lines as records of the output files.
+fn records(map: &FusedLineMap) -> Vec<GlobalLineRecord> {
+    map.lines()
+        .iter()
+        .map(|l| {
+            let c = l.covariance;
+            let (a, b) = (l.segment.start(), l.segment.end());
+            GlobalLineRecord {
+                radius: l.line.r(),
+                angle: l.line.alpha(),
+                covariance: [c[(1, 1)], c[(1, 0)], c[(0, 1)], c[(0, 0)]],
+                start: [a.x, a.y],
+                end: [b.x, b.y],
+                observations: l.observations,
+                n_points: l.support,
+                spurious: l.spurious,
+            }
+        })
+        .collect()
+}
+
+/// Runs `glm map` with loop closure.
+pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
+    let t0 = Instant::now();
+    let matcher = glm_slam::matcher(&args.matcher)?;
+    let method = args.method.as_deref().unwrap_or("wsac-ge");
+    let extractor = glm_extract::extractor(method)?;
+    let grid_opts = GridOptions {
+        resolution: args.grid_resolution,
+        ..GridOptions::default()
+    };
+    grid_opts.validate().context("--grid-resolution")?;
+    let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
+    let mut slam = GraphSlam::new(matcher, SlamOptions::default())?;
+    let is_mcap = |p: &PathBuf| {
+        p.extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+    };
+    let mcap_path = args.out.as_ref().filter(|p| is_mcap(p));
+    // The MCAP gets the optimised poses, known only at the end.
+    let mut kept: Vec<(LogScan, LineMap)> = Vec::new();
+    let bar = progress(ctx, "mapping");
+    let mut steps = Vec::new();
+    for s in reader {
+        let s = s?;
+        let mut rng = glm_fit::scan_rng(args.seed, extractor.name(), s.index);
+        let lines = extractor.extract(&s.scan, &mut rng);
+        let odom = if args.no_odometry { None } else { s.odometry };
+        let step = slam.add(&s.scan, &lines, odom);
+        steps.push((s.index, s.timestamp, step.chain.accepted, step.keyframe.is_some()));
+        if mcap_path.is_some() {
+            kept.push((s, lines));
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if steps.is_empty() {
+        bail!("{}: no scans", args.file.display());
+    }
+    slam.finish().context("optimising the pose graph")?;
+    let trajectory = slam.trajectory();
+    let mut fused = FusedLineMap::new(FusedOptions::default())?;
+    for (_, pose, _, lines) in slam.keyframes() {
+        fused.add(&pose, lines);
+    }
+    let doc = GlobalLineMap::new(
+        &args.file.display().to_string(),
+        slam.summary().keyframes,
+        records(&fused),
+    );
+    if let Some(path) = &args.lines {
+        doc.write_json(path)?;
+    }
+    if let Some(path) = &args.svg {
+        let mut fig = doc.svg(&trajectory, &SvgStyle::default())?;
+        fig.title(&format!(
+            "{} · {} scans · {} keyframes · {} loops · {}",
+            args.file.display(),
+            trajectory.len(),
+            slam.summary().keyframes,
+            slam.summary().loops_accepted,
+            slam.matcher_name()
+        ));
+        fig.write(path)?;
+    }
+    if let Some(path) = &args.grid {
+        let grid = OccupancyGrid::render(
+            slam.keyframes().map(|(_, pose, scan, _)| (pose, scan)),
+            &grid_opts,
+        )
+        .context("the occupancy grid is empty or too large")?;
+        RosMap {
+            width: grid.width,
+            height: grid.height,
+            resolution: grid.resolution,
+            origin: grid.origin,
+            cells: &grid.cells,
+        }
+        .write(path)?;
+    }
+    let summary = slam.summary();
+    if let Some(path) = mcap_path {
+        let mut w = FoxgloveMcapWriter::create(path)?;
+        for ((s, lines), pose) in kept.iter().zip(&trajectory) {
+            w.write_scan(s, Some(lines), Some(*pose))?;
+        }
+        w.write_world_lines(
+            fused
+                .confirmed()
+                .map(|l| (l.segment.start(), l.segment.end())),
+        )?;
+        w.finish()?;
+    } else if let Some(path) = &args.out {
+        let poses = steps
+            .iter()
+            .zip(&trajectory)
+            .map(|(&(index, timestamp, accepted, keyframe), p)| PoseOut {
+                index,
+                timestamp,
+                x: p.x(),
+                y: p.y(),
+                theta: p.theta(),
+                accepted,
+                keyframe,
+            })
+            .collect();
+        let out = TrajectoryOut {
+            source: args.file.display().to_string(),
+            matcher: slam.matcher_name(),
+            extractor: extractor.name(),
+            scans: trajectory.len(),
+            failures: slam.failures(),
+            keyframes: summary.keyframes,
+            loops_accepted: summary.loops_accepted,
+            loops_rejected: summary.loops_rejected,
+            loops_down_weighted: summary.loops_down_weighted,
+            global_lines: fused.lines().len(),
+            poses,
+        };
+        let mut f = AtomicFile::create(path)?;
+        let text = serde_json::to_string_pretty(&out)?;
+        f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
+        f.commit()?;
+    }
+    if !ctx.quiet {
+        let spurious = fused.lines().iter().filter(|l| l.spurious).count();
+        println!(
+            "{} scans, {} keyframes, {} failures; loops: {} accepted, {} rejected, {} down-weighted; {} map lines ({} spurious); {:.2} s ({})",
+            trajectory.len(),
+            summary.keyframes,
+            slam.failures(),
+            summary.loops_accepted,
+            summary.loops_rejected,
+            summary.loops_down_weighted,
+            fused.lines().len(),
+            spurious,
+            t0.elapsed().as_secs_f64(),
+            slam.matcher_name()
+        );
+    }
+    Ok(())
+}
