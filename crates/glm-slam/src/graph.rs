@@ -176,8 +176,8 @@ fn linearise(xi: &Pose2, xj: &Pose2, z: &Pose2) -> (Vector3<f64>, Matrix3<f64>, 
         -sz * vx + cz * vy,
         wrap_angle(xj.theta() - xi.theta() - z.theta()),
     );
-    // R_zᵀ R_iᵀ.
-    let (c, s) = (cz * ci + sz * si, cz * si - sz * ci);
+    // R_zᵀ R_iᵀ = R(−(θ_z + θ_i)).
+    let (c, s) = (cz * ci - sz * si, sz * ci + cz * si);
     let rt = [[c, s], [-s, c]];
     let a = Matrix3::new(
         -rt[0][0],

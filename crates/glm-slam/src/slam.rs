@@ -359,6 +359,7 @@ impl GraphSlam {
         for (j, signature) in picked {
             let (outcome, fit) = self.verify(j, k);
             self.summary.loops_tried += 1;
+            let accepted = outcome.is_ok();
             match outcome {
                 Ok((z, cov)) => {
                     self.summary.loops_accepted += 1;
@@ -375,6 +376,10 @@ impl GraphSlam {
                 outcome: outcome.map(|(z, _)| z),
                 fitness: fit,
             });
+            if accepted {
+                // One loop per keyframe is enough; the next keyframe tries again.
+                break;
+            }
         }
         out
     }
@@ -401,6 +406,19 @@ impl GraphSlam {
         let o = &self.options.loops;
         let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
         let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let fit_of = |p: &Pose2| fitness(rj, rk, p, d).min(fitness(rk, rj, &p.inverse(), d));
+        // Once the map is consistent the estimate is close: refining it directly is
+        // enough when it fits very well (the correlative search is the fallback).
+        if let Ok(a) = self.mapper.matcher().align(rj, rk, guess) {
+            let fit = fit_of(&a.pose);
+            if fit >= o.accept_fitness
+                && !a.is_degenerate()
+                && let Ok(cov) = self.consistent(j, k, &guess, &a)
+            {
+                return (Ok((a.pose, cov)), fit);
+            }
+        }
         let Ok(c) = self.search.search(rj, rk, guess) else {
             return (Err(LoopRejection::NoMatch), 0.0);
         };
@@ -411,14 +429,25 @@ impl GraphSlam {
         if dt + dr > o.max_disagreement {
             return (Err(LoopRejection::Unstable), 0.0);
         }
-        let d = self.options.mapper.hypotheses.fitness_distance;
-        let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
+        let fit = fit_of(&a.pose);
         if fit < o.min_fitness {
             return (Err(LoopRejection::Unfit), fit);
         }
         if a.is_degenerate() {
             return (Err(LoopRejection::Degenerate), fit);
         }
+        (self.consistent(j, k, &guess, &a).map(|cov| (a.pose, cov)), fit)
+    }
+
+    /// The loop's covariance when its correction of the estimate `guess` passes the
+    /// χ² gate against the chain's covariance between `j` and `k` plus its own.
+    fn consistent(
+        &self,
+        j: usize,
+        k: usize,
+        guess: &Pose2,
+        a: &crate::Alignment,
+    ) -> Result<Matrix3<f64>, LoopRejection> {
         // Both covariances are of `j_from_k`'s coordinates, as is the correction.
         let e = Vector3::new(
             a.pose.x() - guess.x(),
@@ -428,10 +457,10 @@ impl GraphSlam {
         let loop_cov = self.floored(&a.covariance);
         let cov = self.path_covariance(j, k) + loop_cov;
         let chi2 = information(&cov).map_or(f64::INFINITY, |i| (e.transpose() * i * e)[(0, 0)]);
-        if chi2 > o.gate {
-            return (Err(LoopRejection::Inconsistent), fit);
+        if chi2 > self.options.loops.gate {
+            return Err(LoopRejection::Inconsistent);
         }
-        (Ok((a.pose, loop_cov)), fit)
+        Ok(loop_cov)
     }
 
     /// Adds a loop edge from another source (a place recognised by other means):

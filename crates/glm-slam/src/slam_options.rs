@@ -33,6 +33,10 @@ pub struct LoopOptions {
     /// A loop is accepted only if the share of each scan's points within 5 cm of
     /// the other's, at the refined pose, is at least this. Default 0.6.
     pub min_fitness: f64,
+    /// A refinement of the current estimate (no search) is accepted when both
+    /// fitness shares reach this (and it is consistent and not degenerate); else
+    /// the correlative search decides. Default 0.8.
+    pub accept_fitness: f64,
     /// The correlative search and its refinement must agree within this (metres;
     /// rotation counted as its arc at 1 m). Default 0.15.
     pub max_disagreement: f64,
@@ -59,6 +63,7 @@ impl Default for LoopOptions {
             min_signature: 0.5,
             max_candidates: 2,
             min_fitness: 0.6,
+            accept_fitness: 0.8,
             max_disagreement: 0.15,
             gate: 25.0,
             optimise_every: 10,
@@ -92,6 +97,7 @@ impl LoopOptions {
         unit("min_signature", self.min_signature)?;
         at_least("max_candidates", self.max_candidates, 1)?;
         unit("min_fitness", self.min_fitness)?;
+        non_negative("accept_fitness", self.accept_fitness)?;
         positive("max_disagreement", self.max_disagreement)?;
         positive("gate", self.gate)?;
         at_least("optimise_every", self.optimise_every, 1)?;

@@ -1,5 +1,5 @@
 //! Pose-graph SLAM on a simulated path that returns to its start (glm-sim's office
-//! world, a tuning path distinct from the benchmark's), without odometry: loop
+//! world, a tuning path distinct from the benchmark's) with noisy odometry: loop
 //! closure cuts the chain's error, and a false loop injected is switched off.
 use glm_extract::{LineMap, Scan, ScanGeometry, extractor};
 use glm_fit::{Point2, Pose2};
@@ -7,28 +7,43 @@ use glm_sim::{OdometryNoise, Plan, Trajectory};
 use glm_slam::{GraphSlam, SlamOptions, ate, matcher};
 use nalgebra::Matrix3;
 
-fn simulated() -> (Vec<(Scan, LineMap)>, Vec<Pose2>) {
+type Data = (Vec<(Scan, LineMap, Pose2)>, Vec<Pose2>);
+
+/// Simulated once for every test of the file.
+fn simulated() -> &'static Data {
+    static DATA: std::sync::OnceLock<Data> = std::sync::OnceLock::new();
+    DATA.get_or_init(simulate)
+}
+
+fn simulate() -> Data {
     let b = glm_sim::benchmark();
-    let waypoints = [
-        (3.5, 2.0),
+    // Two laps of a circuit through room S1 (in by one doorway, out by the other),
+    // the same way round: the second lap revisits the first's views.
+    let lap = [
         (3.5, 5.0),
-        (14.4, 5.0),
-        (14.4, 8.0),
-        (15.5, 8.0),
-        (15.5, 5.2),
-        (3.5, 5.2),
-        (3.5, 2.0),
-        (1.0, 1.0),
-    ]
+        (3.5, 0.6),
+        (7.5, 0.6),
+        (7.5, 3.5),
+        (4.7, 3.5),
+        (4.7, 5.0),
+        (1.0, 5.0),
+    ];
+    let waypoints = lap
+        .iter()
+        .chain(&lap)
+        .copied()
     .map(|(x, y)| Point2::new(x, y))
-    .to_vec();
+    .collect::<Vec<_>>();
     let t = Trajectory::new(
-        Pose2::new(1.0, 1.0, 0.0),
+        Pose2::new(1.0, 5.0, 0.0),
         Plan::Path {
             waypoints,
-            step: 0.25,
+            step: 0.3,
         },
-        OdometryNoise::default(),
+        OdometryNoise {
+            sigma_d: 0.02,
+            sigma_theta: 1f64.to_radians(),
+        },
     )
     .unwrap();
     let sim = glm_sim::simulate(&b.world, &t, &b.laser, 11).unwrap();
@@ -44,58 +59,67 @@ fn simulated() -> (Vec<(Scan, LineMap)>, Vec<Pose2>) {
     for (i, s) in sim.scans.iter().enumerate() {
         let scan = Scan::from_polar(g, s.angles.clone(), s.ranges.clone()).unwrap();
         let lines = ex.extract(&scan, &mut glm_fit::rng_from_seed(i as u64));
-        out.push((scan, lines));
+        out.push((scan, lines, s.odometry));
         truth.push(s.pose);
     }
     (out, truth)
 }
 
-fn run(data: &[(Scan, LineMap)], loops: bool) -> GraphSlam {
+fn run(data: &[(Scan, LineMap, Pose2)], loops: bool) -> GraphSlam {
     let mut o = SlamOptions::default();
     o.loops.enabled = loops;
     let mut slam = GraphSlam::new(matcher("glm").unwrap(), o).unwrap();
-    for (s, l) in data {
-        slam.add(s, l, None);
+    let mut outcomes = std::collections::BTreeMap::new();
+    for (s, l, odom) in data {
+        let step = slam.add(s, l, Some(*odom));
+        for a in &step.loops {
+            let key = match a.outcome {
+                Ok(_) => "accepted".to_string(),
+                Err(r) => format!("{r:?}"),
+            };
+            *outcomes.entry(key).or_insert(0usize) += 1;
+            if std::env::var("GLM_DEBUG_LOOPS").is_ok() {
+                eprintln!("{:?} sig {:.2} fit {:.2}", a.outcome, a.signature, a.fitness);
+            }
+        }
     }
+    eprintln!("loop outcomes: {outcomes:?}");
     slam.finish().unwrap();
     slam
 }
 
+/// One test, so the runs are shared: the chain's error cut by loop closure, then a
+/// false loop injected into the closed graph switched off by the robust kernel.
 #[test]
-fn loop_closure_cuts_the_chain_error() {
+fn loop_closure_cuts_the_chain_error_and_rejects_a_false_loop() {
     let (data, truth) = simulated();
-    let chain = run(&data, false);
-    let closed = run(&data, true);
-    let e_chain = ate(&chain.trajectory(), &truth).unwrap();
-    let e_loop = ate(&closed.trajectory(), &truth).unwrap();
+    let chain = run(data, false);
+    let mut closed = run(data, true);
+    let e_chain = ate(&chain.trajectory(), truth).unwrap();
+    let e_loop = ate(&closed.trajectory(), truth).unwrap();
     let s = closed.summary();
     eprintln!("{} scans: chain ATE {e_chain:.3} m, loops {e_loop:.3} m, {s:?}", data.len());
-    assert!(s.loops_accepted >= 3, "{s:?}");
+    assert!(s.loops_accepted >= 5, "{s:?}");
     assert!(e_loop < 0.5 * e_chain, "ATE {e_loop} vs chain {e_chain}");
-    assert!(e_loop < 0.1, "ATE {e_loop}");
+    assert!(e_loop < 0.05, "ATE {e_loop}");
+    assert_eq!(s.loops_down_weighted, 0, "{s:?}");
     // Without loops the graph is the chain itself.
     let c = chain.trajectory();
     for (a, b) in c.iter().zip(chain.chain_trajectory()) {
         assert!((a.x() - b.x()).abs() < 1e-6 && (a.y() - b.y()).abs() < 1e-6);
     }
-}
 
-#[test]
-fn a_false_loop_is_switched_off() {
-    let (data, truth) = simulated();
-    let mut slam = run(&data, true);
-    let before = ate(&slam.trajectory(), &truth).unwrap();
-    let n = slam.graph().len();
-    // Claim that the last keyframe is 1.5 m beside and 20° from the middle one.
+    // Claim that the last keyframe is 1.4 m beside and 20° from the middle one.
+    let n = closed.graph().len();
     let (j, k) = (n / 2, n - 1);
-    let truth_rel = slam.graph().pose(j).inverse() * slam.graph().pose(k);
-    let wrong = truth_rel * Pose2::new(1.0, 1.0, 0.35);
+    let estimate = closed.graph().pose(j).inverse() * closed.graph().pose(k);
+    let wrong = estimate * Pose2::new(1.0, 1.0, 0.35);
     let cov = Matrix3::from_diagonal(&nalgebra::Vector3::new(4e-4, 4e-4, 1e-4));
-    let e = slam.add_loop(j, k, wrong, cov).unwrap();
-    slam.optimise().unwrap();
-    let after = ate(&slam.trajectory(), &truth).unwrap();
-    let w = slam.graph().edges()[e].weight;
+    let e = closed.add_loop(j, k, wrong, cov).unwrap();
+    closed.optimise().unwrap();
+    let after = ate(&closed.trajectory(), truth).unwrap();
+    let w = closed.graph().edges()[e].weight;
     assert!(w < 0.05, "false loop weight {w}");
-    assert!(after < before + 0.02, "ATE {before} → {after}");
-    assert!(slam.summary().loops_down_weighted >= 1);
+    assert!(after < e_loop + 0.01, "ATE {e_loop} → {after}");
+    assert_eq!(closed.summary().loops_down_weighted, 1);
 }
