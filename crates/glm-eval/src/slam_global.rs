@@ -203,10 +203,18 @@ pub fn global_figure(run: &GlobalRun, title: &str) -> String {
     let mut fig = SvgFigure::default();
     fig.title(title);
     let seg = |l: &glm_slam::FusedLine| (l.segment.start(), l.segment.end());
-    let spurious: Vec<(Point2, Point2)> =
-        run.fused.lines().iter().filter(|l| l.spurious).map(seg).collect();
+    let spurious: Vec<(Point2, Point2)> = run
+        .fused
+        .lines()
+        .iter()
+        .filter(|l| l.spurious)
+        .map(seg)
+        .collect();
     fig.segments(spurious, Some("#c8c8c8"));
-    fig.segments(run.fused.confirmed().map(seg).collect::<Vec<_>>(), Some("#000000"));
+    fig.segments(
+        run.fused.confirmed().map(seg).collect::<Vec<_>>(),
+        Some("#000000"),
+    );
     fig.trajectory(run.slam.chain_trajectory(), "#9ecae1");
     let traj = run.slam.trajectory();
     fig.trajectory(&traj, "#ff7f0e");

@@ -103,8 +103,14 @@ impl GlobalLineMap {
             self.lines.len(),
             self.lines.iter().filter(|l| l.spurious).count()
         ));
-        fig.segments(self.lines.iter().filter(|l| l.spurious).map(seg), Some("#c8c8c8"));
-        fig.segments(self.lines.iter().filter(|l| !l.spurious).map(seg), Some("#000000"));
+        fig.segments(
+            self.lines.iter().filter(|l| l.spurious).map(seg),
+            Some("#c8c8c8"),
+        );
+        fig.segments(
+            self.lines.iter().filter(|l| !l.spurious).map(seg),
+            Some("#000000"),
+        );
         fig.trajectory(trajectory, "#ff7f0e");
         if let Some(p) = trajectory.last() {
             fig.pose(*p, "#d62728");

@@ -186,7 +186,9 @@ impl FusedLineMap {
             let e = Vector2::new(da, zr - m.line.r());
             let ci = if flip { flip_cov(&info) } else { info };
             let s = m.covariance + ci.try_inverse().unwrap_or(Matrix2::identity());
-            let d2 = s.try_inverse().map_or(f64::INFINITY, |si| (e.transpose() * si * e)[(0, 0)]);
+            let d2 = s
+                .try_inverse()
+                .map_or(f64::INFINITY, |si| (e.transpose() * si * e)[(0, 0)]);
             if best.is_none_or(|b| d2 < b.1) {
                 best = Some((i, d2));
             }

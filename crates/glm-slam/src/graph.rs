@@ -96,7 +96,10 @@ impl GraphOptions {
             return Err(OptionsError::new("phi_start", "must be at least phi"));
         }
         if !(self.phi_factor.is_finite() && self.phi_factor > 1.0) {
-            return Err(OptionsError::new("phi_factor", "must be finite and above 1"));
+            return Err(OptionsError::new(
+                "phi_factor",
+                "must be finite and above 1",
+            ));
         }
         at_least("iterations", self.iterations, 1)?;
         positive("tolerance", self.tolerance)
@@ -292,11 +295,7 @@ impl PoseGraph {
     /// The χ² (`eᵀΩe`) of edge `k` at the current estimate.
     pub fn chi2(&self, k: usize) -> f64 {
         let ed = &self.edges[k];
-        let (e, _, _) = linearise(
-            &self.poses[ed.from],
-            &self.poses[ed.to],
-            &ed.measurement,
-        );
+        let (e, _, _) = linearise(&self.poses[ed.from], &self.poses[ed.to], &ed.measurement);
         (e.transpose() * ed.information * e)[(0, 0)]
     }
 
@@ -327,7 +326,8 @@ impl PoseGraph {
     /// [`GraphOptions::phi_start`] down to [`GraphOptions::phi`]; then records each
     /// edge's final weight.
     pub fn optimise(&mut self, opts: &GraphOptions) -> Result<SolveReport, GraphError> {
-        opts.validate().map_err(|_| GraphError::Invalid { what: "options" })?;
+        opts.validate()
+            .map_err(|_| GraphError::Invalid { what: "options" })?;
         if self.poses.iter().any(|p| !p.is_finite()) {
             return Err(GraphError::Invalid { what: "pose" });
         }
@@ -479,8 +479,9 @@ impl Solver {
             self.triplets
                 .push(Triplet::new(k, k, lambda * d + 1e-9 * (1.0 + d)));
         }
-        let h = SparseColMat::<usize, f64>::try_new_from_triplets(self.dim, self.dim, &self.triplets)
-            .map_err(|_| GraphError::Singular);
+        let h =
+            SparseColMat::<usize, f64>::try_new_from_triplets(self.dim, self.dim, &self.triplets)
+                .map_err(|_| GraphError::Singular);
         self.triplets.truncate(base);
         let h = h?;
         if self.symbolic.is_none() {

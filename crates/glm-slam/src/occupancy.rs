@@ -85,18 +85,20 @@ impl OccupancyGrid {
     /// use glm_slam::{GridOptions, OccupancyGrid};
     /// let wall: Vec<Point2> = (0..41).map(|i| Point2::new(2.0, -1.0 + 0.05 * i as f64)).collect();
     /// let scan = Scan::from_points(&wall).unwrap();
-    /// let g = OccupancyGrid::render([(Pose2::identity(), &scan)], &GridOptions::default()).unwrap();
+    /// let g = OccupancyGrid::render(&[(Pose2::identity(), &scan)], &GridOptions::default()).unwrap();
     /// assert_eq!(g.get(2.01, 0.0), Some(70)); // the wall
     /// assert_eq!(g.get(1.0, 0.0), Some(40)); // free space before it
     /// assert_eq!(g.get(2.8, 0.0), Some(-1)); // unknown behind it
     /// ```
-    pub fn render<'a>(
-        scans: impl IntoIterator<Item = (Pose2, &'a Scan)> + Clone,
-        opts: &GridOptions,
-    ) -> Option<OccupancyGrid> {
+    pub fn render(scans: &[(Pose2, &Scan)], opts: &GridOptions) -> Option<OccupancyGrid> {
         let res = opts.resolution;
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for (pose, scan) in scans.clone() {
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for &(pose, scan) in scans {
             if !pose.is_finite() {
                 continue;
             }
@@ -126,9 +128,14 @@ impl OccupancyGrid {
         }
         let mut logodds = vec![0f32; width * height];
         let mut seen = vec![false; width * height];
-        let cell = |x: f64, y: f64| (((x - ox) / res).floor() as i64, ((y - oy) / res).floor() as i64);
+        let cell = |x: f64, y: f64| {
+            (
+                ((x - ox) / res).floor() as i64,
+                ((y - oy) / res).floor() as i64,
+            )
+        };
         let (hit, miss) = (opts.hit as f32, opts.miss as f32);
-        for (pose, scan) in scans {
+        for &(pose, scan) in scans {
             if !pose.is_finite() {
                 continue;
             }

@@ -53,8 +53,8 @@ impl PlaceSignature {
                 // Undirected angle between the lines, in [0, π), in bins centred on
                 // multiples of 10° (so right angles do not straddle a bin edge).
                 let da = (a.line().alpha() - b.line().alpha()).rem_euclid(std::f64::consts::PI);
-                let k = ((da / std::f64::consts::PI * ANGLE_BINS as f64 + 0.5) as usize)
-                    % ANGLE_BINS;
+                let k =
+                    ((da / std::f64::consts::PI * ANGLE_BINS as f64 + 0.5) as usize) % ANGLE_BINS;
                 angles[k] += (la * lb) as f32;
             }
         }
@@ -66,9 +66,8 @@ impl PlaceSignature {
     /// Mean of the two histogram intersections, in [0, 1] (1: identical; 0 when
     /// either map is empty).
     pub fn similarity(&self, other: &PlaceSignature) -> f64 {
-        let inter = |a: &[f32], b: &[f32]| -> f64 {
-            a.iter().zip(b).map(|(x, y)| x.min(*y) as f64).sum()
-        };
+        let inter =
+            |a: &[f32], b: &[f32]| -> f64 { a.iter().zip(b).map(|(x, y)| x.min(*y) as f64).sum() };
         0.5 * (inter(&self.angles, &other.angles) + inter(&self.ranges, &other.ranges))
     }
 }

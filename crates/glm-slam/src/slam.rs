@@ -280,10 +280,9 @@ impl GraphSlam {
         previous_from_this: Pose2,
         covariance: Matrix3<f64>,
     ) -> usize {
-        let keyframe = self
-            .mapper
-            .last_keyframe()
-            .unwrap_or_else(|| Arc::new(Keyframe::build(scan, lines, &self.options.mapper.keyframe)));
+        let keyframe = self.mapper.last_keyframe().unwrap_or_else(|| {
+            Arc::new(Keyframe::build(scan, lines, &self.options.mapper.keyframe))
+        });
         let signature = PlaceSignature::of(keyframe.segments());
         let k = match self.nodes.len() {
             0 => self.graph.add_node(Pose2::identity()),
@@ -293,9 +292,9 @@ impl GraphSlam {
                 let info = information(&edge_frame(&covariance, &previous_from_this))
                     .unwrap_or_else(|| Matrix3::identity() * 1e-6);
                 // Indices are valid and the values finite by construction.
-                let _ = self
-                    .graph
-                    .add_edge(n - 1, k, previous_from_this, info, EdgeKind::Sequential);
+                let _ =
+                    self.graph
+                        .add_edge(n - 1, k, previous_from_this, info, EdgeKind::Sequential);
                 k
             }
         };
@@ -336,8 +335,8 @@ impl GraphSlam {
             .enumerate()
             .filter(|(_, n)| node.path - n.path >= o.min_separation)
             .filter(|(j, n)| {
-                let radius = (o.search_radius + o.drift_per_metre * (node.path - n.path))
-                    .min(o.max_radius);
+                let radius =
+                    (o.search_radius + o.drift_per_metre * (node.path - n.path)).min(o.max_radius);
                 let p = self.graph.pose(*j);
                 (p.x() - here.x()).hypot(p.y() - here.y()) <= radius
             })
@@ -351,7 +350,10 @@ impl GraphSlam {
                 break;
             }
             let pc = self.nodes[c.0].path;
-            if picked.iter().all(|p| (self.nodes[p.0].path - pc).abs() >= 2.0) {
+            if picked
+                .iter()
+                .all(|p| (self.nodes[p.0].path - pc).abs() >= 2.0)
+            {
                 picked.push(c);
             }
         }
@@ -436,7 +438,10 @@ impl GraphSlam {
         if a.is_degenerate() {
             return (Err(LoopRejection::Degenerate), fit);
         }
-        (self.consistent(j, k, &guess, &a).map(|cov| (a.pose, cov)), fit)
+        (
+            self.consistent(j, k, &guess, &a).map(|cov| (a.pose, cov)),
+            fit,
+        )
     }
 
     /// The loop's covariance when its correction of the estimate `guess` passes the

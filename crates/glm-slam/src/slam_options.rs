@@ -92,7 +92,10 @@ impl LoopOptions {
         non_negative("drift_per_metre", self.drift_per_metre)?;
         positive("max_radius", self.max_radius)?;
         if self.max_radius < self.search_radius {
-            return Err(OptionsError::new("max_radius", "must be at least search_radius"));
+            return Err(OptionsError::new(
+                "max_radius",
+                "must be at least search_radius",
+            ));
         }
         unit("min_signature", self.min_signature)?;
         at_least("max_candidates", self.max_candidates, 1)?;

@@ -24,8 +24,14 @@ fn rotation_loop_spreads_the_misclosure_evenly() {
     }
     let om = info(0.01, 0.01);
     for k in 0..4 {
-        g.add_edge(k, (k + 1) % 4, Pose2::new(0.0, 0.0, step), om, EdgeKind::Sequential)
-            .unwrap();
+        g.add_edge(
+            k,
+            (k + 1) % 4,
+            Pose2::new(0.0, 0.0, step),
+            om,
+            EdgeKind::Sequential,
+        )
+        .unwrap();
     }
     g.optimise(&GraphOptions::default()).unwrap();
     // Closed form: the four steps must sum to 2π, each equally weighted: 90° each.
@@ -52,19 +58,45 @@ fn weighted_translation_graph_matches_the_normal_equations() {
     }
     g.set_pose(0, Pose2::identity());
     let w = |s: f64| info(s, 0.01);
-    g.add_edge(0, 1, Pose2::new(1.0, 0.0, 0.0), w(1.0), EdgeKind::Sequential)
-        .unwrap();
-    g.add_edge(1, 2, Pose2::new(1.0, 0.0, 0.0), w(1.0), EdgeKind::Sequential)
-        .unwrap();
-    g.add_edge(0, 2, Pose2::new(2.6, 0.0, 0.0), w(0.5), EdgeKind::Sequential)
-        .unwrap();
+    g.add_edge(
+        0,
+        1,
+        Pose2::new(1.0, 0.0, 0.0),
+        w(1.0),
+        EdgeKind::Sequential,
+    )
+    .unwrap();
+    g.add_edge(
+        1,
+        2,
+        Pose2::new(1.0, 0.0, 0.0),
+        w(1.0),
+        EdgeKind::Sequential,
+    )
+    .unwrap();
+    g.add_edge(
+        0,
+        2,
+        Pose2::new(2.6, 0.0, 0.0),
+        w(0.5),
+        EdgeKind::Sequential,
+    )
+    .unwrap();
     g.optimise(&GraphOptions::default()).unwrap();
     // [2 −1; −1 5] [x1 x2]ᵀ = [0 11.4]ᵀ.
     let det = 2.0 * 5.0 - 1.0;
     let x1 = (0.0 * 5.0 + 11.4) / det;
     let x2 = (2.0 * 11.4 + 0.0) / det;
-    assert!((g.pose(1).x() - x1).abs() < 1e-8, "{} vs {x1}", g.pose(1).x());
-    assert!((g.pose(2).x() - x2).abs() < 1e-8, "{} vs {x2}", g.pose(2).x());
+    assert!(
+        (g.pose(1).x() - x1).abs() < 1e-8,
+        "{} vs {x1}",
+        g.pose(1).x()
+    );
+    assert!(
+        (g.pose(2).x() - x2).abs() < 1e-8,
+        "{} vs {x2}",
+        g.pose(2).x()
+    );
     assert!(g.pose(1).y().abs() < 1e-8 && g.pose(2).y().abs() < 1e-8);
 }
 
@@ -89,14 +121,22 @@ fn consistent_square_converges_from_drift() {
     let om = info(0.02, 0.01);
     for k in 0..8 {
         let j = (k + 1) % 8;
-        let kind = if j == 0 { EdgeKind::Loop } else { EdgeKind::Sequential };
-        g.add_edge(k, j, truth[k].inverse() * truth[j], om, kind).unwrap();
+        let kind = if j == 0 {
+            EdgeKind::Loop
+        } else {
+            EdgeKind::Sequential
+        };
+        g.add_edge(k, j, truth[k].inverse() * truth[j], om, kind)
+            .unwrap();
     }
     let r = g.optimise(&GraphOptions::default()).unwrap();
     assert!(r.final_cost < 1e-12, "{r:?}");
     for (k, p) in truth.iter().enumerate() {
         let e = g.pose(k).inverse() * *p;
-        assert!(e.x().hypot(e.y()) < 1e-6 && e.theta().abs() < 1e-6, "node {k}");
+        assert!(
+            e.x().hypot(e.y()) < 1e-6 && e.theta().abs() < 1e-6,
+            "node {k}"
+        );
     }
     assert!(g.edges().iter().all(|e| e.weight > 0.99));
 }
@@ -108,7 +148,11 @@ fn false_loop_is_down_weighted() {
     let truth: Vec<Pose2> = (0..n)
         .map(|k| {
             let a = k as f64 / n as f64 * std::f64::consts::TAU;
-            Pose2::new(5.0 * a.cos(), 5.0 * a.sin(), a + std::f64::consts::FRAC_PI_2)
+            Pose2::new(
+                5.0 * a.cos(),
+                5.0 * a.sin(),
+                a + std::f64::consts::FRAC_PI_2,
+            )
         })
         .collect();
     let mut g = PoseGraph::new();
@@ -117,8 +161,14 @@ fn false_loop_is_down_weighted() {
     }
     let om = info(0.02, 0.005);
     for k in 0..n - 1 {
-        g.add_edge(k, k + 1, truth[k].inverse() * truth[k + 1], om, EdgeKind::Sequential)
-            .unwrap();
+        g.add_edge(
+            k,
+            k + 1,
+            truth[k].inverse() * truth[k + 1],
+            om,
+            EdgeKind::Sequential,
+        )
+        .unwrap();
     }
     for (a, b) in [(0, n - 1), (2, n - 2), (5, n - 5)] {
         g.add_edge(a, b, truth[a].inverse() * truth[b], om, EdgeKind::Loop)
@@ -148,11 +198,20 @@ fn bad_input_is_an_error() {
         g.add_edge(0, 2, Pose2::identity(), i, EdgeKind::Loop),
         Err(GraphError::BadEdge { .. })
     ));
-    assert!(g.add_edge(0, 0, Pose2::identity(), i, EdgeKind::Loop).is_err());
-    assert!(g.add_edge(0, 1, Pose2::new(f64::NAN, 0.0, 0.0), i, EdgeKind::Loop).is_err());
+    assert!(
+        g.add_edge(0, 0, Pose2::identity(), i, EdgeKind::Loop)
+            .is_err()
+    );
+    assert!(
+        g.add_edge(0, 1, Pose2::new(f64::NAN, 0.0, 0.0), i, EdgeKind::Loop)
+            .is_err()
+    );
     let mut asym = i;
     asym[(0, 1)] = 1.0;
-    assert!(g.add_edge(0, 1, Pose2::identity(), asym, EdgeKind::Loop).is_err());
+    assert!(
+        g.add_edge(0, 1, Pose2::identity(), asym, EdgeKind::Loop)
+            .is_err()
+    );
     // An unconstrained node: the damping floor keeps it solvable and it stays put.
     g.add_node(Pose2::new(3.0, 0.0, 0.0));
     g.add_edge(0, 1, Pose2::new(1.0, 0.0, 0.0), i, EdgeKind::Sequential)

@@ -32,8 +32,8 @@ fn simulate() -> Data {
         .iter()
         .chain(&lap)
         .copied()
-    .map(|(x, y)| Point2::new(x, y))
-    .collect::<Vec<_>>();
+        .map(|(x, y)| Point2::new(x, y))
+        .collect::<Vec<_>>();
     let t = Trajectory::new(
         Pose2::new(1.0, 5.0, 0.0),
         Plan::Path {
@@ -79,7 +79,10 @@ fn run(data: &[(Scan, LineMap, Pose2)], loops: bool) -> GraphSlam {
             };
             *outcomes.entry(key).or_insert(0usize) += 1;
             if std::env::var("GLM_DEBUG_LOOPS").is_ok() {
-                eprintln!("{:?} sig {:.2} fit {:.2}", a.outcome, a.signature, a.fitness);
+                eprintln!(
+                    "{:?} sig {:.2} fit {:.2}",
+                    a.outcome, a.signature, a.fitness
+                );
             }
         }
     }
@@ -98,7 +101,10 @@ fn loop_closure_cuts_the_chain_error_and_rejects_a_false_loop() {
     let e_chain = ate(&chain.trajectory(), truth).unwrap();
     let e_loop = ate(&closed.trajectory(), truth).unwrap();
     let s = closed.summary();
-    eprintln!("{} scans: chain ATE {e_chain:.3} m, loops {e_loop:.3} m, {s:?}", data.len());
+    eprintln!(
+        "{} scans: chain ATE {e_chain:.3} m, loops {e_loop:.3} m, {s:?}",
+        data.len()
+    );
     assert!(s.loops_accepted >= 5, "{s:?}");
     assert!(e_loop < 0.5 * e_chain, "ATE {e_loop} vs chain {e_chain}");
     assert!(e_loop < 0.05, "ATE {e_loop}");

@@ -15,7 +15,13 @@ use std::path::Path;
 
 fn slug(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -40,7 +46,10 @@ pub fn run(d: &SlamDataset, walls: Option<&[LabelledWall]>, out: &Path) -> Resul
             fmt(row.ate_chain_m)
         ),
     );
-    write_atomic(&out.join(format!("slam-global-{}.svg", slug(&row.dataset))), &svg)?;
+    write_atomic(
+        &out.join(format!("slam-global-{}.svg", slug(&row.dataset))),
+        &svg,
+    )?;
     tracing::info!(
         "{}: ATE {} (chain {}), loops {}/{}, {} lines, {:.2} s",
         row.dataset,
@@ -152,7 +161,15 @@ pub fn print(rows: &[GlobalRow]) {
     }
     println!(
         "\n{:<36} {:>6} {:>6} {:>10} {:>10} {:>14} {:>12} {:>12} {:>8}",
-        "dataset (pose graph)", "scans", "kf", "ATE chain", "ATE loops", "loops a/r/d", "map lines", "chain lines", "s"
+        "dataset (pose graph)",
+        "scans",
+        "kf",
+        "ATE chain",
+        "ATE loops",
+        "loops a/r/d",
+        "map lines",
+        "chain lines",
+        "s"
     );
     let m = |a: Option<f64>| a.map_or("—".to_string(), |v| format!("{v:.4}"));
     for r in rows {
@@ -163,7 +180,10 @@ pub fn print(rows: &[GlobalRow]) {
             r.keyframes,
             m(r.ate_chain_m),
             m(r.ate_loops_m),
-            format!("{}/{}/{}", r.loops_accepted, r.loops_rejected, r.loops_down_weighted),
+            format!(
+                "{}/{}/{}",
+                r.loops_accepted, r.loops_rejected, r.loops_down_weighted
+            ),
             format!("{} ({})", r.map_lines, r.map_lines_confirmed),
             format!("{} ({})", r.chain_map_lines, r.chain_map_lines_confirmed),
             r.seconds
@@ -171,8 +191,14 @@ pub fn print(rows: &[GlobalRow]) {
         if let Some(a) = &r.lines {
             println!(
                 "  fused lines vs walls: {} matched of {}; mean |Δr| {:.2} mm, |Δα| {:.3}°; RMS Δr {:.2} mm (σ̂ {:.2}), Δα {:.3}° (σ̂ {:.3})",
-                a.matched, a.confirmed, a.mean_abs_dr_mm, a.mean_abs_da_deg, a.rms_dr_mm,
-                a.rms_predicted_dr_mm, a.rms_da_deg, a.rms_predicted_da_deg
+                a.matched,
+                a.confirmed,
+                a.mean_abs_dr_mm,
+                a.mean_abs_da_deg,
+                a.rms_dr_mm,
+                a.rms_predicted_dr_mm,
+                a.rms_da_deg,
+                a.rms_predicted_da_deg
             );
         }
     }

@@ -350,3 +350,45 @@ fn mcap_and_bag_outputs_read_back() {
         &t.path("lines.txt"),
     ]));
 }
+
+/// `glm map` with the pose graph writes the fused line map, an occupancy grid for
+/// map_server and the trajectory; `--no-loops` is the chain and refuses `--grid`.
+#[test]
+fn map_writes_fused_lines_and_an_occupancy_grid() {
+    let t = Tmp::new("gmap");
+    let log = fixture("room.log");
+    let (lines, pgm, traj, svg) = (
+        t.path("lines.json"),
+        t.path("grid.pgm"),
+        t.path("traj.json"),
+        t.path("map.svg"),
+    );
+    let out = ok(&glm(&[
+        "map", &log, "--lines", &lines, "--grid", &pgm, "--out", &traj, "--svg", &svg,
+    ]));
+    assert!(out.contains("keyframes") && out.contains("loops"), "{out}");
+    let v = json(&lines);
+    assert_eq!(v["format"], "glm-global-lines");
+    let ls = v["lines"].as_array().unwrap();
+    assert!(!ls.is_empty());
+    for l in ls {
+        assert!(l["observations"].as_u64().unwrap() >= 1);
+        assert_eq!(l["covariance"].as_array().unwrap().len(), 4);
+        assert_eq!(l["spurious"].as_bool().unwrap(), l["observations"] == 1);
+    }
+    let yaml = std::fs::read_to_string(t.path("grid.yaml")).unwrap();
+    assert!(yaml.contains("image: grid.pgm") && yaml.contains("resolution: 0.05"));
+    let img = std::fs::read(&pgm).unwrap();
+    assert!(img.starts_with(b"P5\n"));
+    assert!(
+        img.contains(&0) && img.contains(&254),
+        "no occupied or free cell"
+    );
+    let tr = json(&traj);
+    assert!(tr["keyframes"].as_u64().unwrap() >= 1);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    // The chain alone: today's output, and no grid.
+    ok(&glm(&["map", &log, "--no-loops", "--out", &traj, "-q"]));
+    assert!(json(&traj).get("keyframes").is_none());
+    bad(&glm(&["map", &log, "--no-loops", "--grid", &pgm]));
+}

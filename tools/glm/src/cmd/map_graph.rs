@@ -8,9 +8,7 @@ use glm_extract::LineMap;
 use glm_io::{
     AtomicFile, FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle,
 };
-use glm_slam::{
-    FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions,
-};
+use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions};
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
@@ -91,7 +89,12 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         let lines = extractor.extract(&s.scan, &mut rng);
         let odom = if args.no_odometry { None } else { s.odometry };
         let step = slam.add(&s.scan, &lines, odom);
-        steps.push((s.index, s.timestamp, step.chain.accepted, step.keyframe.is_some()));
+        steps.push((
+            s.index,
+            s.timestamp,
+            step.chain.accepted,
+            step.keyframe.is_some(),
+        ));
         if mcap_path.is_some() {
             kept.push((s, lines));
         }
@@ -128,11 +131,12 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         fig.write(path)?;
     }
     if let Some(path) = &args.grid {
-        let grid = OccupancyGrid::render(
-            slam.keyframes().map(|(_, pose, scan, _)| (pose, scan)),
-            &grid_opts,
-        )
-        .context("the occupancy grid is empty or too large")?;
+        let views: Vec<_> = slam
+            .keyframes()
+            .map(|(_, pose, scan, _)| (pose, scan))
+            .collect();
+        let grid = OccupancyGrid::render(&views, &grid_opts)
+            .context("the occupancy grid is empty or too large")?;
         RosMap {
             width: grid.width,
             height: grid.height,
