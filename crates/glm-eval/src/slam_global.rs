@@ -57,6 +57,11 @@ pub struct GlobalRow {
     pub loops_rejected: usize,
     /// Accepted loops the robust kernel switched off.
     pub loops_down_weighted: usize,
+    /// Accepted loops farther than 0.2 m or 2° from the reference relative pose.
+    pub loops_wrong: usize,
+    /// Refused loops per reason (`NoMatch`, `Unstable`, `Unfit`, `Degenerate`,
+    /// `Inconsistent`).
+    pub rejections: std::collections::BTreeMap<String, usize>,
     /// Lines of the fused map on the optimised poses (spurious included).
     pub map_lines: usize,
     /// Of which seen by at least two keyframes.
@@ -90,7 +95,8 @@ fn fuse(slam: &GraphSlam, poses: &[Pose2]) -> Result<FusedLineMap, EvalError> {
     Ok(m)
 }
 
-/// Runs [`GraphSlam`] with `matcher_name` over `d` (no odometry) with loop
+/// Runs [`GraphSlam`] with `matcher_name` over `d` (with the dataset's odometry
+/// when it has one: the simulator; the logs' odometry slot is never used) with loop
 /// closure and without; `walls` (world frame, simulated data) scores the fused lines.
 pub fn run_global(
     d: &SlamDataset,
@@ -100,11 +106,29 @@ pub fn run_global(
 ) -> Result<(GlobalRow, GlobalRun), EvalError> {
     let t0 = Instant::now();
     let mut slam = GraphSlam::new(matcher(matcher_name)?, SlamOptions::default())?;
-    for (scan, lines) in &d.scans {
-        slam.add(scan, lines, None);
+    let mut attempts = Vec::new();
+    for (i, (scan, lines)) in d.scans.iter().enumerate() {
+        let step = slam.add(scan, lines, d.odometry.as_ref().map(|o| o[i]));
+        attempts.extend(step.loops);
         progress();
     }
     slam.finish()?;
+    let node_scan: Vec<usize> = slam.keyframes().map(|(i, _, _, _)| i).collect();
+    let mut rejections = std::collections::BTreeMap::new();
+    let mut loops_wrong = 0;
+    for a in &attempts {
+        match a.outcome {
+            Ok(z) => {
+                let (i, j) = (node_scan[a.reference], node_scan[a.current]);
+                let truth = d.truth[i].inverse() * d.truth[j];
+                let e = glm_slam::PoseError::between(&z, &truth);
+                if e.translation > 0.2 || e.rotation > 2f64.to_radians() {
+                    loops_wrong += 1;
+                }
+            }
+            Err(r) => *rejections.entry(format!("{r:?}")).or_insert(0) += 1,
+        }
+    }
     let traj = slam.trajectory();
     let fused = fuse(&slam, &traj)?;
     let seconds = t0.elapsed().as_secs_f64();
@@ -123,6 +147,8 @@ pub fn run_global(
         loops_accepted: s.loops_accepted,
         loops_rejected: s.loops_rejected,
         loops_down_weighted: s.loops_down_weighted,
+        loops_wrong,
+        rejections,
         map_lines: fused.lines().len(),
         map_lines_confirmed: fused.confirmed().count(),
         chain_map_lines: chain_map.lines().len(),

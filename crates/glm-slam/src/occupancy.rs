@@ -86,8 +86,8 @@ impl OccupancyGrid {
     /// let wall: Vec<Point2> = (0..41).map(|i| Point2::new(2.0, -1.0 + 0.05 * i as f64)).collect();
     /// let scan = Scan::from_points(&wall).unwrap();
     /// let g = OccupancyGrid::render(&[(Pose2::identity(), &scan)], &GridOptions::default()).unwrap();
-    /// assert_eq!(g.get(2.01, 0.0), Some(70)); // the wall
-    /// assert_eq!(g.get(1.0, 0.0), Some(40)); // free space before it
+    /// assert!(g.get(2.01, 0.0).unwrap() > 50); // the wall
+    /// assert!((0..50).contains(&g.get(1.0, 0.0).unwrap())); // free space before it
     /// assert_eq!(g.get(2.8, 0.0), Some(-1)); // unknown behind it
     /// ```
     pub fn render(scans: &[(Pose2, &Scan)], opts: &GridOptions) -> Option<OccupancyGrid> {

@@ -16,12 +16,13 @@ const RANGE_BIN: f64 = 1.0;
 /// use glm_fit::{Point2, Segment};
 /// use glm_slam::PlaceSignature;
 /// let wall = |a: (f64, f64), b: (f64, f64)| Segment::from_endpoints(Point2::new(a.0, a.1), Point2::new(b.0, b.1)).unwrap();
-/// let room = [wall((2.0, -1.0), (2.0, 1.0)), wall((2.0, 1.0), (-1.0, 1.0))];
+/// let room = [wall((2.3, -1.2), (2.3, 1.4)), wall((2.3, 1.4), (-1.1, 1.4))];
 /// // The same room seen after turning in place by 40°.
 /// let turn = glm_fit::Pose2::new(0.0, 0.0, 0.7);
 /// let turned: Vec<Segment> = room.iter().map(|s| s.transformed(&turn)).collect();
 /// let a = PlaceSignature::of(&room);
-/// assert!((a.similarity(&PlaceSignature::of(&turned)) - 1.0).abs() < 1e-9);
+/// let s = a.similarity(&PlaceSignature::of(&turned));
+/// assert!((s - 1.0).abs() < 1e-6); // f32 histograms
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlaceSignature {
