@@ -174,10 +174,11 @@ impl RosMap<'_> {
                 self.height
             )));
         }
-        if !(self.resolution.is_finite() && self.resolution > 0.0)
-            || !self.origin.0.is_finite()
-            || !self.origin.1.is_finite()
-        {
+        let finite = self.resolution.is_finite()
+            && self.resolution > 0.0
+            && self.origin.0.is_finite()
+            && self.origin.1.is_finite();
+        if !finite {
             return Err(WriteError::Invalid(
                 "occupancy grid resolution or origin is not finite".into(),
             ));

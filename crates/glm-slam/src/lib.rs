@@ -33,6 +33,18 @@
 //!   [`fitness`] ([`Hypothesis`] records which); implausible or unfit alignments
 //!   are rejected ([`Rejection`]) and reset the motion prior.
 //!
+//! # Pose graph and global maps
+//! - [`PoseGraph`] ([`GraphOptions`], [`Edge`], [`EdgeKind`]): SE(2) pose graph solved
+//!   by sparse Levenberg–Marquardt (faer's sparse Cholesky), loop edges through
+//!   Dynamic Covariance Scaling with an annealed Φ.
+//! - [`GraphSlam`] ([`SlamOptions`], [`LoopOptions`]): keyframes over the Mapper's
+//!   chain with the matcher's covariances, loop candidates by proximity and
+//!   [`PlaceSignature`], verified by refinement or a correlative search
+//!   ([`LoopAttempt`], [`LoopRejection`]), optimised incrementally.
+//! - [`FusedLineMap`] ([`FusedOptions`], [`FusedLine`]): the keyframes' lines fused in
+//!   information form with extent, observation count and a spurious flag;
+//!   [`OccupancyGrid`] ([`GridOptions`]): a log-odds raster for ROS map_server.
+//!
 //! # Options
 //! Every options struct has `validate()`, and every matcher and the mapper a
 //! fallible constructor (`Icp::new`, …, `Mapper::new`): an invalid value is an

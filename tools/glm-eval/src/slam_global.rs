@@ -188,7 +188,10 @@ pub fn print(rows: &[GlobalRow]) {
             format!("{} ({})", r.chain_map_lines, r.chain_map_lines_confirmed),
             r.seconds
         );
-        println!("  loops wrong (> 0.2 m or 2°): {}; refused: {:?}", r.loops_wrong, r.rejections);
+        println!(
+            "  loops wrong (> 0.2 m or 2°): {}; refused: {:?}",
+            r.loops_wrong, r.rejections
+        );
         if let Some(a) = &r.lines {
             println!(
                 "  fused lines vs walls: {} matched of {}; mean |Δr| {:.2} mm, |Δα| {:.3}°; RMS Δr {:.2} mm (σ̂ {:.2}), Δα {:.3}° (σ̂ {:.3})",
