@@ -33,6 +33,18 @@
 //!   [`fitness`] ([`Hypothesis`] records which); implausible or unfit alignments
 //!   are rejected ([`Rejection`]) and reset the motion prior.
 //!
+//! # Pose graph and global maps
+//! - [`PoseGraph`] ([`GraphOptions`], [`Edge`], [`EdgeKind`]): SE(2) pose graph solved
+//!   by sparse Levenberg–Marquardt (faer's sparse Cholesky), loop edges through
+//!   Dynamic Covariance Scaling with an annealed Φ.
+//! - [`GraphSlam`] ([`SlamOptions`], [`LoopOptions`]): keyframes over the Mapper's
+//!   chain with the matcher's covariances, loop candidates by proximity and
+//!   [`PlaceSignature`], verified by refinement or a correlative search
+//!   ([`LoopAttempt`], [`LoopRejection`]), optimised incrementally.
+//! - [`FusedLineMap`] ([`FusedOptions`], [`FusedLine`]): the keyframes' lines fused in
+//!   information form with extent, observation count and a spurious flag;
+//!   [`OccupancyGrid`] ([`GridOptions`]): a log-odds raster for ROS map_server.
+//!
 //! # Options
 //! Every options struct has `validate()`, and every matcher and the mapper a
 //! fallible constructor (`Icp::new`, …, `Mapper::new`): an invalid value is an
@@ -67,7 +79,9 @@ mod correlative;
 mod correlative_options;
 mod correlative_then;
 mod error;
+mod fused;
 mod glm;
+mod graph;
 mod hypotheses;
 mod icp;
 mod keyframe;
@@ -76,26 +90,36 @@ mod mapper;
 mod matcher;
 mod metrics;
 mod nn;
+mod occupancy;
 mod options;
 mod pca_lorentz;
+mod place;
 mod registry;
+mod slam;
+mod slam_options;
 mod solve;
 mod tangent;
 
 pub use correlative::{Correlative, CorrelativeMatch, CorrelativeOptions};
 pub use correlative_then::CorrelativeThen;
 pub use error::MatchError;
+pub use fused::{FusedLine, FusedLineMap, FusedOptions};
 pub use glm::{GlmMatcher, GlmOptions};
+pub use graph::{Edge, EdgeKind, GraphError, GraphOptions, PoseGraph, SolveReport};
 pub use hypotheses::{Hypothesis, HypothesisOptions, Rejection, fitness};
 pub use icp::{Icp, IcpOptions};
 pub use keyframe::{Keyframe, KeyframeOptions, NO_LINE};
 pub use lines::{LineHypothesis, LineInitOptions, LinesThen, line_hypotheses};
 pub use mapper::{GlobalLine, Mapper, MapperOptions, MapperStep, MotionModel};
 pub use matcher::{Alignment, LocalOptions, ScanMatcher};
-pub use metrics::{PoseError, ate, mean_std, relative, rpe};
+pub use metrics::{PoseError, align_se2, ate, mean_std, relative, rpe};
 pub use nn::{BearingIndex, KdIndex, NearestNeighbour, NnKind};
+pub use occupancy::{GridOptions, OccupancyGrid};
 pub use options::OptionsError;
 pub use pca_lorentz::{PcaLorentz, PcaLorentzOptions};
+pub use place::PlaceSignature;
 pub use registry::{DEFAULT_MATCHER, MATCHER_NAMES, UnknownMatcher, matcher};
+pub use slam::{GraphSlam, GraphSlamSummary, LoopAttempt, LoopRejection, SlamStep};
+pub use slam_options::{LoopOptions, SlamOptions};
 pub use solve::{PointToLine, PointToPoint};
 pub use tangent::{Tangent, TangentOptions};
