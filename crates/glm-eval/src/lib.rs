@@ -22,6 +22,10 @@
 //! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
 //!   report.html; [`figures`]: SVG maps in the style of thesis fig. 5.3.
 //!
+//! # Real logs
+//! - [`real`]: repeatability, explained readings and residuals of extractors on real
+//!   logs, the rows of `results.json` under `"real"`.
+//!
 //! # Scan matching
 //! - [`slam`]: the mapper chain of glm-slam against reference poses (SPEC §5), the
 //!   rows of `results.json` under `"slam"`.
@@ -31,6 +35,7 @@
 
 mod error;
 pub mod figures;
+pub mod real;
 pub mod report;
 mod results;
 mod run;

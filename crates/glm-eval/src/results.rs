@@ -1,5 +1,6 @@
 //! The `results.json` schema (docs/formats.md, "Evaluation results") and the per-method
 //! accumulation of scan scores into it (SPEC §4, tables 3.1, 5.3, 5.4).
+use crate::real::RealRow;
 use crate::slam::SlamRow;
 use crate::{EvalError, ScanScore};
 use serde::{Deserialize, Serialize};
@@ -11,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// ```
 /// use glm_eval::{Results, ResultsFile};
 /// let r = Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
-/// let f = ResultsFile { benchmark: Some(r.clone()), slam: vec![] };
+/// let f = ResultsFile { benchmark: Some(r.clone()), slam: vec![], real: vec![] };
 /// let text = f.to_json().unwrap();
 /// assert_eq!(text, r.to_json().unwrap());
 /// assert_eq!(ResultsFile::from_json(&text).unwrap(), f);
@@ -26,6 +27,9 @@ pub struct ResultsFile {
     /// The rows of `glm-eval slam`, in the order they were written.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub slam: Vec<SlamRow>,
+    /// The rows of `glm-eval real` (one per log and method).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub real: Vec<RealRow>,
 }
 
 impl ResultsFile {
@@ -75,6 +79,14 @@ impl ResultsFile {
             self.slam.push(r.clone());
         }
     }
+
+    /// Adds `rows`, each replacing an existing row of the same log and method.
+    pub fn put_real_rows(&mut self, rows: &[RealRow]) {
+        for r in rows {
+            self.real.retain(|v| v.log != r.log || v.method != r.method);
+            self.real.push(r.clone());
+        }
+    }
 }
 
 /// Everything one benchmark run measured: the `results.json` file. Top-level keys
@@ -112,7 +124,7 @@ impl Results {
         Ok(s)
     }
 
-    /// The JSON text of these results with the `"slam"` rows of an existing
+    /// The JSON text of these results with the `"slam"` and `"real"` rows of an existing
     /// `results.json` (`existing`, if any) carried over, so that the benchmark and
     /// `glm-eval slam` can share one file. Without such rows this is [`Results::to_json`].
     /// An `existing` text that is not a [`ResultsFile`] is an error.
@@ -126,13 +138,17 @@ impl Results {
     /// assert!(r.to_json_keeping_slam(Some("[1]")).is_err());
     /// ```
     pub fn to_json_keeping_slam(&self, existing: Option<&str>) -> Result<String, EvalError> {
-        let slam = match existing {
-            Some(t) => ResultsFile::from_json(t)?.slam,
-            None => Vec::new(),
+        let (slam, real) = match existing {
+            Some(t) => {
+                let f = ResultsFile::from_json(t)?;
+                (f.slam, f.real)
+            }
+            None => (Vec::new(), Vec::new()),
         };
         ResultsFile {
             benchmark: Some(self.clone()),
             slam,
+            real,
         }
         .to_json()
     }

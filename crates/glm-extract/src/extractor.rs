@@ -1,5 +1,5 @@
 //! The one trait every multi-line extractor implements (SPEC §2.4–2.6).
-use crate::{LineMap, Scan};
+use crate::{LineMap, ReportGates, Scan};
 use glm_fit::GlmRng;
 
 /// An algorithm that turns one scan into a line map (a GPLM).
@@ -27,6 +27,12 @@ pub trait Extractor: Send + Sync {
     /// Extracts the lines of `scan` into `out`, replacing its contents. Reusing `out`
     /// across scans avoids allocation.
     fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap);
+
+    /// The gates every line this extractor reports satisfies (checked by
+    /// [`check_map`](crate::check_map)). By default only the geometric invariants.
+    fn gates(&self) -> ReportGates {
+        ReportGates::geometric()
+    }
 
     /// Extracts the lines of `scan` into a new map.
     fn extract(&self, scan: &Scan, rng: &mut GlmRng) -> LineMap {

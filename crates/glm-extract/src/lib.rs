@@ -21,6 +21,7 @@
 //! - [`Scan`], [`ScanGeometry`]: a range image shaped like ROS `LaserScan`, with
 //!   per-reading validity and cached Cartesian points (SPEC §2.1).
 //! - [`LineMap`], [`MapLine`]: the GPLM every extractor returns.
+//! - [`check_map`] with [`ReportGates`]: the invariants every reported line meets.
 //!
 //! # Segmentation
 //! - [`split_segments`] with [`SldOptions`]: SLD, the segment detector of one line
@@ -49,6 +50,7 @@ mod em;
 mod extractor;
 mod hough;
 mod iepf;
+mod invariants;
 mod linemap;
 mod lt;
 mod options;
@@ -74,6 +76,7 @@ pub use extractor::Extractor;
 pub use glm_fit::{GlmRng, rng_from_seed};
 pub use hough::{HoughExtractor, HoughOptions};
 pub use iepf::{Iepf, IepfOptions};
+pub use invariants::{ReportGates, Violation, ViolationKind, check_map};
 pub use linemap::{LineMap, MapLine};
 pub use lt::{LineTracking, LtOptions};
 pub use options::OptionsError;

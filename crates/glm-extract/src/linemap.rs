@@ -30,6 +30,11 @@ pub struct MapLine {
     pub covariance: Matrix2,
     /// Projections of the first and last supporting points (scan order) onto the line.
     pub segment: Segment,
+    /// Which physical line this segment is a piece of: collinear pieces (e.g. the two
+    /// sides of a doorway in one wall) share the id, so a consumer can merge them.
+    /// Each entry still carries its own fit. By default the entry's own index.
+    #[serde(default)]
+    pub line_id: usize,
     support: (usize, usize),
 }
 
@@ -214,13 +219,36 @@ impl LineMap {
             s.sort_unstable();
         }
         let (first, last) = (s[0], s[s.len() - 1]);
+        let line_id = self.lines.len();
         self.lines.push(MapLine {
             line,
             covariance,
             segment: Segment::new(line, scan.point(first), scan.point(last)),
+            line_id,
             support: (start, self.support.len()),
         });
         Ok(())
+    }
+
+    /// Marks line `k` as a piece of the same physical line as the entries with
+    /// `line_id` (see [`MapLine::line_id`]). Out-of-range `k` is ignored.
+    ///
+    /// ```
+    /// use glm_extract::{LineMap, Scan};
+    /// use glm_fit::Point2;
+    /// let pts: Vec<_> = (0..6).map(|i| Point2::new(1.0, 0.1 * i as f64)).collect();
+    /// let scan = Scan::from_points(&pts).unwrap();
+    /// let mut map = LineMap::new();
+    /// map.push_fitted(&scan, 0..3, 0.02).unwrap();
+    /// map.push_fitted(&scan, 3..6, 0.02).unwrap();
+    /// assert_eq!(map.lines()[1].line_id, 1);
+    /// map.set_line_id(1, 0);
+    /// assert_eq!(map.lines()[1].line_id, 0);
+    /// ```
+    pub fn set_line_id(&mut self, k: usize, line_id: usize) {
+        if let Some(l) = self.lines.get_mut(k) {
+            l.line_id = line_id;
+        }
     }
 
     /// Like [`LineMap::push`], but with an explicit segment (e.g. for a line whose

@@ -10,9 +10,12 @@
 //! `FLASER` does not state its field of view: the beams span [`CarmenOptions::fov`]
 //! (180°) from [`CarmenOptions::angle_min`] (−90°) with the step chosen by
 //! [`FlaserStep`]. Other record types (`PARAM`, `NEFF`, `SYNC`, `RLASER`, …) are skipped,
-//! except `PARAM robot_front_laser_max`, which sets the no-return range of later
-//! `FLASER` scans unless [`CarmenOptions::range_max`] overrides it.
+//! except `PARAM robot_front_laser_max`, which is evidence for the no-return range of
+//! `FLASER` scans: [`carmen_range_decision`] decides it from the data first (a log's
+//! no-return code is a spike at the top of its ranges) unless
+//! [`CarmenOptions::range_max`] sets it.
 use crate::ReadError;
+use crate::carmen_range::{RangeDecision, carmen_range_decision};
 use crate::error::{Location, OptionError, ReadErrorKind, check_ranges};
 use crate::log::{LogScan, MAX_BEAMS};
 use crate::source::{Lines, parse_f64};
@@ -83,8 +86,9 @@ pub struct CarmenOptions {
     /// Smallest valid range, metres. Default 0.
     pub range_min: f64,
     /// No-return range of `FLASER` scans, metres: readings at or above it are not
-    /// points. Default `None`: the last `PARAM robot_front_laser_max` seen, else
-    /// [`CarmenOptions::DEFAULT_RANGE_MAX`]. `ROBOTLASER1` states its own maximum and
+    /// points. Default `None`: decided from the log ([`carmen_range_decision`]: the
+    /// no-return code found in the data, else an uncontradicted `PARAM
+    /// robot_front_laser_max`, else [`CarmenOptions::DEFAULT_RANGE_MAX`]). `ROBOTLASER1` states its own maximum and
     /// ignores this unless set.
     pub range_max: Option<f64>,
 }
@@ -176,11 +180,11 @@ pub struct CarmenReader {
     failed: bool,
 }
 
-/// What the reader remembers between lines: its options, the last
-/// `robot_front_laser_max`, and the scans read so far.
+/// What the reader remembers between lines: its options, the no-return range of
+/// `FLASER` scans, and the scans read so far.
 struct Parser {
     options: CarmenOptions,
-    param_range_max: Option<f64>,
+    range: RangeDecision,
     scans: usize,
 }
 
@@ -190,11 +194,12 @@ impl CarmenReader {
         options
             .validate()
             .map_err(|e| ReadError::new(path, Location::File, e.into()))?;
+        let range = carmen_range_decision(path, &options)?;
         Ok(CarmenReader {
             lines: Lines::open(path)?,
             parser: Parser {
                 options,
-                param_range_max: None,
+                range,
                 scans: 0,
             },
             failed: false,
@@ -221,16 +226,6 @@ impl Parser {
             "FLASER" => self.flaser(tokens).map(Some),
             "ROBOTLASER1" => self.robotlaser(tokens).map(Some),
             "ODOM" => odom(tokens).map(Some),
-            "PARAM" => {
-                if tokens.next() == Some("robot_front_laser_max")
-                    && let Some(v) = tokens.next().and_then(|t| t.parse::<f64>().ok())
-                    && v.is_finite()
-                    && v > 0.0
-                {
-                    self.param_range_max = Some(v);
-                }
-                Ok(None)
-            }
             _ if kind.starts_with('#') => Ok(None),
             _ if kind
                 .bytes()
@@ -282,10 +277,7 @@ impl Parser {
             angle_min: o.angle_min,
             angle_increment: o.step.step(n, o.fov),
             range_min: o.range_min,
-            range_max: o
-                .range_max
-                .or(self.param_range_max)
-                .unwrap_or(CarmenOptions::DEFAULT_RANGE_MAX),
+            range_max: self.range.range_max,
         };
         let scan = Scan::new(geometry, ranges)?;
         Ok(self.laser(scan, timestamp, Some(pose), Some(odom)))
@@ -461,6 +453,11 @@ impl CarmenReader {
     /// The file being read.
     pub fn path(&self) -> &Path {
         self.lines.path()
+    }
+
+    /// How the no-return range of this log's `FLASER` scans was decided.
+    pub fn range_decision(&self) -> &RangeDecision {
+        &self.parser.range
     }
 
     /// The number of the last line read (1-based).

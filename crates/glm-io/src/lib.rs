@@ -41,6 +41,7 @@
 mod atomic;
 mod bag_out;
 mod carmen;
+mod carmen_range;
 mod cdr;
 mod csm;
 mod dat;
@@ -60,6 +61,7 @@ mod svg;
 pub use atomic::{AtomicFile, write_file_atomic};
 pub use bag_out::Ros2BagWriter;
 pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
+pub use carmen_range::{RangeDecision, RangeSource, carmen_range_decision};
 pub use cdr::LaserScanMsg;
 pub use csm::CsmReader;
 pub use dat::{

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 mod names;
+mod real;
 mod slam;
 mod tune;
 
@@ -58,6 +59,9 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Scan matching and global map building (SPEC §5).
     Slam(slam::SlamArgs),
+    /// Line quality on real logs: repeatability, explained readings, residuals, time
+    /// and invariant violations of every extractor (rows under "real" in results.json).
+    Real(real::RealArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -117,6 +121,14 @@ fn main() {
         Some(Command::Slam(a)) => {
             init_logs(false);
             if let Err(e) = slam::run(&a) {
+                eprintln!("glm-eval: error: {e:#}");
+                std::process::exit(2);
+            }
+            return;
+        }
+        Some(Command::Real(a)) => {
+            init_logs(false);
+            if let Err(e) = real::run(&a) {
                 eprintln!("glm-eval: error: {e:#}");
                 std::process::exit(2);
             }
@@ -334,6 +346,15 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         }
     };
     write_atomic(&results_path, &results_text)?;
+    // The rows of `glm-eval real` kept in results.json keep their report section.
+    if let Ok(f) = glm_eval::ResultsFile::from_json(&results_text)
+        && !f.real.is_empty()
+    {
+        info.sections.push((
+            "Real logs (glm-eval real)".into(),
+            real::section_markdown(&f.real),
+        ));
+    }
     write_atomic(
         &a.out.join("report.md"),
         &report::report_markdown(&results, &info, &figures, ""),

@@ -15,6 +15,7 @@ mod bits;
 mod ge;
 mod options;
 mod refine;
+mod report;
 mod segments;
 mod window;
 
@@ -24,3 +25,4 @@ pub use refine::{RefineOptions, RefineScale};
 pub use window::Wsac;
 
 pub(crate) use crate::options::check;
+pub(crate) use segments::piece_ends;

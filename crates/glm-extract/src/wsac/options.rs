@@ -84,6 +84,13 @@ pub struct WsacCommon {
     /// points — instead of one map line whose segment spans all of them (e.g. both
     /// sides of a doorway). Default true: segments are what SPEC §4 scores.
     pub split_segments: bool,
+    /// Beyond the thesis: fit every reported piece on its own points only. Default
+    /// false: the pieces of one line whose points all lie within the band of the
+    /// refit of their union, and pass the step test against it, share that fit (and
+    /// a `line_id`); any other piece gets its own fit. On the tuning seeds own fits
+    /// of every piece make the short pieces far less precise (docs/algorithms.md,
+    /// "Reported segments").
+    pub own_piece_fits: bool,
 }
 
 impl Default for WsacCommon {
@@ -103,6 +110,7 @@ impl Default for WsacCommon {
             step_sigmas: 4.0,
             refine: RefineOptions::default(),
             split_segments: true,
+            own_piece_fits: false,
         }
     }
 }

@@ -1,8 +1,7 @@
 //! The segment work WSAC and WSAC-GE share (SPEC §2.3, §2.5–2.6): cutting a line's
 //! points into segments (SLD plus the incidence bound and the see-through cut), the
-//! ends of a piece on 360° scans, the step test, the alignment test and pushing
-//! pieces into the [`LineMap`].
-use crate::{AbdBorges, LineMap, Scan, SldOptions, split_segments};
+//! ends of a piece on 360° scans, the step test and the alignment test.
+use crate::{AbdBorges, Scan, SldOptions, split_segments};
 use glm_fit::NormalLine;
 use std::ops::Range;
 
@@ -103,50 +102,6 @@ pub(crate) fn cut_see_through(
     }
 }
 
-/// Pushes each segment `segs[k]` of `members` (scan order) that passes `keep` as its
-/// own map line carrying `line` and `cov`. On a 360° scan the last kept segment and
-/// the first one are one piece of wall when SLD (SPEC §2.3) would not break between
-/// them across the seam (at most k_d readings skipped, or closer than t_b): they are
-/// pushed as one line whose segment runs from the later piece's first point to the
-/// earlier piece's last.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn push_pieces(
-    scan: &Scan,
-    out: &mut LineMap,
-    line: glm_fit::Line,
-    cov: glm_fit::Matrix2,
-    members: &[usize],
-    segs: &[Range<usize>],
-    sld: &SldOptions,
-    keep: impl Fn(&Range<usize>) -> bool,
-) {
-    let first = segs.iter().position(&keep);
-    let last = segs.iter().rposition(&keep);
-    let seam = match (first, last) {
-        (Some(f), Some(l)) if f != l && scan.wraps_around() => {
-            let (i, j) = (members[segs[l].end - 1], members[segs[f].start]);
-            crate::sld::joined(scan, i, j, (scan.len() - 1 - i) + j, sld).then_some((f, l))
-        }
-        _ => None,
-    };
-    for (k, seg) in segs.iter().enumerate() {
-        if !keep(seg) || seam.is_some_and(|(f, l)| k == f || k == l) {
-            continue;
-        }
-        push_piece(scan, out, line, cov, &members[seg.clone()]);
-    }
-    if let Some((f, l)) = seam {
-        let (later, earlier) = (&members[segs[l].clone()], &members[segs[f].clone()]);
-        let segment = glm_fit::Segment::new(
-            line,
-            scan.point(later[0]),
-            scan.point(earlier[earlier.len() - 1]),
-        );
-        let pts = later.iter().chain(earlier).copied();
-        let _ = out.push_with_segment(scan, line, cov, pts, segment);
-    }
-}
-
 /// The ends of a piece of a line — positions (ka, kb) in `piece`, scan indices in
 /// scan order, at least one — and the beams it spans. On a 360° scan a piece that
 /// holds both the first and the last readings crosses the seam (SLD, SPEC §2.3, keeps
@@ -169,24 +124,6 @@ pub(crate) fn piece_ends(scan: &Scan, piece: &[usize]) -> (usize, usize, usize) 
         }
     }
     (ka, kb, scan.len() - widest)
-}
-
-/// Pushes `members` (scan order, ≥ 2 of them) as one map line carrying `line` and
-/// `cov`, its segment between the piece's ends ([`piece_ends`]: across the seam of a
-/// 360° scan when the piece crosses it).
-pub(crate) fn push_piece(
-    scan: &Scan,
-    out: &mut LineMap,
-    line: glm_fit::Line,
-    cov: glm_fit::Matrix2,
-    members: &[usize],
-) {
-    if members.is_empty() {
-        return;
-    }
-    let (ka, kb, _) = piece_ends(scan, members);
-    let segment = glm_fit::Segment::new(line, scan.point(members[ka]), scan.point(members[kb]));
-    let _ = out.push_with_segment(scan, line, cov, members.iter().copied(), segment);
 }
 
 /// The step test (beyond the thesis): marks in `flags` (one per point of `pts`, 1 =

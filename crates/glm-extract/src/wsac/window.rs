@@ -1,8 +1,8 @@
 //! WSAC, window sample consensus (SPEC §2.5, thesis §4.1, algorithms 9–10).
 use super::refine::refine_tukey;
+use super::report::{Gates, ReportScratch, report_line};
 use super::segments::{
-    aligned, cut_see_through, cut_segments, flag_steps, piece_ends, precise, push_piece,
-    push_pieces, tukey_unit,
+    aligned, cut_see_through, cut_segments, flag_steps, piece_ends, precise, tukey_unit,
 };
 use super::{RefineOptions, RefineScale, WsacOptions};
 use crate::OptionsError;
@@ -59,6 +59,7 @@ struct WsacScratch {
     kept_segs: Vec<Range<usize>>,
     tmp: Vec<Range<usize>>,
     resid: Vec<f64>,
+    report: ReportScratch,
 }
 
 thread_local! {
@@ -214,6 +215,7 @@ impl Wsac {
             kept_segs,
             tmp,
             resid,
+            report,
         } = sc;
         let mut line = hyp.line();
         let mut h = hyp;
@@ -332,22 +334,43 @@ impl Wsac {
         if !precise(&r.covariance, o.common.max_alpha_std, o.common.max_r_std) {
             return true;
         }
-        if o.common.split_segments && kept_segs.len() > 1 {
-            // Every segment carries the parameters of the whole line.
-            push_pieces(
-                scan,
-                out,
-                r.line,
-                r.covariance,
-                kept,
-                kept_segs,
-                &o.common.sld,
-                |_| true,
-            );
-        } else {
-            push_piece(scan, out, r.line, r.covariance, kept);
+        // Each piece is fitted, cleaned and gated on its own (`report`).
+        if !(o.common.split_segments && kept_segs.len() > 1) {
+            kept_segs.clear();
+            kept_segs.push(0..kept.len());
         }
+        let gates = self.report_gates();
+        report_line(
+            scan,
+            out,
+            &r,
+            kept,
+            kept_segs,
+            &o.common.sld,
+            &gates,
+            report,
+            |_| true,
+        );
         true
+    }
+
+    /// The gates of the reporting stage.
+    fn report_gates(&self) -> Gates {
+        let o = &self.options;
+        let c = &o.common;
+        Gates {
+            band: o.band,
+            min_points: c.min_segment_points.max(2),
+            min_length: c.min_segment_length,
+            step_window: c.step_window,
+            step_sigmas: c.step_sigmas,
+            sigma: c.sigma,
+            tukey_k: c.tukey_k,
+            max_alpha_std: c.max_alpha_std,
+            max_r_std: c.max_r_std,
+            refine: c.refine,
+            own_piece_fits: c.own_piece_fits,
+        }
     }
 
     fn run(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap, sc: &mut WsacScratch) {
@@ -387,6 +410,10 @@ impl Wsac {
 impl Extractor for Wsac {
     fn name(&self) -> &str {
         &self.name
+    }
+
+    fn gates(&self) -> crate::ReportGates {
+        self.report_gates().public()
     }
 
     fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {

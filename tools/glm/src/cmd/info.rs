@@ -32,7 +32,8 @@ struct Stats {
 
 /// Runs `glm info`.
 pub fn run(ctx: &Ctx, args: &InfoArgs) -> anyhow::Result<()> {
-    let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
+    let options = args.read.options()?;
+    let reader = glm_io::open_log(&args.file, &options)?;
     let format = reader.format();
     let bar = progress(ctx, "reading");
     let mut st = Stats {
@@ -86,6 +87,11 @@ pub fn run(ctx: &Ctx, args: &InfoArgs) -> anyhow::Result<()> {
         st.step.to_degrees()
     );
     outln!(o, "range limits:  [{}, {}) m", st.range_min, st.range_max);
+    if format == glm_io::LogFormat::Carmen {
+        // FLASER records state no limit: say how the no-return range was decided.
+        let d = glm_io::carmen_range_decision(&args.file, &options.carmen)?;
+        outln!(o, "no-return:     {d}");
+    }
     outln!(
         o,
         "valid:         {} of {} readings ({:.1}%)",

@@ -1,13 +1,12 @@
 //! The final stage of WSAC-GE (SPEC §2.6 steps 3–4): association of each point to
 //! its line of largest correspondence, IRLS refinement, then (beyond the thesis)
 //! re-association to the refined lines, merging of similar lines, the step test and
-//! the reporting of segments.
+//! the reporting of segments (`report`: each piece fitted and gated on its own).
 use super::{GeScratch, WsacGe};
 use crate::post::dist;
 use crate::wsac::refine::refine_tukey;
-use crate::wsac::segments::{
-    cut_see_through, cut_segments, flag_steps, piece_ends, precise, push_piece, push_pieces,
-};
+use crate::wsac::report::{Gates, report_line};
+use crate::wsac::segments::{cut_see_through, cut_segments, flag_steps, piece_ends, precise};
 use crate::{LineMap, Scan};
 use glm_fit::Line;
 use glm_fit::NormalLine;
@@ -192,26 +191,45 @@ impl WsacGe {
                     sc.fit_h[j] = NormalLine::of(&r.line);
                 }
             }
+            // Each piece is fitted, cleaned and gated on its own (`report`).
             if c.split_segments {
                 self.cut_bucket(scan, sc, j);
-                if sc.segs.len() > 1 {
-                    // Every segment carries the parameters of the whole line; stray
-                    // pieces smaller than a penalty segment are left unassociated.
-                    let bucket = &sc.bucket;
-                    push_pieces(
-                        scan,
-                        out,
-                        r.line,
-                        r.covariance,
-                        bucket,
-                        &sc.segs,
-                        &c.sld,
-                        |seg| self.reportable(scan, &bucket[seg.clone()], false),
-                    );
-                    continue;
-                }
+            } else {
+                sc.segs.clear();
+                sc.segs.push(0..sc.bucket.len());
             }
-            push_piece(scan, out, r.line, r.covariance, &sc.bucket);
+            let gates = self.report_gates();
+            let bucket = &sc.bucket;
+            report_line(
+                scan,
+                out,
+                &r,
+                bucket,
+                &sc.segs,
+                &c.sld,
+                &gates,
+                &mut sc.report,
+                |seg| self.reportable(scan, &bucket[seg.clone()], false),
+            );
+        }
+    }
+
+    /// The gates of the reporting stage.
+    pub(super) fn report_gates(&self) -> Gates {
+        let o = &self.options;
+        let c = &o.common;
+        Gates {
+            band: o.regather_band,
+            min_points: o.min_points.max(c.min_segment_points).max(2),
+            min_length: c.min_segment_length,
+            step_window: c.step_window,
+            step_sigmas: c.step_sigmas,
+            sigma: c.sigma,
+            tukey_k: c.tukey_k,
+            max_alpha_std: c.max_alpha_std,
+            max_r_std: c.max_r_std,
+            refine: c.refine,
+            own_piece_fits: c.own_piece_fits,
         }
     }
 

@@ -19,6 +19,7 @@ pub use options::WsacGeOptions;
 
 use super::bits::BitSet;
 use super::refine::Refined;
+use super::report::ReportScratch;
 use crate::OptionsError;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::NormalLine;
@@ -130,6 +131,7 @@ struct GeScratch {
     count: Vec<usize>,
     fitted: BitSet,
     pass_lines: BitSet,
+    report: ReportScratch,
 }
 
 thread_local! {
@@ -281,5 +283,9 @@ impl Extractor for WsacGe {
 
     fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {
         self.extract_with(scan, rng, out, None);
+    }
+
+    fn gates(&self) -> crate::ReportGates {
+        self.report_gates().public()
     }
 }
