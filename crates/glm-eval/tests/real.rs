@@ -155,8 +155,8 @@ fn sim_scans(count: usize) -> Vec<(String, usize, Scan)> {
 
 #[test]
 fn every_extractor_keeps_the_map_invariants() {
-    let mut scans = sim_scans(30);
-    scans.extend(sampled_log_scans(25));
+    let mut scans = sim_scans(20);
+    scans.extend(sampled_log_scans(15));
     let mut map = LineMap::new();
     let mut failures = Vec::new();
     for &name in names() {

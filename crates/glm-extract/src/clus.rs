@@ -221,17 +221,12 @@ impl<E: Extractor> Extractor for Clus<E> {
                 }
                 let m = moments_of(scan, set);
                 let Ok(line) = m.line() else { continue };
-                let Some((_, lo, hi)) = fit_extent(scan, set) else {
-                    continue;
-                };
                 let cov = m.covariance_unit(&line) * (o.sigma * o.sigma);
-                // Orient the segment in scan order where that is meaningful.
-                let (t0, t1) = (
-                    line.coordinate(&scan.point(set[0])),
-                    line.coordinate(&scan.point(set[set.len() - 1])),
-                );
-                let (a, b) = if t0 <= t1 { (lo, hi) } else { (hi, lo) };
-                let seg = Segment::new(line, line.point_at(a), line.point_at(b));
+                // The segment spans the projections of the end supporting points (in
+                // scan order; across the seam of a 360° scan, of the points on either
+                // side of the widest gap), as for every map line.
+                let (ka, kb, _) = crate::wsac::piece_ends(scan, set);
+                let seg = Segment::new(line, scan.point(set[ka]), scan.point(set[kb]));
                 let _ = out.push_with_segment(scan, line, cov, set.iter().copied(), seg);
             }
             out.finish(scan);

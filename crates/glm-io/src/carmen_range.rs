@@ -126,7 +126,8 @@ impl std::fmt::Display for RangeDecision {
 
 /// Decides the no-return range of the `FLASER` scans of the CARMEN log at `path`
 /// (see the module docs) by reading its first [`SAMPLE_SCANS`] `FLASER` records.
-/// Malformed lines are skipped here (the reader reports them).
+/// Malformed lines are skipped and a read error ends the sample (the reader reports
+/// them); only a file that cannot be opened is an error here.
 pub fn carmen_range_decision(
     path: &Path,
     options: &crate::CarmenOptions,
@@ -136,8 +137,10 @@ pub fn carmen_range_decision(
     let mut ranges: Vec<f64> = Vec::new();
     let mut scans = 0;
     while scans < SAMPLE_SCANS {
-        let Some(line) = lines.next_line() else { break };
-        let line = line?;
+        // A read error ends the sample; the reader reports it where it occurs.
+        let Some(Ok(line)) = lines.next_line() else {
+            break;
+        };
         let mut t = line.split_ascii_whitespace();
         match t.next() {
             Some("PARAM") => {

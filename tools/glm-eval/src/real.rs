@@ -99,6 +99,7 @@ fn read_log(path: &Path, take: usize) -> Result<(Vec<Scan>, Option<Vec<Pose2>>)>
 /// One method over one log: the row, and the maps (for the figure).
 fn run_method(
     ex: &dyn Extractor,
+    log: &str,
     name: &str,
     scans: &[Scan],
     poses: Option<&[Pose2]>,
@@ -116,7 +117,7 @@ fn run_method(
         acc.add(scan, &map, poses.map(|p| &p[k]), us, &gates);
         maps.push(map.clone());
     }
-    (acc.finish(name, ex.name(), seed), maps)
+    (acc.finish(log, name, seed), maps)
 }
 
 /// The figure of one log: scan `k`'s points and lines (sensor frame), and the lines of
@@ -291,7 +292,8 @@ pub fn run(args: &RealArgs) -> Result<()> {
         let (scans, poses) = read_log(path, args.scans.unwrap_or(usize::MAX))?;
         let mut fig_maps = None;
         for (ex, n) in extractors.iter().zip(&names) {
-            let (row, maps) = run_method(ex.as_ref(), n, &scans, poses.as_deref(), args.seed);
+            let (row, maps) =
+                run_method(ex.as_ref(), &name, n, &scans, poses.as_deref(), args.seed);
             tracing::info!(
                 "{name} {n}: repeatability {:?}, explained {:.3}, {} violations",
                 row.repeatability,
