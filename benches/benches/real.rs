@@ -6,7 +6,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use glm_extract::{LineMap, Scan, extractor};
 use std::hint::black_box;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 const METHODS: &[&str] = &["smsm", "iepf", "wsac", "wsac-ge"];
 
@@ -20,7 +20,7 @@ fn logs() -> Vec<PathBuf> {
     v
 }
 
-fn scans_of(path: &PathBuf, count: usize) -> Vec<Scan> {
+fn scans_of(path: &Path, count: usize) -> Vec<Scan> {
     let all: Vec<Scan> = glm_io::open_log(path, &Default::default())
         .expect("a readable log")
         .map(|s| s.expect("a readable scan").scan)
