@@ -10,7 +10,8 @@
 //! 1. a spike at the top is the no-return code: readings at or above the smallest
 //!    value of the spike are not points, whatever a `PARAM` says;
 //! 2. otherwise a `PARAM` that the data do not contradict (at most
-//!    [`PARAM_TOLERANCE`] of the readings above it) is used;
+//!    [`PARAM_TOLERANCE`] of the readings above it, or only copies of one value
+//!    within [`CODE_WIDTH`], e.g. a rare no-return code) is used;
 //! 3. otherwise no range is a code (+∞) when readings exceed the `PARAM`, or the
 //!    reader's default when there is no `PARAM`.
 use crate::ReadError;
@@ -192,7 +193,12 @@ pub(crate) fn decide(ranges: &mut [f64], param: Option<f64>, default: f64) -> Ra
     let above_param = param.map_or(0, |p| returns.partition_point(|&v| v > p));
     let (range_max, source) = match (code, param) {
         (Some(c), _) => (c, RangeSource::DetectedCode),
-        (None, Some(p)) if above_param as f64 <= PARAM_TOLERANCE * readings as f64 => {
+        // Readings above the PARAM contradict it when there are enough of them and they
+        // are returns (spread out), not a few copies of one code value.
+        (None, Some(p))
+            if above_param as f64 <= PARAM_TOLERANCE * readings as f64
+                || returns[0] - returns[above_param - 1] <= CODE_WIDTH =>
+        {
             (p, RangeSource::Param)
         }
         (None, Some(_)) => (f64::INFINITY, RangeSource::ParamContradicted),
@@ -249,6 +255,12 @@ mod tests {
         let mut r = returns(5000, 7.9);
         let d = decide(&mut r, Some(8.0), 50.0);
         assert_eq!((d.source, d.range_max), (RangeSource::Param, 8.0));
+        // A rare code above the PARAM (too few readings for a spike) does not
+        // contradict it.
+        let mut r = returns(500, 7.9);
+        r.extend([81.91; 3]);
+        let d = decide(&mut r, Some(50.0), 50.0);
+        assert_eq!((d.source, d.range_max), (RangeSource::Param, 50.0));
         let mut r = returns(5000, 21.0);
         let d = decide(&mut r, Some(10.0), 50.0);
         assert_eq!(d.source, RangeSource::ParamContradicted);
