@@ -123,8 +123,15 @@ pub fn scan_figure(
     }
     let cols = if panels.len() > 1 { 2 } else { 1 };
     let rows = panels.len().div_ceil(cols);
+    // Scale: keep the aspect ratio, the sensor looking up (x up, y to the left); each
+    // frame takes the view's shape, so a wide view fills a wide, short frame.
+    let (du, dv) = (view.y1 - view.y0, view.x1 - view.x0);
+    let side = PANEL - 20.0;
+    let scale = side / du.max(dv).max(1e-6);
+    let (frame_w, frame_h) = (du * scale, dv * scale);
+    let pitch = frame_h + 44.0;
     let w = cols as f64 * PANEL;
-    let h = rows as f64 * (PANEL + 24.0) + 28.0;
+    let h = rows as f64 * pitch + 28.0;
     let mut doc = SvgDoc::new(
         w,
         h,
@@ -144,25 +151,21 @@ pub fn scan_figure(
     let scan = case.scan();
     let walls = data.scorer().walls_in_sensor(case.world_from_sensor());
     let ideal = seen_parts(&walls, scan.angles(), case.beams());
-    // Scale: keep the aspect ratio, the sensor looking up (x up, y to the left).
-    let (du, dv) = (view.y1 - view.y0, view.x1 - view.x0);
-    let side = PANEL - 20.0;
-    let scale = side / du.max(dv).max(1e-6);
     for (k, p) in panels.iter().enumerate() {
-        let ox = (k % cols) as f64 * PANEL + 10.0;
-        let oy = 28.0 + (k / cols) as f64 * (PANEL + 24.0);
+        let ox = (k % cols) as f64 * PANEL + 10.0 + (side - frame_w) / 2.0;
+        let oy = 28.0 + (k / cols) as f64 * pitch;
         let to = |q: &Point2| -> (f64, f64) {
             (
-                ox + (side - du * scale) / 2.0 + (view.y1 - q.y) * scale,
-                oy + 20.0 + (side - dv * scale) / 2.0 + (view.x1 - q.x) * scale,
+                ox + (view.y1 - q.y) * scale,
+                oy + 20.0 + (view.x1 - q.x) * scale,
             )
         };
         doc.group(&SvgAttrs::new());
         doc.text((ox, oy + 14.0), &p.title, &SvgAttrs::new());
         doc.rect(
             (ox, oy + 20.0),
-            side,
-            side,
+            frame_w,
+            frame_h,
             &SvgAttrs::new().fill("none").stroke("#ccc"),
         );
         let inside = |q: &Point2| view.contains(q);
@@ -426,6 +429,42 @@ pub fn per_wall_chart(results: &Results, methods: &[&str]) -> String {
         (left, base),
         (w - 10.0, base),
         &SvgAttrs::new().stroke("#000"),
+    );
+    // The y axis: ticks at a 1-2-5 step, at most five of them up to `max`.
+    doc.line(
+        (left, base),
+        (left, base - plot_h),
+        &SvgAttrs::new().stroke("#000"),
+    );
+    let raw = max / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|f| f * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let decimals = if step >= 1.0 {
+        0
+    } else {
+        (-step.log10()).ceil() as usize
+    };
+    for k in 0..=10 {
+        let tick = k as f64 * step;
+        if tick > max + 1e-9 {
+            break;
+        }
+        let y = base - tick / max * plot_h;
+        doc.line((left - 4.0, y), (left, y), &SvgAttrs::new().stroke("#000"));
+        doc.text(
+            (left - 6.0, y + 4.0),
+            &format!("{tick:.decimals$}"),
+            &SvgAttrs::new().attr("text-anchor", "end"),
+        );
+    }
+    doc.text(
+        (12.0, base - plot_h / 2.0),
+        "mm",
+        &SvgAttrs::new().attr("text-anchor", "middle"),
     );
     let bw = 22.0 / ms.len().max(1) as f64;
     for (j, label) in labels.iter().enumerate() {

@@ -1,10 +1,71 @@
 //! Atomic file output: write to a temporary file in the target's directory, then
 //! rename it over the target, so readers never see a half-written file. Built on
 //! `tempfile::NamedTempFile` (unique name, removed on drop, `persist` = rename).
+//!
+//! Every temporary file or directory alive is also listed process-wide, so that a
+//! command-line tool's Ctrl-C/SIGTERM handler, which ends the process without running
+//! destructors, can remove them first ([`remove_temporary_files`]).
 use crate::WriteError;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use tempfile::NamedTempFile;
+
+/// The temporary files and directories alive in this process.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// A temporary path listed in [`LIVE`] for as long as this value lives.
+pub(crate) struct Registered(PathBuf);
+
+impl Registered {
+    pub(crate) fn new(path: &Path) -> Registered {
+        if let Ok(mut live) = LIVE.lock() {
+            live.push(path.to_path_buf());
+        }
+        Registered(path.to_path_buf())
+    }
+}
+
+impl Drop for Registered {
+    fn drop(&mut self) {
+        if let Ok(mut live) = LIVE.lock()
+            && let Some(k) = live.iter().rposition(|p| *p == self.0)
+        {
+            live.swap_remove(k);
+        }
+    }
+}
+
+/// Removes every temporary file and directory that glm-io writers have open in this
+/// process, and returns how many were removed. For a signal handler that is about to
+/// end the process (Ctrl-C, SIGTERM), where the writers' own clean-up on drop never
+/// runs; the targets are left as they were before the writers started.
+///
+/// ```
+/// let dir = std::env::temp_dir().join(format!("glm-io-doc-rm-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let f = glm_io::AtomicFile::create(&dir.join("out.txt")).unwrap();
+/// assert_eq!(glm_io::remove_temporary_files(), 1);
+/// assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+/// drop(f);
+/// # std::fs::remove_dir_all(&dir).ok();
+/// ```
+pub fn remove_temporary_files() -> usize {
+    let paths: Vec<PathBuf> = match LIVE.lock() {
+        Ok(mut live) => live.drain(..).collect(),
+        Err(_) => return 0,
+    };
+    paths
+        .iter()
+        .filter(|p| {
+            if p.is_dir() {
+                std::fs::remove_dir_all(p).is_ok()
+            } else {
+                std::fs::remove_file(p).is_ok()
+            }
+        })
+        .count()
+}
 
 /// A file being written atomically: bytes go to a temporary file next to the target;
 /// [`AtomicFile::commit`] renames it into place. Dropping without committing removes
@@ -25,6 +86,8 @@ use tempfile::NamedTempFile;
 pub struct AtomicFile {
     target: PathBuf,
     out: Option<BufWriter<NamedTempFile>>,
+    // Dropped after `out` (field order), which deletes the file when not committed.
+    _live: Registered,
 }
 
 impl AtomicFile {
@@ -54,6 +117,7 @@ impl AtomicFile {
         })?;
         Ok(AtomicFile {
             target: target.to_path_buf(),
+            _live: Registered::new(file.path()),
             out: Some(BufWriter::with_capacity(1 << 16, file)),
         })
     }

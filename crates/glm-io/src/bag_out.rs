@@ -38,6 +38,7 @@ const UNTIMED_STEP_NS: i64 = 100_000_000;
 pub struct Ros2BagWriter {
     target: PathBuf,
     tmp: tempfile::TempDir,
+    _live: crate::atomic::Registered,
     db_name: String,
     conn: Connection,
     counts: [u64; 2],
@@ -109,6 +110,7 @@ impl Ros2BagWriter {
         }
         Ok(Ros2BagWriter {
             target: target.to_path_buf(),
+            _live: crate::atomic::Registered::new(tmp.path()),
             tmp,
             db_name,
             conn,

@@ -57,7 +57,7 @@ mod scan_out;
 mod source;
 mod svg;
 
-pub use atomic::{AtomicFile, write_file_atomic};
+pub use atomic::{AtomicFile, remove_temporary_files, write_file_atomic};
 pub use bag_out::Ros2BagWriter;
 pub use carmen::{CarmenOptions, CarmenReader, CarmenRecord, FlaserStep};
 pub use cdr::LaserScanMsg;
@@ -73,11 +73,14 @@ pub use foxglove::{
 pub use linemap_out::{LineMapFormat, LineMapWriter, ScanLines};
 pub use log::{LogFormat, LogReader, LogScan, MAX_BEAMS, ReadOptions, detect_format, open_log};
 pub use marker::{LineListMarker, MARKER_ARRAY_TYPE};
-pub use mcap_file::{LASER_SCAN_DEFINITION, MCAP_MAGIC, McapReader, write_mcap_laser_scans};
+pub use mcap_file::{
+    LASER_SCAN_DEFINITION, MAX_MCAP_RECORD_BYTES, MCAP_MAGIC, McapReader, write_mcap_laser_scans,
+};
 pub use rosbag2::{BagMetadata, BagTopic, LASER_SCAN_TYPE, Ros2BagReader, bag_topics};
 pub use scan_csv::{AngleUnit, CsvColumns, CsvOptions, CsvReader};
 pub use scan_json::LaserScanJsonReader;
 pub use scan_out::{ScanFormat, ScanWriter};
+pub use source::MAX_LINE_BYTES;
 pub use svg::{
     Frame, PALETTE, SvgAttrs, SvgDoc, SvgFigure, SvgStyle, map_svg, scan_svg, svg_escape,
 };

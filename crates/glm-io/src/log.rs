@@ -435,6 +435,8 @@ pub struct LogReader {
     format: LogFormat,
     inner: Box<dyn Iterator<Item = Result<LogScan, ReadError>> + Send>,
     failed: bool,
+    scans: usize,
+    path: std::path::PathBuf,
 }
 
 impl LogReader {
@@ -451,15 +453,28 @@ impl Iterator for LogReader {
             return None;
         }
         let item = self.inner.next();
-        if matches!(item, Some(Err(_))) {
-            self.failed = true;
+        match item {
+            Some(Ok(_)) => self.scans += 1,
+            Some(Err(_)) => self.failed = true,
+            // A log without a single scan (a CARMEN log of ODOM records only) is an
+            // error whatever the format, not an empty result.
+            None if self.scans == 0 => {
+                self.failed = true;
+                return Some(Err(ReadError::new(
+                    &self.path,
+                    Location::File,
+                    ReadErrorKind::Empty,
+                )));
+            }
+            None => {}
         }
         item
     }
 }
 
 /// Opens any supported log as a stream of scans, detecting the format by content
-/// unless [`ReadOptions::format`] is set. The stream ends after the first error.
+/// unless [`ReadOptions::format`] is set. The stream ends after the first error; a log
+/// that holds no scan yields one [`ReadErrorKind::Empty`] error.
 ///
 /// ```no_run
 /// let mut n = 0;
@@ -499,6 +514,8 @@ pub fn open_log(path: &Path, options: &ReadOptions) -> Result<LogReader, ReadErr
         format,
         inner,
         failed: false,
+        scans: 0,
+        path: path.to_path_buf(),
     })
 }
 

@@ -2,7 +2,8 @@
 //! `foxglove.LaserScan` in JSON (as [`crate::FoxgloveMcapWriter`] writes it).
 //!
 //! Messages are read in file order through `mcap::io::MessageReader`, which pulls
-//! bytes incrementally (memory bounded by the largest chunk). A channel is a laser
+//! bytes incrementally (memory bounded by the largest chunk, at most
+//! [`MAX_MCAP_RECORD_BYTES`]). A channel is a laser
 //! channel when its schema is named `sensor_msgs/msg/LaserScan` and its message
 //! encoding is `cdr`, or its schema is `foxglove.LaserScan` and its encoding `json`.
 //! The topic is the one given, else the first laser topic met.
@@ -22,6 +23,15 @@ use std::path::{Path, PathBuf};
 /// assert_eq!(glm_io::MCAP_MAGIC.len(), 8);
 /// ```
 pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// The longest MCAP record (and decompressed chunk) the reader accepts: 128 MiB. A
+/// LaserScan of [`crate::MAX_BEAMS`] beams is 8 MiB of CDR; writers chunk at about
+/// 1 MiB. A longer length field is corrupt, and is an error rather than an allocation.
+///
+/// ```
+/// assert_eq!(glm_io::MAX_MCAP_RECORD_BYTES, 128 << 20);
+/// ```
+pub const MAX_MCAP_RECORD_BYTES: usize = 128 << 20;
 
 /// Streaming reader of the LaserScan messages of an MCAP file.
 ///
@@ -48,7 +58,11 @@ impl McapReader {
         let file = File::open(path).map_err(|e| ReadError::new(path, Location::File, e.into()))?;
         Ok(McapReader {
             path: path.to_path_buf(),
-            messages: mcap::io::MessageReader::new(BufReader::with_capacity(1 << 16, file)),
+            messages: mcap::io::MessageReader::new_with_options(
+                BufReader::with_capacity(1 << 16, file),
+                mcap::sans_io::LinearReaderOptions::default()
+                    .with_record_length_limit(MAX_MCAP_RECORD_BYTES),
+            ),
             topic: topic.map(str::to_string),
             seen_laser_topics: BTreeSet::new(),
             read: 0,

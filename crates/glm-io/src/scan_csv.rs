@@ -357,11 +357,20 @@ impl CsvReader {
             Scan::from_points(&pts)
         }
         .map_err(|e| ReadError::new(&self.path, at, e.into()))?;
+        // A pose is known when its three cells are filled; "NaN" cells (glm writes a
+        // NaN pose so) read back as NaN, empty ones mean no pose.
+        let filled = |col: Option<usize>| {
+            col.and_then(|c| meta.get(c))
+                .is_some_and(|s| !s.trim().is_empty())
+        };
         let pose_of = |cols: [Option<usize>; 3]| -> Result<Option<Pose2>, ReadError> {
+            if !cols.iter().all(|&c| filled(c)) {
+                return Ok(None);
+            }
             let v = [
-                get(cols[0], "x")?,
-                get(cols[1], "y")?,
-                get(cols[2], "theta")?,
+                field(&meta, cols[0], "x").map_err(err)?,
+                field(&meta, cols[1], "y").map_err(err)?,
+                field(&meta, cols[2], "theta").map_err(err)?,
             ];
             Ok(match v {
                 [Some(x), Some(y), Some(t)] => Some(Pose2::new(x, y, t)),

@@ -7,14 +7,15 @@
 //! `angle_max` when absent), `range_min`, `range_max` (metres; default 0 and +inf),
 //! `ranges` (metres; `null` = NaN, since JSON has no NaN/inf), `intensities`. glm adds
 //! optional `timestamp` (seconds, overrides the stamp), `pose` and `odometry`
-//! (`[x, y, θ]`, `world_from_sensor` and `odom_from_sensor`).
+//! (`[x, y, θ]`, `world_from_sensor` and `odom_from_sensor`; `null` entries are NaN),
+//! and `angles` (one per beam, radians) when the beams are not evenly spaced.
 use crate::error::{Location, ReadError, ReadErrorKind};
 use crate::log::{LogScan, MAX_BEAMS, ScanCounter};
 use crate::source::{io_err, open_text};
 use glm_extract::{Scan, ScanGeometry};
 use glm_fit::Pose2;
 use serde::{Deserialize, Serialize};
-use std::io::BufRead;
+use std::io::{BufRead, Read};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -54,18 +55,27 @@ pub(crate) struct LaserScanJson {
     ranges: Vec<Option<f64>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     intensities: Vec<Option<f64>>,
+    // glm extension: one angle per beam, written only when the beams are not evenly
+    // spaced (CSV or `.dat` input), so that no angle is lost.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    angles: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     index: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     timestamp: Option<f64>,
+    // A non-finite coordinate is `null` (JSON has no NaN) and reads back as NaN.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pose: Option<[f64; 3]>,
+    pose: Option<[Option<f64>; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    odometry: Option<[f64; 3]>,
+    odometry: Option<[Option<f64>; 3]>,
 }
 
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
+}
+
+fn pose3(p: Pose2) -> [Option<f64>; 3] {
+    [finite(p.x()), finite(p.y()), finite(p.theta())]
 }
 
 impl LaserScanJson {
@@ -93,10 +103,13 @@ impl LaserScanJson {
                 .intensities()
                 .map(|v| v.iter().map(|&x| finite(x)).collect())
                 .unwrap_or_default(),
+            angles: (0..s.scan.len())
+                .any(|i| s.scan.angle(i) != g.angle_min + g.angle_increment * i as f64)
+                .then(|| s.scan.angles().to_vec()),
             index: Some(s.index),
             timestamp: s.timestamp,
-            pose: s.pose.map(|p| [p.x(), p.y(), p.theta()]),
-            odometry: s.odometry.map(|p| [p.x(), p.y(), p.theta()]),
+            pose: s.pose.map(pose3),
+            odometry: s.odometry.map(pose3),
         }
     }
 
@@ -124,7 +137,15 @@ impl LaserScanJson {
             range_max: self.range_max.unwrap_or(f64::INFINITY),
         };
         let ranges: Vec<f64> = self.ranges.iter().map(|r| r.unwrap_or(f64::NAN)).collect();
-        let scan = if !self.intensities.is_empty() {
+        let scan = if let Some(angles) = self.angles {
+            if angles.len() != n {
+                return Err(ReadErrorKind::BeamCount {
+                    declared: n,
+                    found: angles.len(),
+                });
+            }
+            Scan::from_polar(g, angles, ranges)?
+        } else if !self.intensities.is_empty() {
             if self.intensities.len() != n {
                 return Err(ReadErrorKind::BeamCount {
                     declared: n,
@@ -149,11 +170,19 @@ impl LaserScanJson {
                 .then_some(stamp.sec as f64 + stamp.nanosec as f64 * 1e-9)
         });
         s.frame_id = (!self.header.frame_id.is_empty()).then_some(self.header.frame_id);
-        s.pose = self.pose.map(|[x, y, t]| Pose2::new(x, y, t));
-        s.odometry = self.odometry.map(|[x, y, t]| Pose2::new(x, y, t));
+        let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        s.pose = self
+            .pose
+            .map(|[x, y, t]| Pose2::new(nan(x), nan(y), nan(t)));
+        s.odometry = self
+            .odometry
+            .map(|[x, y, t]| Pose2::new(nan(x), nan(y), nan(t)));
         Ok(s)
     }
 }
+
+/// The largest top-level JSON array of scans read (it is held whole): 256 MiB.
+const MAX_JSON_ARRAY_BYTES: u64 = 256 << 20;
 
 type Stream = serde_json::StreamDeserializer<
     'static,
@@ -210,11 +239,21 @@ impl LaserScanJsonReader {
         };
         let source = match first {
             Some(b'[') => {
-                let all: Vec<LaserScanJson> = serde_json::from_reader(reader).map_err(|e| {
+                // Parsed whole, so bounded: a longer array must be JSON Lines.
+                let capped = reader.take(MAX_JSON_ARRAY_BYTES);
+                let all: Vec<LaserScanJson> = serde_json::from_reader(capped).map_err(|e| {
+                    let why = if e.is_eof() {
+                        format!(
+                            "{e} (a top-level array is read whole, up to {} MiB; write one object per line instead)",
+                            MAX_JSON_ARRAY_BYTES >> 20
+                        )
+                    } else {
+                        e.to_string()
+                    };
                     ReadError::new(
                         path,
                         Location::Line(e.line() as u64),
-                        ReadErrorKind::Syntax(format!("LaserScan JSON: {e}")),
+                        ReadErrorKind::Syntax(format!("LaserScan JSON: {why}")),
                     )
                 })?;
                 Source::Array(all.into_iter())

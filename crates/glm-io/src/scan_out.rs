@@ -1,6 +1,6 @@
 //! Writing scans (`glm convert`): thesis `.dat`, LaserScan JSON Lines, CSV.
 use crate::atomic::AtomicFile;
-use crate::dat::write_dat_record;
+use crate::dat::{NO_RETURN_COMMENT, write_dat_record};
 use crate::error::WriteError;
 use crate::log::LogScan;
 use crate::scan_csv::{SCAN_CSV_HEADER, write_csv_record};
@@ -19,7 +19,8 @@ use std::str::FromStr;
 pub enum ScanFormat {
     /// Thesis `.dat`: pose `x y θ` (mm, mm, degrees; the origin when the log has no
     /// pose), then `angle range` pairs (degrees, mm). Invalid readings are written as
-    /// the scan's `range_max` (or 0 when it is infinite): "no return".
+    /// the scan's `range_max` (or 0 when it is infinite): "no return"; a comment line
+    /// `# no-return range R m` before the first shot (and wherever R changes) states it.
     Dat,
     /// One ROS-LaserScan-shaped JSON object per line, plus `index`, `timestamp`,
     /// `pose`, `odometry`; non-finite ranges are `null`.
@@ -72,6 +73,10 @@ pub struct ScanWriter {
     file: AtomicFile,
     format: ScanFormat,
     count: usize,
+    /// The no-return range last stated in a `.dat` file.
+    no_return: Option<f64>,
+    /// The beam count of a `.dat` file (its first scan's).
+    beams: Option<usize>,
 }
 
 impl ScanWriter {
@@ -85,13 +90,39 @@ impl ScanWriter {
             file,
             format,
             count: 0,
+            no_return: None,
+            beams: None,
         })
     }
 
     /// Appends one scan.
     pub fn write(&mut self, s: &LogScan) -> Result<(), WriteError> {
         let r = match self.format {
-            ScanFormat::Dat => write_dat_record(&mut self.file, s),
+            ScanFormat::Dat => {
+                // A .dat file has one beam count, found from its first shot.
+                let beams = s.scan.len();
+                match self.beams {
+                    Some(b) if b != beams => {
+                        return Err(WriteError::Invalid(format!(
+                            "scan {} has {beams} beams, the first had {b}: a .dat file holds one beam count",
+                            s.index
+                        )));
+                    }
+                    _ => self.beams = Some(beams),
+                }
+                // The no-return range, stated before the first shot and whenever it
+                // changes, so that the file reads back with the same valid readings.
+                let r_max = s.scan.geometry().range_max;
+                if self
+                    .no_return
+                    .is_none_or(|v: f64| v.to_bits() != r_max.to_bits())
+                {
+                    self.no_return = Some(r_max);
+                    writeln!(self.file, "# {NO_RETURN_COMMENT} {r_max} m")
+                        .map_err(|e| self.file.error(e))?;
+                }
+                write_dat_record(&mut self.file, s)
+            }
             ScanFormat::Json => write_json_record(&mut self.file, s),
             ScanFormat::Csv => write_csv_record(&mut self.file, s),
         };

@@ -1,9 +1,74 @@
 //! Byte sources: files, transparently gunzipped, read line by line with line numbers.
+//! Every text source caps its line length ([`MAX_LINE_BYTES`]), so a file without line
+//! breaks (`/dev/zero`, a gzip bomb of one line) is an error, not an allocation.
 use crate::error::{Location, ReadError, ReadErrorKind};
 use flate2::read::MultiGzDecoder;
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
+
+/// The longest line any text reader accepts, in bytes (after decompression): 32 MiB,
+/// room for a million beams of CARMEN or LaserScan JSON text on one line
+/// ([`crate::MAX_BEAMS`]).
+///
+/// ```
+/// assert_eq!(glm_io::MAX_LINE_BYTES, 32 << 20);
+/// ```
+pub const MAX_LINE_BYTES: usize = 32 << 20;
+
+/// A [`BufRead`] that fails with [`std::io::ErrorKind::InvalidData`] once more than
+/// `cap` bytes pass without a line break, so no reader ever buffers a longer line.
+pub(crate) struct LineCap<R> {
+    inner: R,
+    since_newline: usize,
+    cap: usize,
+}
+
+impl<R: BufRead> LineCap<R> {
+    pub(crate) fn new(inner: R, cap: usize) -> LineCap<R> {
+        LineCap {
+            inner,
+            since_newline: 0,
+            cap,
+        }
+    }
+}
+
+impl<R: BufRead> Read for LineCap<R> {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        let buf = self.fill_buf()?;
+        let n = buf.len().min(out.len());
+        out[..n].copy_from_slice(&buf[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for LineCap<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        if self.since_newline > self.cap {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "a line longer than {} MiB (the limit of a text log line)",
+                    self.cap >> 20
+                ),
+            ));
+        }
+        self.inner.fill_buf()
+    }
+
+    fn consume(&mut self, n: usize) {
+        if let Ok(buf) = self.inner.fill_buf() {
+            let taken = &buf[..n.min(buf.len())];
+            self.since_newline = match taken.iter().rposition(|&b| b == b'\n') {
+                Some(i) => taken.len() - 1 - i,
+                None => self.since_newline.saturating_add(taken.len()),
+            };
+        }
+        self.inner.consume(n);
+    }
+}
 
 /// The first bytes of every gzip stream.
 pub(crate) const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
@@ -17,12 +82,12 @@ pub(crate) fn open_text(path: &Path) -> Result<Box<dyn BufRead + Send>, ReadErro
         .fill_buf()
         .map_err(|e| io_err(path, Location::Byte(0), e))?;
     if head.starts_with(&GZIP_MAGIC) {
-        Ok(Box::new(BufReader::with_capacity(
-            1 << 16,
-            MultiGzDecoder::new(raw),
+        Ok(Box::new(LineCap::new(
+            BufReader::with_capacity(1 << 16, MultiGzDecoder::new(raw)),
+            MAX_LINE_BYTES,
         )))
     } else {
-        Ok(Box::new(raw))
+        Ok(Box::new(LineCap::new(raw, MAX_LINE_BYTES)))
     }
 }
 

@@ -482,7 +482,7 @@ fn invalid_options_are_errors_naming_the_field() {
         other => panic!("not an option error: {other}"),
     };
     let bad_dat = DatOptions {
-        range_max: -1.0,
+        range_max: Some(-1.0),
         ..Default::default()
     };
     assert_eq!(

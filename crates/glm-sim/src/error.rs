@@ -89,4 +89,17 @@ pub enum SimError {
     /// The trajectory is invalid.
     #[error(transparent)]
     Trajectory(#[from] TrajectoryError),
+    /// The run would hold more readings than [`crate::MAX_READINGS`].
+    #[error(
+        "the run fires {scans} scans of {beams} beams = {readings} readings, more than the limit of {limit} a run holds in memory (use a larger step, fewer fire actions or a coarser laser resolution)",
+        readings = *scans as u128 * *beams as u128
+    )]
+    TooLarge {
+        /// Scans the trajectory fires.
+        scans: usize,
+        /// Beams per scan.
+        beams: usize,
+        /// [`crate::MAX_READINGS`].
+        limit: usize,
+    },
 }

@@ -46,7 +46,7 @@ pub use benchmark::{
 pub use error::{LaserError, SimError, TrajectoryError, TruthError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use robot::{OdometryNoise, Robot};
-pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};
+pub use simulate::{MAX_READINGS, SimScan, Simulation, Simulator, simulate, simulate_with_rng};
 pub use trajectory::{Action, Command, Plan, Trajectory};
 pub use truth::{PoseRecord, Truth, TruthScan, TruthWall};
 pub use world::{BeamFan, Hit, Wall, World};

@@ -197,6 +197,15 @@ pub fn simulate(
     })
 }
 
+/// The most readings (scans × beams) one simulated run holds: 2·10⁷ (the benchmark
+/// has 350 × 361 = 126 350); a run that would fire more is a
+/// [`SimError::TooLarge`] error before any scan is simulated.
+///
+/// ```
+/// assert_eq!(glm_sim::MAX_READINGS, 20_000_000);
+/// ```
+pub const MAX_READINGS: usize = 20_000_000;
+
 /// Like [`simulate`] with an explicit RNG and a progress callback called after each
 /// shot with (shots done, shots total).
 ///
@@ -218,6 +227,14 @@ pub fn simulate_with_rng(
     let mut robot = Robot::new(trajectory.start(), trajectory.odometry())?;
     let commands = trajectory.commands();
     let total = crate::trajectory::fire_count(&commands);
+    let beams = laser.beam_count();
+    if total as u128 * beams as u128 > MAX_READINGS as u128 {
+        return Err(SimError::TooLarge {
+            scans: total,
+            beams,
+            limit: MAX_READINGS,
+        });
+    }
     let mut scans = Vec::with_capacity(total);
     for c in commands {
         match c {

@@ -117,7 +117,7 @@ fn main() {
         Some(Command::Slam(a)) => {
             init_logs(false);
             if let Err(e) = slam::run(&a) {
-                eprintln!("glm-eval: error: {e:#}");
+                eprintln!("glm-eval: error: {}", one_line(&e));
                 std::process::exit(2);
             }
             return;
@@ -130,7 +130,7 @@ fn main() {
                     return;
                 }
                 Err(e) => {
-                    eprintln!("glm-eval: error: {e:#}");
+                    eprintln!("glm-eval: error: {}", one_line(&e));
                     std::process::exit(2);
                 }
             }
@@ -138,7 +138,7 @@ fn main() {
     };
     init_logs(bench.json);
     if let Err(e) = run_bench(&bench) {
-        eprintln!("glm-eval: error: {e:#}");
+        eprintln!("glm-eval: error: {}", one_line(&e));
         std::process::exit(2);
     }
 }
@@ -146,6 +146,7 @@ fn main() {
 fn init_logs(quiet: bool) {
     let filter = if quiet { "warn" } else { "info" };
     tracing_subscriber::fmt()
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .with_writer(std::io::stderr)
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -185,7 +186,33 @@ fn load_world(
     }
 }
 
+/// Checks `--out` before any work: a directory (made if missing), not a file.
+fn check_out_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!(
+            "--out {}: not a directory (glm-eval writes results.json, report.md, report.html and figures into it)",
+            dir.display()
+        );
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))
+}
+
+/// An error and its causes on one line, each cause once (a message that already
+/// spells out its cause, as `thiserror`'s `{0}` does, is not followed by it again).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg.replace('\n', " ")
+}
+
 fn run_bench(a: &BenchArgs) -> Result<()> {
+    check_out_dir(&a.out)?;
     let t_start = Instant::now();
     let load_at_start = load_average();
     let say = |s: &str| {

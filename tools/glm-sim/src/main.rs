@@ -83,8 +83,15 @@ fn main() {
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
     tracing_subscriber::fmt()
         .with_env_filter(filter)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .with_writer(std::io::stderr)
         .init();
+    // Ctrl-C and SIGTERM: remove the temporary files of the outputs being written.
+    let _ = ctrlc::set_handler(|| {
+        glm_io::remove_temporary_files();
+        eprintln!("glm-sim: interrupted");
+        std::process::exit(130);
+    });
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -185,14 +192,26 @@ fn simulate_to_dir(
     };
     tracing::info!("{} scans simulated", sim.scans.len());
 
-    let mut dat = Vec::new();
+    // All three files or none: each is written to a temporary file, and only when all
+    // three are complete are they renamed into place.
+    let names = ["scans.dat", "truth.json", "world.svg"];
+    for name in names {
+        let p = out.join(name);
+        if fs::symlink_metadata(&p).is_ok_and(|m| !m.is_file()) {
+            bail!("{}: exists and is not a regular file", p.display());
+        }
+    }
+    let mut files = names
+        .iter()
+        .map(|n| glm_io::AtomicFile::create(&out.join(n)))
+        .collect::<Result<Vec<_>, _>>()?;
     let format = DatFormat::default();
     for s in &sim.scans {
-        glm_io::write_dat_shot(&mut dat, &s.pose, &s.angles, &s.ranges, &format)?;
+        glm_io::write_dat_shot(&mut files[0], &s.pose, &s.angles, &s.ranges, &format)?;
     }
-    write_atomic(&out.join("scans.dat"), &dat)?;
     let truth = Truth::new(world, &sim);
-    write_atomic(&out.join("truth.json"), truth.to_json().as_bytes())?;
+    std::io::Write::write_all(&mut files[1], truth.to_json().as_bytes())
+        .with_context(|| out.join(names[1]).display().to_string())?;
 
     let k = scan.unwrap_or(sim.scans.len() / 2);
     let svg_scan = match sim.scans.get(k) {
@@ -209,7 +228,17 @@ fn simulate_to_dir(
         ..SvgOptions::default()
     };
     let svg = svg::render_svg(world, &path, svg_scan.as_ref(), &options);
-    write_atomic(&out.join("world.svg"), svg.as_bytes())?;
+    std::io::Write::write_all(&mut files[2], svg.as_bytes())
+        .with_context(|| out.join(names[2]).display().to_string())?;
+    for f in files {
+        f.commit()?;
+    }
+    println!(
+        "glm-sim: wrote {} scans (seed {seed}) to {}: {}",
+        sim.scans.len(),
+        out.display(),
+        names.join(", ")
+    );
     Ok(())
 }
 

@@ -10,10 +10,10 @@ mod cmd;
 #[command(name = "glm", version, about, long_about = None)]
 struct Cli {
     /// No progress bars or summaries (errors are still printed).
-    #[arg(short, long, global = true)]
+    #[arg(short, long, global = true, help_heading = "Global options")]
     quiet: bool,
     /// Tracing logs on stderr: -v info, -vv debug, -vvv trace (RUST_LOG overrides).
-    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    #[arg(short, long, global = true, action = clap::ArgAction::Count, help_heading = "Global options")]
     verbose: u8,
     #[command(subcommand)]
     command: Command,
@@ -40,8 +40,10 @@ fn init_tracing(verbose: u8) {
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    use std::io::IsTerminal;
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
+        .with_ansi(std::io::stderr().is_terminal())
         .with_writer(std::io::stderr)
         .try_init();
 }
@@ -49,8 +51,16 @@ fn init_tracing(verbose: u8) {
 fn main() -> ExitCode {
     // A bug must still end in one line, not a backtrace.
     std::panic::set_hook(Box::new(|info| {
+        glm_io::remove_temporary_files();
         eprintln!("glm: internal error: {info}");
     }));
+    // Ctrl-C and SIGTERM end the process without destructors: remove the temporary
+    // files of the outputs being written first (the outputs keep their old content).
+    let _ = ctrlc::set_handler(|| {
+        glm_io::remove_temporary_files();
+        eprintln!("glm: interrupted");
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     init_tracing(cli.verbose);
     let ctx = cmd::Ctx { quiet: cli.quiet };

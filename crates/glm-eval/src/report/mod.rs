@@ -24,5 +24,6 @@ pub use thesis::{
     thesis_table_3_1, thesis_table_5_3,
 };
 pub use write::{
-    Figure, MarkerError, RunInfo, replace_marked, report_html, report_markdown, write_atomic,
+    Figure, MarkerError, RunInfo, markdown_html, replace_marked, report_html, report_markdown,
+    write_atomic,
 };

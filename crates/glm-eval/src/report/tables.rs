@@ -1,5 +1,5 @@
 //! Our tables of a run: 5.3, 5.4 (beside the thesis's rows), 3.1, the WSAC-GE
-//! ablations and the goals of issue 6 (SPEC §4).
+//! ablations and the thesis targets (SPEC §4).
 use super::table::{Table, display_name, opt, pct};
 use super::thesis::{THESIS_5_4, THESIS_METHODS, thesis_table_3_1};
 use crate::{MethodResult, Results};
@@ -226,7 +226,7 @@ pub fn ablation_table(results: &Results) -> Table {
     }
 }
 
-/// The goals of issue 6 for WSAC and WSAC-GE (thesis table 5.4 figures), each with our
+/// The thesis targets for WSAC and WSAC-GE (thesis table 5.4 figures), each with our
 /// value and whether it is met; rows whose methods did not run are left out.
 ///
 /// ```
@@ -295,7 +295,7 @@ pub fn targets_table(results: &Results) -> Table {
         }
     }
     Table {
-        caption: "Goals of issue 6 (thesis table 5.4 figures) on this run".into(),
+        caption: "Thesis targets (table 5.4 figures) on this run".into(),
         headers: ["goal", "ours", "met"].map(String::from).to_vec(),
         rows,
     }

@@ -238,10 +238,85 @@ pub fn report_html(results: &Results, info: &RunInfo, figures: &[Figure]) -> Str
         }
     }
     for (title, body) in &info.sections {
-        s += &format!("<h2>{}</h2>\n<pre>{}</pre>\n", escape(title), escape(body));
+        s += &format!("<h2>{}</h2>\n{}", escape(title), markdown_html(body));
     }
     s += "</body></html>\n";
     s
+}
+
+/// The Markdown of a report section as HTML: paragraphs, `- ` list items, fenced
+/// code blocks and inline `code` (all the sections use).
+///
+/// ```
+/// let html = glm_eval::report::markdown_html("Values:\n\n- `lt`:\n\n```text\nLt { a: 1 }\n```\n");
+/// assert_eq!(html, "<p>Values:</p>\n<ul>\n<li><code>lt</code>:\n<pre>Lt { a: 1 }</pre></li>\n</ul>\n");
+/// ```
+pub fn markdown_html(md: &str) -> String {
+    fn inline(text: &str) -> String {
+        // Backticks alternate code and text.
+        text.split('`')
+            .enumerate()
+            .map(|(k, part)| {
+                if k % 2 == 1 {
+                    format!("<code>{}</code>", escape(part))
+                } else {
+                    escape(part)
+                }
+            })
+            .collect()
+    }
+    let mut out = String::new();
+    let mut in_list = false;
+    let mut in_item = false;
+    let mut para: Vec<&str> = Vec::new();
+    let mut lines = md.lines();
+    let flush = |out: &mut String, para: &mut Vec<&str>| {
+        if !para.is_empty() {
+            out.push_str(&format!("<p>{}</p>\n", inline(&para.join(" "))));
+            para.clear();
+        }
+    };
+    while let Some(line) = lines.next() {
+        if line.trim_start().starts_with("```") {
+            flush(&mut out, &mut para);
+            let code: Vec<&str> = lines
+                .by_ref()
+                .take_while(|l| !l.trim_start().starts_with("```"))
+                .collect();
+            out.push_str(&format!("\n<pre>{}</pre>", escape(&code.join("\n"))));
+            if !in_item {
+                out.push('\n');
+            }
+        } else if let Some(item) = line.strip_prefix("- ") {
+            flush(&mut out, &mut para);
+            if in_item {
+                out.push_str("</li>\n");
+            }
+            if !in_list {
+                out.push_str("<ul>\n");
+                in_list = true;
+            }
+            out.push_str(&format!("<li>{}", inline(item)));
+            in_item = true;
+        } else if line.trim().is_empty() {
+            flush(&mut out, &mut para);
+        } else {
+            if in_list && !line.starts_with(' ') {
+                out.push_str("</li>\n</ul>\n");
+                in_list = false;
+                in_item = false;
+            }
+            para.push(line.trim());
+        }
+    }
+    flush(&mut out, &mut para);
+    if in_item {
+        out.push_str("</li>\n");
+    }
+    if in_list {
+        out.push_str("</ul>\n");
+    }
+    out
 }
 
 /// Writes `text` to `path` atomically through glm-io's [`glm_io::AtomicFile`] (a

@@ -5,10 +5,13 @@
 //! Each shot: the robot pose `x y θ` (mm, mm, degrees), then n pairs `angle range`
 //! (degrees relative to the heading, mm), wrapped at any width. The beam count n is
 //! [`DatOptions::beams`] or, when `None`, detected from the first shot's regular angle
-//! sequence. Ranges at or above [`DatOptions::range_max`] (32 m, the thesis laser) are
-//! "no return".
+//! sequence. Ranges at or above the no-return range are "no return": the file's own
+//! `# no-return range R m` comment line (glm writes one before its first shot), else
+//! [`DatOptions::DEFAULT_RANGE_MAX`] (32 m, the thesis laser); [`DatOptions::range_max`]
+//! overrides both.
 mod shot;
 
+pub(crate) use shot::NO_RETURN_COMMENT;
 pub use shot::{DatFormat, DatShot, DatShotReader, detect_beams_per_shot, write_dat_shot};
 
 use crate::error::{DatError, Location, OptionError, ReadError, ReadErrorKind, check_ranges};
@@ -22,7 +25,7 @@ use std::path::{Path, PathBuf};
 ///
 /// ```
 /// let o = glm_io::DatOptions::default();
-/// assert_eq!((o.beams, o.range_max), (None, 32.0));
+/// assert_eq!((o.beams, o.range_max), (None, None));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DatOptions {
@@ -30,8 +33,9 @@ pub struct DatOptions {
     pub beams: Option<usize>,
     /// Smallest valid range, metres. Default 0.
     pub range_min: f64,
-    /// No-return range, metres. Default 32 (SICK LMS209-S02 of the thesis).
-    pub range_max: f64,
+    /// No-return range, metres. Default `None`: the file's `# no-return range R m`
+    /// comment, else [`DatOptions::DEFAULT_RANGE_MAX`].
+    pub range_max: Option<f64>,
 }
 
 impl DatOptions {
@@ -49,8 +53,16 @@ impl DatOptions {
                 reason: "must be at least 1",
             });
         }
-        check_ranges(self.range_min, self.range_max)
+        check_ranges(self.range_min, self.range_max.unwrap_or(f64::INFINITY))
     }
+
+    /// The no-return range of a file that does not state one: 32 m, the SICK
+    /// LMS209-S02 of the thesis.
+    ///
+    /// ```
+    /// assert_eq!(glm_io::DatOptions::DEFAULT_RANGE_MAX, 32.0);
+    /// ```
+    pub const DEFAULT_RANGE_MAX: f64 = 32.0;
 }
 
 impl Default for DatOptions {
@@ -58,7 +70,7 @@ impl Default for DatOptions {
         DatOptions {
             beams: None,
             range_min: 0.0,
-            range_max: 32.0,
+            range_max: None,
         }
     }
 }
@@ -137,7 +149,11 @@ impl DatReader {
             angle_min: 0.0,
             angle_increment: 1.0,
             range_min: self.options.range_min,
-            range_max: self.options.range_max,
+            range_max: self
+                .options
+                .range_max
+                .or(self.inner.no_return_range())
+                .unwrap_or(DatOptions::DEFAULT_RANGE_MAX),
         };
         let scan = Scan::from_polar(g, shot.angles, shot.ranges).map_err(|e| {
             ReadError::new(&self.path, Location::Message(self.index as u64), e.into())
@@ -209,6 +225,16 @@ pub(crate) fn write_dat_record<W: std::io::Write>(out: &mut W, s: &LogScan) -> s
         })
         .collect();
     let pose = s.pose.unwrap_or_default();
+    if !pose.is_finite() {
+        // A .dat shot has no way to say "unknown"; writing a number would invent one.
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "scan {}: its pose is not finite, which a .dat shot cannot hold",
+                s.index
+            ),
+        ));
+    }
     write_dat_shot(
         out,
         &pose,

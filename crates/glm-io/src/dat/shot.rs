@@ -147,12 +147,19 @@ fn clean(v: f64, decimals: usize) -> f64 {
     if (v * scale).round() == 0.0 { 0.0 } else { v }
 }
 
-/// Streams numbers from a reader with their line numbers.
+/// The start of the comment line that states a file's no-return range:
+/// `# no-return range 50 m`.
+pub(crate) const NO_RETURN_COMMENT: &str = "no-return range";
+
+/// Streams numbers from a reader with their line numbers; lines starting with `#`
+/// are comments.
 struct Tokens<R> {
     input: R,
     line: String,
     line_no: usize,
     pos: usize,
+    /// The last `# no-return range R m` comment, metres.
+    no_return: Option<f64>,
 }
 
 impl<R: BufRead> Tokens<R> {
@@ -162,6 +169,7 @@ impl<R: BufRead> Tokens<R> {
             line: String::new(),
             line_no: 0,
             pos: 0,
+            no_return: None,
         }
     }
 
@@ -196,6 +204,15 @@ impl<R: BufRead> Tokens<R> {
                 return Ok(None);
             }
             self.line_no += 1;
+            if let Some(comment) = self.line.trim_start().strip_prefix('#') {
+                if let Some(rest) = comment.trim().strip_prefix(NO_RETURN_COMMENT)
+                    && let Some(Ok(v)) = rest.split_whitespace().next().map(str::parse::<f64>)
+                    && v > 0.0
+                {
+                    self.no_return = Some(v);
+                }
+                self.line.clear();
+            }
         }
     }
 }
@@ -231,6 +248,19 @@ impl<R: BufRead> DatShotReader<R> {
             beams: beams_per_shot,
             done: false,
         })
+    }
+
+    /// The no-return range (metres) the input last stated in a
+    /// `# no-return range R m` comment line, if any.
+    ///
+    /// ```
+    /// let text = "# no-return range 50 m\n0 0 0 -90 1000\n";
+    /// let mut r = glm_io::DatShotReader::new(text.as_bytes(), 1).unwrap();
+    /// assert!(r.next().unwrap().is_ok());
+    /// assert_eq!(r.no_return_range(), Some(50.0));
+    /// ```
+    pub fn no_return_range(&self) -> Option<f64> {
+        self.tokens.no_return
     }
 
     /// Beams per shot this reader expects.
@@ -343,6 +373,10 @@ pub fn detect_beams_per_shot<R: BufRead>(input: R) -> Option<usize> {
     }
     let mut n = 2usize;
     loop {
+        // Beyond any laser: the reader reports the count as too many beams.
+        if n > crate::MAX_BEAMS {
+            return Some(n);
+        }
         match next() {
             None => return Some(n),
             Some(a) => {

@@ -22,6 +22,7 @@ pub struct ConvertArgs {
 
 /// Runs `glm convert`.
 pub fn run(ctx: &Ctx, args: &ConvertArgs) -> anyhow::Result<()> {
+    super::check_output("--out", &args.out, &[&args.file], false)?;
     let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
     let from = reader.format();
     let to = ScanFormat::from(args.to);

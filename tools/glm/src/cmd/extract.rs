@@ -6,7 +6,7 @@
 //! serial or parallel.
 use super::sink::LinesOut;
 use super::values::LineMapFormatArg;
-use super::{Ctx, ReadArgs, emit, progress};
+use super::{Ctx, ReadArgs, emit};
 use anyhow::bail;
 use clap::Args;
 use glm_extract::{Extractor, LineMap};
@@ -85,6 +85,16 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
     let method = args.method.as_deref().unwrap_or_else(|| default_method());
     let extractor = glm_extract::extractor(method)?;
     let source = file.display().to_string();
+    if let Some(out) = &args.out {
+        let bag = args.out_format.or_else(|| LineMapFormatArg::from_path(out))
+            == Some(LineMapFormatArg::Rosbag2);
+        super::check_output("--out", out, &[file], bag)?;
+    }
+    if let Some(svg) = &args.svg {
+        let mut inputs = vec![file.as_path()];
+        inputs.extend(args.out.as_deref());
+        super::check_output("--svg", svg, &inputs, false)?;
+    }
     let mut writer = match &args.out {
         Some(p) => Some(LinesOut::create(
             p,
@@ -141,8 +151,14 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
         return Ok(());
     }
 
-    // --all: batches read in order, extracted in parallel, written in order.
-    let bar = progress(ctx, "extracting");
+    // --all: batches read in order, extracted in parallel, written in order. When the
+    // bar shows, a first pass counts the scans (reading is cheap next to extracting).
+    let total = super::shows_progress(ctx).then(|| {
+        glm_io::open_log(file, &args.read.options().unwrap_or_default())
+            .map(|r| r.take_while(Result::is_ok).count() as u64)
+            .ok()
+    });
+    let bar = super::progress_of(ctx, "extracting", total.flatten());
     let mut batch: Vec<LogScan> = Vec::with_capacity(BATCH);
     let mut reader = reader.peekable();
     let (mut scans, mut lines) = (0usize, 0usize);
@@ -198,13 +214,28 @@ pub fn run(ctx: &Ctx, args: &ExtractArgs) -> anyhow::Result<()> {
         let mut o = String::new();
         outln!(
             o,
-            "{scans} scans, {lines} lines ({}, seed {})",
+            "{scans} scans, {lines} lines ({}, seed {}){}",
             extractor.name(),
-            args.seed
+            args.seed,
+            written(&[args.out.as_deref(), args.svg.as_deref()])
         );
         return emit(&o);
     }
     Ok(())
+}
+
+/// " → a, b" naming the files written, or nothing.
+fn written(paths: &[Option<&std::path::Path>]) -> String {
+    let names: Vec<String> = paths
+        .iter()
+        .flatten()
+        .map(|p| p.display().to_string())
+        .collect();
+    if names.is_empty() {
+        String::new()
+    } else {
+        format!(" → {}", names.join(", "))
+    }
 }
 
 fn file_name(p: &std::path::Path) -> String {

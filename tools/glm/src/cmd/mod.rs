@@ -3,6 +3,7 @@
 use clap::Args;
 use glm_io::{FlaserStep, ReadOptions};
 use indicatif::{ProgressBar, ProgressStyle};
+use std::path::Path;
 use values::{AngleUnitArg, ColumnsArg, FormatArg};
 
 /// `writeln!` into a `String` buffer (printed at the end with [`emit`]).
@@ -91,7 +92,7 @@ impl ReadArgs {
                 anyhow::bail!("--range-max {m} must be positive");
             }
             o.carmen.range_max = Some(m);
-            o.dat.range_max = m;
+            o.dat.range_max = Some(m);
             o.csv.range_max = m;
         }
         o.dat.beams = self.dat_beams;
@@ -114,14 +115,92 @@ pub fn emit(text: &str) -> anyhow::Result<()> {
 /// A progress counter of scans on stderr (hidden with `--quiet` or when stderr is not
 /// a terminal).
 pub fn progress(ctx: &Ctx, what: &str) -> ProgressBar {
+    progress_of(ctx, what, None)
+}
+
+/// Whether progress is drawn at all (not `--quiet`, stderr a terminal): a caller may
+/// then spend a first pass on counting the scans.
+pub fn shows_progress(ctx: &Ctx) -> bool {
+    use std::io::IsTerminal;
+    !ctx.quiet && std::io::stderr().is_terminal()
+}
+
+/// A progress bar of `total` scans with the time left, or a counter when the total
+/// is unknown.
+pub fn progress_of(ctx: &Ctx, what: &str, total: Option<u64>) -> ProgressBar {
     if ctx.quiet {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new_spinner();
-    if let Ok(style) = ProgressStyle::with_template(&format!(
-        "{{spinner}} {what}: {{pos}} scans ({{per_sec}}, {{elapsed}})"
-    )) {
-        bar.set_style(style);
+    let (bar, template) = match total {
+        Some(n) => (
+            ProgressBar::new(n),
+            format!("{what}: [{{bar:30}}] {{pos}}/{{len}} scans ({{per_sec}}, {{eta}} left)"),
+        ),
+        None => (
+            ProgressBar::new_spinner(),
+            format!("{{spinner}} {what}: {{pos}} scans ({{per_sec}}, {{elapsed}})"),
+        ),
+    };
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
     }
     bar
+}
+
+/// Refuses an output path that writing would destroy: one of the `inputs` (the same
+/// file, also through a hard or symbolic link; a file inside an input bag directory),
+/// a symbolic link, or anything but a regular file (a directory unless `dir_ok`, a
+/// device, a FIFO, a socket). A path that does not exist yet is fine.
+pub fn check_output(flag: &str, out: &Path, inputs: &[&Path], dir_ok: bool) -> anyhow::Result<()> {
+    let Ok(meta) = std::fs::symlink_metadata(out) else {
+        return Ok(());
+    };
+    let ty = meta.file_type();
+    let kind = if ty.is_symlink() {
+        Some("a symbolic link (give the path it points to, or another one)")
+    } else if ty.is_dir() && !dir_ok {
+        Some("a directory")
+    } else if !ty.is_file() && !ty.is_dir() {
+        Some("not a regular file (a device, FIFO or socket)")
+    } else {
+        None
+    };
+    if let Some(kind) = kind {
+        anyhow::bail!(
+            "{flag} {}: {kind}; glm writes regular files only",
+            out.display()
+        );
+    }
+    for input in inputs {
+        let mut same = same_file(out, input);
+        if !same && input.is_dir() {
+            same = std::fs::read_dir(input)
+                .is_ok_and(|entries| entries.flatten().any(|e| same_file(out, &e.path())));
+        }
+        if same {
+            anyhow::bail!(
+                "{flag} {}: is the input {}; choose another output",
+                out.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Whether two paths name one file (after following links).
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        (ma.dev(), ma.ino()) == (mb.dev(), mb.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (ma, mb);
+        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+    }
 }
