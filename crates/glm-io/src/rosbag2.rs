@@ -104,6 +104,9 @@ impl BagMetadata {
 
 /// Resolves what the user named (a bag directory, its `metadata.yaml`, or one `.db3`)
 /// into the bag's metadata and its database files.
+/// The largest `metadata.yaml` read (it is read whole).
+const MAX_METADATA_BYTES: u64 = 16 << 20;
+
 pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), ReadError> {
     let meta_path = if path.is_dir() {
         Some(path.join("metadata.yaml"))
@@ -114,6 +117,17 @@ pub(crate) fn bag_files(path: &Path) -> Result<(BagMetadata, Vec<PathBuf>), Read
     };
     match meta_path {
         Some(mp) => {
+            // metadata.yaml is read whole: a few KiB in any real bag.
+            if std::fs::metadata(&mp).is_ok_and(|m| m.len() > MAX_METADATA_BYTES) {
+                return Err(ReadError::new(
+                    &mp,
+                    Location::File,
+                    ReadErrorKind::Syntax(format!(
+                        "larger than {} MiB: not a bag's metadata.yaml",
+                        MAX_METADATA_BYTES >> 20
+                    )),
+                ));
+            }
             let text = std::fs::read_to_string(&mp)
                 .map_err(|e| ReadError::new(&mp, Location::File, ReadErrorKind::Io(e)))?;
             let meta =
