@@ -20,15 +20,15 @@ fn scratch(name: &str) -> PathBuf {
     base.join(format!("glm-fuzz-{}-{name}", std::process::id()))
 }
 
-/// Every reader: the first byte picks the format (detected, or one of
-/// [`LogFormat::ALL`]); the rest is the file. ROS 2 bags get the rest as their sqlite
+/// Every reader: the first byte picks the format (0: detected; 1 + i:
+/// `LogFormat::ALL[i]`, modulo 8); the rest is the file. ROS 2 bags get the rest as their sqlite
 /// database beside a fixed `metadata.yaml`.
 pub fn read_log(data: &[u8]) {
     let Some((&selector, body)) = data.split_first() else {
         return;
     };
     let k = selector as usize % (LogFormat::ALL.len() + 1);
-    let format = LogFormat::ALL.get(k).copied();
+    let format = k.checked_sub(1).map(|i| LogFormat::ALL[i]);
     let path = if format == Some(LogFormat::Ros2Bag) {
         let dir = scratch("bag");
         let _ = std::fs::create_dir_all(&dir);

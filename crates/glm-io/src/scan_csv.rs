@@ -221,8 +221,12 @@ impl CsvReader {
             .into_iter()
             .find(|d| first_line.contains(d))
             .unwrap_or(b',');
+        // Quoted fields may span lines, past the line cap: honour quotes only in a file
+        // whose first line uses them (a quoted header).
+        let quoting = first_line.contains(&b'"');
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
+            .quoting(quoting)
             .flexible(true)
             .delimiter(delimiter)
             .comment(Some(b'#'))

@@ -65,6 +65,11 @@ struct TrajectoryOut<'a> {
 
 /// Runs `glm map`.
 pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
+    for (flag, out) in [("--out", &args.out), ("--svg", &args.svg)] {
+        if let Some(out) = out {
+            super::check_output(flag, out, &[&args.file], false)?;
+        }
+    }
     let matcher = glm_slam::matcher(&args.matcher)?;
     let method = args.method.as_deref().unwrap_or("wsac-ge");
     // No fallback: mapping with another extractor than the one asked for would
