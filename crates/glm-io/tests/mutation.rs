@@ -170,9 +170,8 @@ impl Mutator {
                     let v = INTERESTING[self.rng.random_range(0..INTERESTING.len())];
                     let width = [1, 2, 4, 8][self.rng.random_range(0..4)];
                     let bytes = v.to_le_bytes();
-                    for k in 0..width.min(b.len() - at) {
-                        b[at + k] = bytes[k];
-                    }
+                    let w = width.min(b.len() - at);
+                    b[at..at + w].copy_from_slice(&bytes[..w]);
                 }
                 3 => {
                     let end = (at + self.rng.random_range(1..=64)).min(b.len());
@@ -269,6 +268,9 @@ fn campaign(
     (scans, started.elapsed())
 }
 
+/// Writes one input where its reader reads it and returns the path to read.
+type Placer = Box<dyn Fn(&[u8]) -> PathBuf>;
+
 fn mutants() -> usize {
     std::env::var("GLM_MUTANTS")
         .ok()
@@ -298,7 +300,7 @@ fn every_reader_survives_mutated_real_inputs() {
             p
         }
     };
-    let mut seeds: Vec<(&str, LogFormat, Vec<u8>, Box<dyn Fn(&[u8]) -> PathBuf>)> = vec![
+    let mut seeds: Vec<(&str, LogFormat, Vec<u8>, Placer)> = vec![
         (
             "carmen",
             LogFormat::Carmen,
