@@ -52,7 +52,7 @@ pub use error::{LaserError, SimError, TrajectoryError, TruthError, WorldError};
 pub use laser::{Case, Laser, MAX_BEAMS};
 pub use rig::{MAX_RIG_LASERS, MountedLaser, Rig, RigError, RigShot, simulate_rig};
 pub use robot::{OdometryNoise, Robot};
-pub use simulate::{SimScan, Simulation, Simulator, simulate, simulate_with_rng};
+pub use simulate::{MAX_READINGS, SimScan, Simulation, Simulator, simulate, simulate_with_rng};
 pub use sonar::{MAX_SONARS, SonarError, SonarReading, SonarRing, first_return};
 pub use trajectory::{Action, Command, Plan, Trajectory};
 pub use truth::{PoseRecord, Truth, TruthScan, TruthWall};

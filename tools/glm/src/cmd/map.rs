@@ -80,6 +80,16 @@ struct TrajectoryOut<'a> {
 
 /// Runs `glm map`.
 pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
+    for (flag, out) in [
+        ("--out", &args.out),
+        ("--svg", &args.svg),
+        ("--lines", &args.lines),
+        ("--grid", &args.grid),
+    ] {
+        if let Some(out) = out {
+            super::check_output(flag, out, &[&args.file], false)?;
+        }
+    }
     if !args.no_loops {
         return super::map_graph::run(ctx, args);
     }
