@@ -18,7 +18,7 @@ use rayon::prelude::*;
 /// sensor frame (metres, radians); `covariance[k]` is the 2×2 covariance of (r, α)
 /// (the order of `radius`, `angle`, and of the CLI's JSON/CSV line maps);
 /// `start`/`end` are the segment's end points (x, y); `n_points` its support;
-/// `line_id` the line's index in the map; `assignment[i]` the line of reading `i`
+/// `line_id` the physical line an entry is a piece of (shared by collinear pieces); `assignment[i]` the line of reading `i`
 /// (-1 for none: invalid readings and unassociated points).
 #[pyclass(module = "glm_lines", name = "Lines", frozen)]
 pub struct Lines {
@@ -111,10 +111,11 @@ impl Lines {
         v.into_pyarray(py)
     }
 
-    /// Identifier of each line: its index in this map.
+    /// The physical line each entry is a piece of: collinear pieces of one wall
+    /// (e.g. both sides of a doorway) share the id; by default the entry's index.
     #[getter]
     fn line_id<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let v: Vec<i64> = (0..self.map.len() as i64).collect();
+        let v: Vec<i64> = self.map.lines().iter().map(|l| l.line_id as i64).collect();
         v.into_pyarray(py)
     }
 

@@ -28,7 +28,10 @@ def test_result_arrays(sim):
     assert np.allclose(lines.covariance, lines.covariance.transpose(0, 2, 1))
     assert lines.start.shape == (n, 2) and lines.end.shape == (n, 2)
     assert lines.n_points.dtype == np.int64 and (lines.n_points > 0).all()
-    assert list(lines.line_id) == list(range(n))
+    # Pieces of one line share its id; ids are entry indices, the first of their line.
+    ids = lines.line_id
+    assert ids.shape == (n,) and (ids >= 0).all() and (ids < n).all()
+    assert all(ids[ids[k]] == ids[k] for k in range(n))
     a = lines.assignment
     assert a.shape == (len(s.ranges),)
     # Every line's support is what the assignment says; invalid readings are on none.

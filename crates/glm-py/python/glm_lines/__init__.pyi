@@ -38,7 +38,7 @@ class Lines:
         """Supporting points per line, shape (N,)."""
     @property
     def line_id(self) -> npt.NDArray[np.int64]:
-        """Identifier of each line (its index in this map), shape (N,)."""
+        """The physical line each entry is a piece of (collinear pieces share it), shape (N,)."""
     @property
     def assignment(self) -> npt.NDArray[np.int64]:
         """The line of each reading, -1 where none, shape (n,)."""
