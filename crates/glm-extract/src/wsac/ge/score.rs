@@ -68,6 +68,27 @@ fn single_bit(j: usize) -> u64 {
     if j < 64 { 1u64 << j } else { 0 }
 }
 
+/// Σ col[b] over the set bits b of `m`, ascending (one mask word).
+#[inline(always)]
+fn sum_bits(col: &[f64], mut m: u64) -> f64 {
+    let mut s = 0.0;
+    while m != 0 {
+        s += col[m.trailing_zeros() as usize];
+        m &= m - 1;
+    }
+    s
+}
+
+/// `dh[b] += col[b] · delta` for the set bits b of `m`, ascending (one mask word).
+#[inline(always)]
+fn spread_bits(dh: &mut [f64], col: &[f64], mut m: u64, delta: f64) {
+    while m != 0 {
+        let b = m.trailing_zeros() as usize;
+        m &= m - 1;
+        dh[b] += col[b] * delta;
+    }
+}
+
 impl MapScore {
     /// Empties the map for `n` points with threshold `t_c`, keeping the buffers.
     pub(crate) fn reset(&mut self, n: usize, t_c: f64) {
@@ -159,16 +180,11 @@ impl MapScore {
     #[inline]
     fn column_sum(&self, i: usize, skip: usize) -> f64 {
         let col = &self.w[i * self.cap..(i + 1) * self.cap];
-        let mut s = 0.0;
         if self.words == 1 {
             // Up to 64 lines (nearly every scan): one word, no slice iteration.
-            let mut m = self.mask[i] & !single_bit(skip);
-            while m != 0 {
-                s += col[m.trailing_zeros() as usize];
-                m &= m - 1;
-            }
-            return s;
+            return sum_bits(col, self.mask[i] & !single_bit(skip));
         }
+        let mut s = 0.0;
         for b in ones(&self.mask[i * self.words..(i + 1) * self.words]) {
             if b != skip {
                 s += col[b];
@@ -194,12 +210,7 @@ impl MapScore {
         let col = &self.w[i * self.cap..(i + 1) * self.cap];
         if self.words == 1 {
             let m = self.mask[i];
-            let mut mm = m & !single_bit(skip);
-            while mm != 0 {
-                let b = mm.trailing_zeros() as usize;
-                mm &= mm - 1;
-                self.dh[b] += col[b] * delta;
-            }
+            spread_bits(&mut self.dh, col, m & !single_bit(skip), delta);
             self.touched[0] |= m;
             return;
         }
@@ -347,13 +358,7 @@ impl MapScore {
             let m = mask[i];
             if m != 0 {
                 let delta = inv_new - inv_d(s, t_c);
-                let col = &w[i * 64..(i + 1) * 64];
-                let mut mm = m;
-                while mm != 0 {
-                    let b = mm.trailing_zeros() as usize;
-                    mm &= mm - 1;
-                    dh[b] += col[b] * delta;
-                }
+                spread_bits(dh, &w[i * 64..(i + 1) * 64], m, delta);
                 touched |= m;
             }
         }
@@ -375,19 +380,8 @@ impl MapScore {
             let m = mask[i] & !bit;
             if m != 0 {
                 let col = &w[i * 64..(i + 1) * 64];
-                let mut s_new = 0.0;
-                let mut mm = m;
-                while mm != 0 {
-                    s_new += col[mm.trailing_zeros() as usize];
-                    mm &= mm - 1;
-                }
-                let delta = inv_d(s_new, t_c) - inv_d(s_all[i], t_c);
-                let mut mm = m;
-                while mm != 0 {
-                    let b = mm.trailing_zeros() as usize;
-                    mm &= mm - 1;
-                    dh[b] += col[b] * delta;
-                }
+                let delta = inv_d(sum_bits(col, m), t_c) - inv_d(s_all[i], t_c);
+                spread_bits(dh, col, m, delta);
                 touched |= m;
             }
         }
