@@ -10,7 +10,8 @@
 //! # Statistics and results
 //! - [`MethodAccumulator`] → [`MethodResult`], [`WallResult`]; [`Results`] is the
 //!   benchmark's part of the `results.json` file, [`ResultsFile`] the whole file
-//!   (docs/formats.md).
+//!   (docs/formats.md); [`OverSeeds`], [`Spread`]: figures over several seeds and the
+//!   short-wall counts ([`short_walls`]).
 //!
 //! # Running
 //! - [`dataset_from_simulation`], [`walls_of`], [`scan_from_sim`]: datasets from glm-sim
@@ -41,6 +42,7 @@ pub mod report;
 mod results;
 mod run;
 mod score;
+mod seeds;
 mod sim;
 pub mod slam;
 pub mod slam_global;
@@ -51,5 +53,9 @@ pub use glm_fit::{scan_rng, scan_seed};
 pub use results::{MethodAccumulator, MethodResult, Results, ResultsFile, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
+pub use seeds::{
+    MethodSpread, OverSeeds, SHORT_WALL_MAX_LENGTH, SHORT_WALL_MIN_READINGS, ShortWall,
+    ShortWallFound, Spread, add_short_walls, short_walls,
+};
 pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// ```
 /// use glm_eval::{Results, ResultsFile};
 /// let r = Results { seed: 1, scans: 0, world: "w".into(), methods: vec![] };
-/// let f = ResultsFile { benchmark: Some(r.clone()), slam: vec![], real: vec![] };
+/// let f = ResultsFile { benchmark: Some(r.clone()), ..Default::default() };
 /// let text = f.to_json().unwrap();
 /// assert_eq!(text, r.to_json().unwrap());
 /// assert_eq!(ResultsFile::from_json(&text).unwrap(), f);
@@ -30,6 +30,10 @@ pub struct ResultsFile {
     /// The rows of `glm-eval real` (one per log and method).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub real: Vec<RealRow>,
+    /// The benchmark over every seed of the run (the figures of the report's tables
+    /// 5.4 and 3.1); `benchmark` is its first seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub over_seeds: Option<crate::OverSeeds>,
 }
 
 impl ResultsFile {
@@ -149,6 +153,7 @@ impl Results {
             benchmark: Some(self.clone()),
             slam,
             real,
+            over_seeds: None,
         }
         .to_json()
     }
@@ -195,8 +200,13 @@ pub struct MethodResult {
     pub max_ms: f64,
     /// n_t: extracted lines over all scans.
     pub lines_total: usize,
-    /// n_s: extracted lines with a corresponding wall.
+    /// Map lines with a corresponding wall: the pieces of one fit (entries sharing a
+    /// `line_id`) count once per scan.
     pub lines_associated: usize,
+    /// n_s: extracted segments (map entries) with a corresponding wall, the count
+    /// assertiveness uses.
+    #[serde(default)]
+    pub segments_associated: usize,
     /// a = n_s / n_t, the thesis's assertiveness (= precision); 0 when n_t = 0.
     pub assertiveness: f64,
     /// Visible walls detected / visible walls, over all scans; 0 when none visible.
@@ -280,7 +290,7 @@ impl ErrSums {
 /// use glm_eval::{Correspondence, MethodAccumulator, ScanScore};
 /// let mut acc = MethodAccumulator::new("m", &[0, 1]);
 /// let m = Correspondence { line: 0, label: 1, d_r: 0.004, d_alpha: 0.0, similarity: 1.0 };
-/// acc.add(&ScanScore { lines: 2, matches: vec!(m), visible: 1, detected: 1 }, 0.001);
+/// acc.add(&ScanScore { lines: 2, matches: vec!(m), map_lines: 1, visible: 1, detected: 1 }, 0.001);
 /// let r = acc.finish();
 /// assert_eq!(r.assertiveness, 0.5);
 /// assert_eq!(r.recall, 1.0);
@@ -294,6 +304,7 @@ pub struct MethodAccumulator {
     per_wall: Vec<ErrSums>,
     all: ErrSums,
     lines: usize,
+    map_lines: usize,
     visible: usize,
     detected: usize,
     times_s: Vec<f64>,
@@ -316,6 +327,7 @@ impl MethodAccumulator {
             labels,
             all: ErrSums::default(),
             lines: 0,
+            map_lines: 0,
             visible: 0,
             detected: 0,
             times_s: Vec::new(),
@@ -331,6 +343,7 @@ impl MethodAccumulator {
     /// ```
     pub fn add(&mut self, score: &ScanScore, time_s: f64) {
         self.lines += score.lines;
+        self.map_lines += score.map_lines;
         self.visible += score.visible;
         self.detected += score.detected;
         self.times_s.push(time_s);
@@ -377,7 +390,8 @@ impl MethodAccumulator {
             median_ms,
             max_ms,
             lines_total: self.lines,
-            lines_associated: a.n,
+            lines_associated: self.map_lines,
+            segments_associated: a.n,
             assertiveness: precision,
             recall,
             f1,

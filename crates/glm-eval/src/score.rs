@@ -189,8 +189,12 @@ pub struct Correspondence {
 pub struct ScanScore {
     /// Number of extracted lines (n_t of this scan).
     pub lines: usize,
-    /// The extracted lines that have a correspondent (n_s of this scan = its length).
+    /// The extracted lines (map entries, i.e. segments) that have a correspondent
+    /// (n_s of this scan = its length).
     pub matches: Vec<Correspondence>,
+    /// Number of map lines with a correspondent: entries sharing a
+    /// [`MapLine::line_id`] (the pieces of one fit) count once.
+    pub map_lines: usize,
     /// Number of walls visible in the scan (SPEC §4 recall).
     pub visible: usize,
     /// Number of visible walls with at least one corresponding line.
@@ -373,8 +377,12 @@ impl Scorer {
             .iter()
             .filter(|v| matches.iter().any(|m| m.label == **v))
             .count();
+        let mut ids: Vec<usize> = matches.iter().map(|m| lines[m.line].line_id).collect();
+        ids.sort_unstable();
+        ids.dedup();
         ScanScore {
             lines: lines.len(),
+            map_lines: ids.len(),
             matches,
             visible: visible.len(),
             detected,

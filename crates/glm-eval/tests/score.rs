@@ -357,6 +357,7 @@ fn accumulator_statistics() {
             matches: vec![c(0, 0.01, 0.0), c(1, -0.01, 0.002)],
             visible: 2,
             detected: 2,
+            map_lines: 1,
         },
         0.001,
     );
@@ -366,12 +367,14 @@ fn accumulator_statistics() {
             matches: vec![],
             visible: 2,
             detected: 0,
+            map_lines: 0,
         },
         0.003,
     );
     let r = acc.finish();
     assert_eq!(r.lines_total, 4);
-    assert_eq!(r.lines_associated, 2);
+    assert_eq!(r.segments_associated, 2);
+    assert_eq!(r.lines_associated, 1);
     assert_eq!(r.assertiveness, 0.5);
     assert_eq!(r.recall, 0.5);
     assert!((r.f1 - 0.5).abs() < 1e-12);
@@ -417,6 +420,7 @@ fn results_json_round_trip_and_schema() {
         "max_ms",
         "lines_total",
         "lines_associated",
+        "segments_associated",
         "assertiveness",
         "recall",
         "f1",

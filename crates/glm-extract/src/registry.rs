@@ -3,7 +3,7 @@
 //! Every name maps to one configuration with the documented defaults.
 use crate::{
     Clus, EmExtractor, Extractor, HoughExtractor, Iepf, LineTracking, OptionsError, Rlf,
-    SequentialRansac, Smsm, Wsac, WsacGe,
+    SequentialRansac, Smsm, Wsac, WsacGe, WsacGeOptions, WsacOptions,
 };
 use thiserror::Error;
 
@@ -66,8 +66,11 @@ registry! {
     "ransac" => SequentialRansac::new(Default::default()),
     "ransac+clus" => Clus::new(SequentialRansac::new(Default::default())?, Default::default()),
     // The thesis's own (SPEC §2.5–2.6) and the WSAC-GE ablations.
+    // `…/thesis`: the algorithms as the thesis writes them, every extension off.
     "wsac" => Wsac::new(Default::default()),
+    "wsac/thesis" => Wsac::named("wsac/thesis", WsacOptions::thesis()),
     "wsac-ge" => WsacGe::new(Default::default()),
+    "wsac-ge/thesis" => WsacGe::named("wsac-ge/thesis", WsacGeOptions::thesis()),
     "wsac-ge/window" => Ok(WsacGe::window_ablation()),
     "wsac-ge/no-penalty" => Ok(WsacGe::no_penalty_ablation()),
     "wsac-ge/no-similar" => Ok(WsacGe::no_similar_ablation()),

@@ -329,6 +329,7 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         run_seconds: t_start.elapsed().as_secs_f64(),
         machine: machine_note(&load_at_start),
         sections: Vec::new(),
+        over_seeds: None,
     };
     let panics: String = runs
         .iter()

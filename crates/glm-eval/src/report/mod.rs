@@ -18,7 +18,11 @@ mod thesis;
 mod write;
 
 pub use table::{Table, display_name, escape};
-pub use tables::{ablation_table, table_3_1, table_5_3, table_5_4, targets_table, terminal_tables};
+pub use tables::{
+    OUR_5_4_METHODS, ablation_table, table_3_1, table_3_1_over, table_5_3, table_5_3_with,
+    table_5_4, table_5_4_over, targets_table, targets_table_over, terminal_tables,
+    terminal_tables_over,
+};
 pub use thesis::{
     THESIS_3_1, THESIS_5_3, THESIS_5_4, THESIS_METHODS, Thesis31, Thesis53Row, Thesis54,
     thesis_table_3_1, thesis_table_5_3,

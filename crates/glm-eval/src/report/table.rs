@@ -79,12 +79,15 @@ pub fn escape(s: &str) -> String {
 }
 
 /// The display name of a registry name, as the thesis writes it: `smsm` → `SMSM`,
-/// `lt+clus` → `LT + Clus.`, `wsac-ge/window` → `WSAC-GE/window`.
+/// `lt+clus` → `LT + Clus.`, `wsac-ge/window` → `WSAC-GE/window`. The thesis's own
+/// two say which configuration ran: `wsac` → `WSAC, GLM` (the extended defaults),
+/// `wsac/thesis` → `WSAC, thesis` (the algorithm as written).
 ///
 /// ```
 /// use glm_eval::report::display_name;
 /// assert_eq!(display_name("ransac+clus"), "RANSAC + Clus.");
-/// assert_eq!(display_name("wsac-ge"), "WSAC-GE");
+/// assert_eq!(display_name("wsac-ge"), "WSAC-GE, GLM");
+/// assert_eq!(display_name("wsac-ge/thesis"), "WSAC-GE, thesis");
 /// assert_eq!(display_name("wsac-ge/no-penalty"), "WSAC-GE/no-penalty");
 /// ```
 pub fn display_name(name: &str) -> String {
@@ -96,10 +99,18 @@ pub fn display_name(name: &str) -> String {
         Some(b) => format!("{} + Clus.", b.to_uppercase()),
         None => base.to_uppercase(),
     };
-    match variant {
-        Some(v) => format!("{base}/{v}"),
-        None => base,
+    match (name, variant) {
+        ("wsac" | "wsac-ge", _) => format!("{base}, GLM"),
+        (_, Some("thesis")) if base.starts_with("WSAC") => format!("{base}, thesis"),
+        (_, Some(v)) => format!("{base}/{v}"),
+        (_, None) => base,
     }
+}
+
+/// The plain display name of a method of the thesis (its published rows): `wsac` →
+/// `WSAC`, without our configuration's suffix.
+pub(crate) fn thesis_name(name: &str) -> String {
+    display_name(name).trim_end_matches(", GLM").to_string()
 }
 
 /// A value with `digits` decimals, or "—" when absent.

@@ -1,6 +1,6 @@
 //! The thesis's published figures (tables 3.1, 5.3, 5.4, as restated in SPEC §4) and
 //! their tables.
-use super::table::{Table, display_name, opt, pct};
+use super::table::{Table, opt, pct, thesis_name};
 
 /// One published row of thesis table 5.4 (thesis's own world, Celeron 1.1 GHz).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,7 +218,7 @@ pub const THESIS_METHODS: [&str; 3] = ["smsm", "wsac", "wsac-ge"];
 pub fn thesis_table_5_3() -> Table {
     let mut headers = vec!["wall".to_string()];
     for n in THESIS_METHODS {
-        let d = display_name(n);
+        let d = thesis_name(n);
         headers.push(format!("{d} abs Δr [mm]"));
         headers.push(format!("{d} abs Δα [°]"));
     }
@@ -260,7 +260,7 @@ pub fn thesis_table_3_1() -> Table {
         .iter()
         .map(|t| {
             vec![
-                display_name(t.name),
+                thesis_name(t.name),
                 format!("{}", t.ms),
                 t.lines.to_string(),
                 format!("{:.2}", t.sigma_dr_cm),

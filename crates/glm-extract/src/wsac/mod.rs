@@ -7,6 +7,7 @@
 //! - `ge`: WSAC-GE.
 //! - `segments`: the segment cutting, step test and reporting both use.
 //! - `refine`: the IRLS (Tukey) refinement both use.
+//! - `thesis`: [`WsacOptions::thesis`], [`WsacGeOptions::thesis`], the literal algorithms.
 //!
 //! Both keep their per-scan buffers in a thread-local scratch, so that once warmed up
 //! an extraction allocates nothing (the output [`LineMap`](crate::LineMap) is reused
@@ -17,6 +18,7 @@ mod options;
 mod refine;
 mod report;
 mod segments;
+mod thesis;
 mod window;
 
 pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
