@@ -19,6 +19,11 @@
 //! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
 //!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
 //!
+//! # Tuning
+//! - [`knobs`], [`tune_method`], [`TunedFile`]: the one tuning protocol of every
+//!   method (2 main parameters, the same grid budget, tuning seeds only) and
+//!   `fixtures/tuned.json`, which the main job uses by default.
+//!
 //! # Reports
 //! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
 //!   report.html; [`figures`]: SVG maps in the style of thesis fig. 5.3.
@@ -45,6 +50,7 @@ mod score;
 mod seeds;
 mod sim;
 pub mod slam;
+mod tuning;
 pub mod slam_global;
 mod visibility;
 
@@ -58,4 +64,9 @@ pub use seeds::{
     ShortWallFound, Spread, add_short_walls, short_walls,
 };
 pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
+pub use tuning::{
+    EVALUATIONS_PER_SEED, GRID_POINTS, Knobs, Objective, PARAMETERS_PER_METHOD, TUNED_JSON,
+    TUNING_SEEDS, TuneError, TunedFile, TunedMethod, TunedParameter, better, knobs, tune_method,
+    tuned_extractor,
+};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

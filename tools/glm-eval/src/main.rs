@@ -18,6 +18,14 @@ mod slam;
 mod slam_global;
 mod tune;
 
+/// Seeds of the default run.
+const DEFAULT_SEEDS: usize = 5;
+
+/// The first `n` reported seeds: the benchmark seed and the ones after it.
+fn default_seeds(n: usize) -> Vec<u64> {
+    (0..n as u64).map(|k| glm_sim::BENCHMARK_SEED + k).collect()
+}
+
 /// How the README runs this tool (the package is `glm-eval-cli`; the library keeps
 /// the name `glm-eval`).
 const MAIN_COMMAND: &str = "cargo run --release --bin glm-eval";
@@ -55,8 +63,8 @@ struct Cli {
 enum Command {
     /// The extraction benchmark (the same as giving no subcommand).
     Bench(BenchArgs),
-    /// Grid sweep of each method's distance threshold on a tuning seed (SPEC §4 "Fair
-    /// comparison"); writes tune.md and tune.json.
+    /// The tuning protocol (SPEC §4 "Fair comparison"): a grid over each method's two
+    /// main parameters on the tuning seeds; writes fixtures/tuned.json and tune.md.
     Tune(tune::TuneArgs),
     /// Scan matching and global map building (SPEC §5).
     Slam(slam::SlamArgs),
@@ -70,9 +78,14 @@ struct BenchArgs {
     /// Output directory for results.json, report.md, report.html and figures.
     #[arg(long, value_name = "DIR", default_value = "target/glm-eval")]
     out: PathBuf,
-    /// Seed of the simulation and of the per-scan extractor RNGs.
-    #[arg(long, value_name = "N", default_value_t = glm_sim::BENCHMARK_SEED)]
-    seed: u64,
+    /// Run this one seed (simulation and per-scan extractor RNGs) instead of the
+    /// default seeds.
+    #[arg(long, value_name = "N", conflicts_with = "seeds")]
+    seed: Option<u64>,
+    /// Number of seeds, from the benchmark seed 7 on (7, 8, …); tables 5.4 and 3.1
+    /// give the mean ± sd over them, table 5.3 and the figures are of the first.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_SEEDS)]
+    seeds: usize,
     /// Score only the first N scans.
     #[arg(long, value_name = "N")]
     scans: Option<usize>,
@@ -95,14 +108,13 @@ struct BenchArgs {
     /// Print results.json to stdout and nothing else.
     #[arg(long)]
     json: bool,
-    /// A tune.md from `glm-eval tune` to include in the report (the tuning procedure
-    /// and the values it chose).
-    #[arg(long, value_name = "FILE")]
-    tuning: Option<PathBuf>,
-    /// Run the methods listed in this tune.json (from `glm-eval tune`) with the values
-    /// it chose instead of their registry defaults.
-    #[arg(long, value_name = "FILE")]
+    /// A tuned.json from `glm-eval tune` whose values the methods run with (default:
+    /// fixtures/tuned.json as built into this binary).
+    #[arg(long, value_name = "FILE", conflicts_with = "untuned")]
     tuned: Option<PathBuf>,
+    /// Run every method with its registry defaults instead of the tuned values.
+    #[arg(long)]
+    untuned: bool,
     /// Also write the Markdown report to this file, with the figures next to it in
     /// `figures/` (e.g. docs/results.md).
     #[arg(long, value_name = "FILE")]
@@ -224,6 +236,30 @@ fn one_line(e: &anyhow::Error) -> String {
     msg.replace('\n', " ")
 }
 
+/// The tuned values the run uses: `--tuned FILE`, else the built-in
+/// fixtures/tuned.json; `None` with `--untuned` (or an empty built-in file).
+fn tuned_file(a: &BenchArgs) -> Result<Option<(glm_eval::TunedFile, String)>> {
+    if a.untuned {
+        return Ok(None);
+    }
+    let (text, from) = match &a.tuned {
+        Some(p) => (read(p)?, p.display().to_string()),
+        None => (
+            glm_eval::TUNED_JSON.to_string(),
+            "fixtures/tuned.json".to_string(),
+        ),
+    };
+    let f = glm_eval::TunedFile::from_json(&text).with_context(|| format!("reading {from}"))?;
+    Ok((!f.methods.is_empty()).then_some((f, from)))
+}
+
+/// One seed of the run: its dataset, results, per-method runs and short walls.
+struct SeedRun {
+    data: Dataset,
+    results: Results,
+    runs: Vec<MethodRun>,
+}
+
 fn run_bench(a: &BenchArgs) -> Result<()> {
     check_out_dir(&a.out)?;
     let t_start = Instant::now();
@@ -236,17 +272,12 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         }
     };
     let (world, trajectory, laser, world_name) = load_world(a)?;
-    let sim = glm_sim::simulate(&world, &trajectory, &laser, a.seed).context("simulation")?;
-    let mut data = dataset_from_simulation(
-        &world_name,
-        &world,
-        &sim,
-        Default::default(),
-        Default::default(),
-    )
-    .context("building the dataset")?;
-    if let Some(n) = a.scans {
-        data.truncate(n);
+    let seeds = match a.seed {
+        Some(s) => vec![s],
+        None => default_seeds(a.seeds),
+    };
+    if seeds.is_empty() {
+        bail!("--seeds 0: no seed to run");
     }
     let names: Vec<String> = match &a.methods {
         Some(m) => m.iter().map(|n| n.0.to_string()).collect(),
@@ -261,27 +292,33 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         .iter()
         .map(|n| glm_extract::extractor(n).map_err(anyhow::Error::from))
         .collect::<Result<_>>()?;
-    let mut tuned_note = String::new();
-    if let Some(t) = &a.tuned {
-        for (m, p, v, e) in tune::tuned_extractors(&read(t)?)? {
-            if let Some(k) = names.iter().position(|n| *n == m) {
-                extractors[k] = e;
-                tuned_note += &format!("- `{m}`: {p} = {v} (from {})\n", t.display());
+    let tuned = tuned_file(a)?;
+    if let Some((t, from)) = &tuned {
+        if let Some(s) = seeds.iter().find(|s| t.tuning_seeds.contains(s)) {
+            bail!("seed {s} is a tuning seed of {from}; report other seeds");
+        }
+        for (k, n) in names.iter().enumerate() {
+            if let Some(m) = t.method(n) {
+                extractors[k] = glm_eval::tuned_extractor(m)
+                    .with_context(|| format!("{from}: method {n}"))?;
             }
         }
     }
     let (threads, pool) = thread_pool(a.threads)?;
     say(&format!(
-        "glm-eval: world {world_name}, {} scans, seed {}, {} method(s), {threads} thread(s)",
-        data.cases().len(),
-        a.seed,
-        extractors.len()
+        "glm-eval: world {world_name}, seed(s) {seeds:?}, {} method(s), {} values, {threads} thread(s)",
+        extractors.len(),
+        match &tuned {
+            Some((_, from)) => format!("tuned ({from})"),
+            None => "default".to_string(),
+        }
     ));
-    let total = (data.cases().len() * extractors.len()) as u64;
+    let mut seed_runs: Vec<SeedRun> = Vec::with_capacity(seeds.len());
+    let mut short = Vec::new();
     let bar = if a.json {
         ProgressBar::hidden()
     } else {
-        let b = ProgressBar::new(total);
+        let b = ProgressBar::new(0);
         b.set_style(
             ProgressStyle::with_template(
                 "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} {msg}",
@@ -290,53 +327,81 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         );
         b
     };
-    let mut runs: Vec<MethodRun> = Vec::with_capacity(extractors.len());
-    for e in &extractors {
-        bar.set_message(e.name().to_string());
-        let t0 = Instant::now();
-        let run = pool.install(|| run_method(e.as_ref(), &data, a.seed, &|| bar.inc(1)));
-        tracing::info!(
-            "{}: {:.2} s, {} lines, assertiveness {:.3}",
-            e.name(),
-            t0.elapsed().as_secs_f64(),
-            run.result.lines_total,
-            run.result.assertiveness
-        );
-        if !run.panicked.is_empty() {
-            tracing::warn!(
-                "{} panicked on {} scan(s) (first: {}); they count as empty maps",
-                e.name(),
-                run.panicked.len(),
-                run.panicked[0]
-            );
+    for &seed in &seeds {
+        let sim = glm_sim::simulate(&world, &trajectory, &laser, seed)
+            .with_context(|| format!("simulation, seed {seed}"))?;
+        let mut data = dataset_from_simulation(
+            &world_name,
+            &world,
+            &sim,
+            Default::default(),
+            Default::default(),
+        )
+        .context("building the dataset")?;
+        if let Some(n) = a.scans {
+            data.truncate(n);
         }
-        runs.push(run);
+        bar.inc_length((data.cases().len() * extractors.len()) as u64);
+        let mut runs: Vec<MethodRun> = Vec::with_capacity(extractors.len());
+        for e in &extractors {
+            bar.set_message(format!("seed {seed}: {}", e.name()));
+            let t0 = Instant::now();
+            let run = pool.install(|| run_method(e.as_ref(), &data, seed, &|| bar.inc(1)));
+            tracing::debug!(
+                "seed {seed}, {}: {:.2} s, {} lines, assertiveness {:.3}",
+                e.name(),
+                t0.elapsed().as_secs_f64(),
+                run.result.lines_total,
+                run.result.assertiveness
+            );
+            if !run.panicked.is_empty() {
+                tracing::warn!(
+                    "{} panicked on {} scan(s) of seed {seed} (first: {}); they count as empty maps",
+                    e.name(),
+                    run.panicked.len(),
+                    run.panicked[0]
+                );
+            }
+            runs.push(run);
+        }
+        glm_eval::add_short_walls(&mut short, glm_eval::short_walls(&data, &runs));
+        let results = Results {
+            seed,
+            scans: data.cases().len(),
+            world: world_name.clone(),
+            methods: runs.iter().map(|r| r.result.clone()).collect(),
+        };
+        seed_runs.push(SeedRun {
+            data,
+            results,
+            runs,
+        });
     }
     bar.finish_and_clear();
-    let results = Results {
-        seed: a.seed,
-        scans: data.cases().len(),
-        world: world_name.clone(),
-        methods: runs.iter().map(|r| r.result.clone()).collect(),
-    };
-    let figures = make_figures(&data, &results, &runs, &extractors, a.seed);
+    let all: Vec<Results> = seed_runs.iter().map(|r| r.results.clone()).collect();
+    let over = glm_eval::OverSeeds::from_results(&all, short);
+    let first = &seed_runs[0];
+    let results = first.results.clone();
+    let figures = make_figures(&first.data, &results, &first.runs, &extractors, seeds[0]);
     let mut info = RunInfo {
-        command: match &a.tuning {
-            Some(_) => format!("{MAIN_COMMAND} -- tune` then `{}", command_line()),
-            None => command_line(),
+        command: if a.untuned || a.tuned.is_some() {
+            command_line()
+        } else {
+            format!("{MAIN_COMMAND} -- tune` then `{}", command_line())
         },
         threads,
-        run_seconds: t_start.elapsed().as_secs_f64(),
+        run_seconds: 0.0,
         machine: machine_note(&load_at_start),
         sections: Vec::new(),
-        over_seeds: None,
+        over_seeds: Some(over.clone()),
     };
-    let panics: String = runs
+    let panics: String = seed_runs
         .iter()
-        .filter(|r| !r.panicked.is_empty())
-        .map(|r| {
+        .flat_map(|s| s.runs.iter().map(move |r| (s.results.seed, r)))
+        .filter(|(_, r)| !r.panicked.is_empty())
+        .map(|(seed, r)| {
             format!(
-                "- `{}` panicked on {} scan(s): {:?} (scored as empty maps)\n",
+                "- `{}` panicked on {} scan(s) of seed {seed}: {:?} (scored as empty maps)\n",
                 r.result.name,
                 r.panicked.len(),
                 r.panicked
@@ -346,15 +411,20 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     if !panics.is_empty() {
         info.sections.push(("Extractor failures".into(), panics));
     }
-    if let Some(t) = &a.tuning {
-        info.sections
-            .push(("Tuning (fair comparison, SPEC §4)".into(), read(t)?));
-    }
-    if !tuned_note.is_empty() {
-        info.sections.push((
-            "Tuned values used in this run (override the defaults below)".into(),
-            tuned_note,
-        ));
+    match &tuned {
+        Some((t, _)) => info.sections.push((
+            "Tuned parameters (SPEC §4 \"Fair comparison\")".into(),
+            format!(
+                "Every method ran with these values (the rest of its options as listed \
+                 below); the protocol and each method's parameters are described in \
+                 glm-eval's `tuning` module. Made by `{MAIN_COMMAND} -- tune`.\n\n{}",
+                t.to_markdown()
+            ),
+        )),
+        None => info.sections.push((
+            "Tuned parameters".into(),
+            "None: every method ran with its registry defaults (--untuned).\n".into(),
+        )),
     }
     info.sections.push((
         "Parameters of every method".into(),
@@ -362,28 +432,29 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     ));
     // Outputs.
     let results_path = a.out.join("results.json");
-    let existing = std::fs::read_to_string(&results_path).ok();
-    let results_text = match results.to_json_keeping_slam(existing.as_deref()) {
-        Ok(t) => t,
-        Err(e) => {
+    let mut file = match std::fs::read_to_string(&results_path) {
+        Ok(t) => glm_eval::ResultsFile::from_json(&t).unwrap_or_else(|e| {
             // An unreadable old file is replaced, as before; say that its rows go.
             tracing::warn!(
-                "{}: {e}; it is overwritten without its slam rows",
+                "{}: {e}; it is overwritten without its slam and real rows",
                 results_path.display()
             );
-            results.to_json()?
-        }
+            Default::default()
+        }),
+        Err(_) => Default::default(),
     };
+    file.benchmark = Some(results.clone());
+    file.over_seeds = Some(over);
+    let results_text = file.to_json()?;
     write_atomic(&results_path, &results_text)?;
     // The rows of `glm-eval real` kept in results.json keep their report section.
-    if let Ok(f) = glm_eval::ResultsFile::from_json(&results_text)
-        && !f.real.is_empty()
-    {
+    if !file.real.is_empty() {
         info.sections.push((
             "Real logs (glm-eval real)".into(),
-            real::section_markdown(&f.real),
+            real::section_markdown(&file.real),
         ));
     }
+    info.run_seconds = t_start.elapsed().as_secs_f64();
     write_atomic(
         &a.out.join("report.md"),
         &report::report_markdown(&results, &info, &figures, ""),
@@ -426,7 +497,8 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
     if a.json {
         print!("{results_text}");
     } else {
-        println!("\n{}", report::terminal_tables(&results));
+        let o = info.over_seeds.as_ref().expect("set above");
+        println!("\n{}", report::terminal_tables_over(&results, o));
         println!(
             "glm-eval: wrote {} (results.json, report.md, report.html, {} figure(s)) in {:.1} s",
             a.out.display(),
@@ -499,10 +571,9 @@ fn command_line() -> String {
 /// The parameter values of every method that ran (their registry configurations).
 fn parameters_section(names: &[String]) -> String {
     let mut s = String::from(
-        "Unless a --tuned override is listed above, every method runs with its registry \
-         configuration (glm_extract::extractor(name)): the defaults its glm-extract \
-         owners set from SPEC; no parameter was chosen on the benchmark seed. Values \
-         (SI units: metres, radians, beams):\n\n",
+        "The registry configuration of every method (glm_extract::extractor(name)): the \
+         defaults its glm-extract owners set from SPEC; the tuned values above replace \
+         the parameters they name. Values (SI units: metres, radians, beams):\n\n",
     );
     for n in names {
         let p = glm_eval_params::describe(n);
@@ -531,7 +602,9 @@ mod glm_eval_params {
                 format!("{:#?}", Clus::<SequentialRansac>::default())
             }
             "wsac" => format!("{:#?}", Wsac::default()),
+            "wsac/thesis" => format!("{:#?}", WsacOptions::thesis()),
             "wsac-ge" => format!("{:#?}", WsacGe::default()),
+            "wsac-ge/thesis" => format!("{:#?}", WsacGeOptions::thesis()),
             "wsac-ge/window" => format!("{:#?}", WsacGe::window_ablation()),
             "wsac-ge/no-penalty" => format!("{:#?}", WsacGe::no_penalty_ablation()),
             "wsac-ge/no-similar" => format!("{:#?}", WsacGe::no_similar_ablation()),

@@ -35,9 +35,3 @@ registry_name!(
     MatcherName,
     glm_slam::MATCHER_NAMES.iter().copied()
 );
-
-registry_name!(
-    /// A method `glm-eval tune` has a knob for.
-    TunableMethod,
-    crate::tune::tunable_methods()
-);

@@ -1,423 +1,127 @@
-//! `glm-eval tune`: the fair-comparison procedure of SPEC §4 — a small grid sweep of
-//! each method's distance threshold on a *tuning* seed distinct from the benchmark
-//! seed, optimising F1 (rounded to 3 decimals), then mean |Δr|.
+//! `glm-eval tune`: the one tuning protocol of every method (SPEC §4 "Fair
+//! comparison"; glm-eval's `tuning` module docs list each method's parameters): a grid
+//! of the same size over each method's two main parameters, evaluated on the tuning
+//! seeds only, objective mean F1 (3 decimals) then mean |Δr|. Writes
+//! fixtures/tuned.json, which the main job uses by default, and tune.md.
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glm_eval::report::write_atomic;
-use glm_eval::report::{Table, display_name};
-use glm_eval::{Dataset, MethodResult, dataset_from_simulation, run_method};
-use glm_extract::*;
-use serde::{Deserialize, Serialize};
+use glm_eval::{Dataset, TUNING_SEEDS, TunedFile, dataset_from_simulation, knobs, tune_method};
 use std::path::PathBuf;
 
 /// Arguments of `glm-eval tune`.
 #[derive(Args, Debug, Clone)]
 pub struct TuneArgs {
-    /// Output directory for tune.md and tune.json.
+    /// Output directory for tune.md.
     #[arg(long, value_name = "DIR", default_value = "target/glm-eval/tune")]
     pub out: PathBuf,
-    /// Tuning seed; must differ from the benchmark seed.
-    #[arg(long, value_name = "N", default_value_t = 1001)]
-    pub seed: u64,
-    /// Use only the first N scans.
+    /// The tuned values file written (read by the main job's --tuned).
+    #[arg(long, value_name = "FILE", default_value = "fixtures/tuned.json")]
+    pub tuned: PathBuf,
+    /// Comma-separated tuning seeds; none may be a reported seed (7–11 by default).
+    #[arg(long, value_name = "A,B,…", value_delimiter = ',', default_values_t = TUNING_SEEDS)]
+    pub seeds: Vec<u64>,
+    /// Use only the first N scans of each seed.
     #[arg(long, value_name = "N")]
     pub scans: Option<usize>,
-    /// Comma-separated methods to tune (default: every tunable method).
+    /// Comma-separated methods to tune (default: every registered method); the other
+    /// entries of an existing --tuned file are kept.
     #[arg(long, value_name = "A,B,…", value_delimiter = ',')]
-    pub methods: Option<Vec<crate::names::TunableMethod>>,
+    pub methods: Option<Vec<crate::names::ExtractorName>>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
 }
 
-/// A tunable method: its parameter's name, default, grid, and a builder.
-struct Knob {
-    method: &'static str,
-    parameter: &'static str,
-    default: f64,
-    grid: &'static [f64],
-    build: fn(f64) -> Result<Box<dyn Extractor>>,
-}
-
-const T_GRID: &[f64] = &[0.03, 0.04, 0.05, 0.06, 0.08];
-
-fn boxed<E: Extractor + 'static>(e: E) -> Result<Box<dyn Extractor>> {
-    Ok(Box::new(e))
-}
-
-fn knobs() -> Vec<Knob> {
-    vec![
-        Knob {
-            method: "lt",
-            parameter: "LtOptions.t [m]",
-            default: LtOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(LineTracking::new(LtOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "lt+clus",
-            parameter: "LtOptions.t [m]",
-            default: LtOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Clus::new(
-                    LineTracking::new(LtOptions {
-                        t,
-                        ..Default::default()
-                    })?,
-                    Default::default(),
-                )?)
-            },
-        },
-        Knob {
-            method: "iepf",
-            parameter: "IepfOptions.t [m]",
-            default: IepfOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Iepf::new(IepfOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "rlf",
-            parameter: "IepfOptions.t [m]",
-            default: IepfOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Rlf::new(IepfOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "smsm",
-            parameter: "SmsmOptions.t [m]",
-            default: SmsmOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Smsm::new(SmsmOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "ht",
-            parameter: "HoughOptions.t [m]",
-            default: HoughOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(HoughExtractor::new(HoughOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "ht+clus",
-            parameter: "HoughOptions.t [m]",
-            default: HoughOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Clus::new(
-                    HoughExtractor::new(HoughOptions {
-                        t,
-                        ..Default::default()
-                    })?,
-                    Default::default(),
-                )?)
-            },
-        },
-        Knob {
-            method: "em",
-            parameter: "EmOptions.t [m]",
-            default: EmOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(EmExtractor::new(EmOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "em+clus",
-            parameter: "EmOptions.t [m]",
-            default: EmOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Clus::new(
-                    EmExtractor::new(EmOptions {
-                        t,
-                        ..Default::default()
-                    })?,
-                    Default::default(),
-                )?)
-            },
-        },
-        Knob {
-            method: "ransac",
-            parameter: "RansacOptions.t [m]",
-            default: RansacOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(SequentialRansac::new(RansacOptions {
-                    t,
-                    ..Default::default()
-                })?)
-            },
-        },
-        Knob {
-            method: "ransac+clus",
-            parameter: "RansacOptions.t [m]",
-            default: RansacOptions::default().t,
-            grid: T_GRID,
-            build: |t| {
-                boxed(Clus::new(
-                    SequentialRansac::new(RansacOptions {
-                        t,
-                        ..Default::default()
-                    })?,
-                    Default::default(),
-                )?)
-            },
-        },
-        Knob {
-            method: "wsac",
-            parameter: "WsacOptions.band [m]",
-            default: WsacOptions::default().band,
-            grid: &[0.04, 0.05, 0.06, 0.08, 0.10],
-            build: |t| {
-                Ok(Box::new(
-                    Wsac::new(WsacOptions {
-                        band: t,
-                        ..Default::default()
-                    })
-                    .map_err(|e| anyhow::anyhow!("{e}"))?,
-                ))
-            },
-        },
-        Knob {
-            method: "wsac-ge",
-            parameter: "WsacGeOptions.sigma [m]",
-            default: WsacGeOptions::default().common.sigma,
-            grid: &[0.01, 0.015, 0.02, 0.025, 0.03],
-            build: |t| {
-                Ok(Box::new(
-                    WsacGe::new(WsacGeOptions {
-                        common: glm_extract::WsacCommon {
-                            sigma: t,
-                            ..WsacGeOptions::default().common
-                        },
-                        ..Default::default()
-                    })
-                    .map_err(|e| anyhow::anyhow!("{e}"))?,
-                ))
-            },
-        },
-    ]
-}
-
-/// The methods with a knob, in knob order.
-pub fn tunable_methods() -> Vec<&'static str> {
-    knobs().iter().map(|k| k.method).collect()
-}
-
-/// A tuned method: (method, parameter, chosen value, extractor).
-pub type Tuned = (String, String, f64, Box<dyn Extractor>);
-
-/// One method of `tune.json` (docs/formats.md). Fields are in alphabetical order, the
-/// order the file has always had.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TuneEntry {
-    /// The value chosen.
-    pub chosen: f64,
-    /// The registry default of the parameter.
-    pub default: f64,
-    /// Registry name of the method.
-    pub method: String,
-    /// The parameter swept, with its unit.
-    pub parameter: String,
-    /// The scores at every grid value, in grid order.
-    pub sweep: Vec<SweepPoint>,
-}
-
-/// The scores of one grid value of a sweep.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepPoint {
-    /// Assertiveness (precision).
-    pub assertiveness: f64,
-    /// F1 of assertiveness and recall.
-    pub f1: f64,
-    /// Mean |Δr| (mm); `null` without a correspondence.
-    pub mean_abs_dr_mm: Option<f64>,
-    /// Recall.
-    pub recall: f64,
-    /// The parameter value.
-    pub value: f64,
-}
-
-/// The extractors a `tune.json` chose: (method, parameter, value, extractor) for every
-/// entry whose method has a knob.
-pub fn tuned_extractors(tune_json: &str) -> Result<Vec<Tuned>> {
-    let entries: Vec<TuneEntry> = serde_json::from_str(tune_json).context("tune.json")?;
-    let all = knobs();
-    let mut out = Vec::new();
-    for e in entries {
-        let k = all
-            .iter()
-            .find(|k| k.method == e.method)
-            .with_context(|| format!("tune.json: no knob for {:?}", e.method))?;
-        out.push((
-            e.method,
-            k.parameter.to_string(),
-            e.chosen,
-            (k.build)(e.chosen)?,
-        ));
-    }
-    Ok(out)
-}
-
-/// The criterion: F1 rounded to 3 decimals (higher first), then mean |Δr| (lower).
-fn better(a: &MethodResult, b: &MethodResult) -> bool {
-    let fa = (a.f1 * 1000.0).round();
-    let fb = (b.f1 * 1000.0).round();
-    if fa != fb {
-        return fa > fb;
-    }
-    a.mean_abs_dr_mm.unwrap_or(f64::INFINITY) < b.mean_abs_dr_mm.unwrap_or(f64::INFINITY)
-}
-
-/// Runs the sweep; writes tune.md and tune.json to `args.out` and returns the Markdown.
+/// Runs the protocol; writes --tuned and tune.md and returns the Markdown.
 pub fn run(args: &TuneArgs) -> Result<String> {
-    if args.seed == glm_sim::BENCHMARK_SEED {
-        bail!(
-            "the tuning seed must differ from the benchmark seed {}",
-            glm_sim::BENCHMARK_SEED
-        );
+    let reported = crate::default_seeds(crate::DEFAULT_SEEDS);
+    if let Some(s) = args.seeds.iter().find(|s| reported.contains(s)) {
+        bail!("tuning seed {s} is one of the reported seeds {reported:?}");
+    }
+    if args.seeds.is_empty() {
+        bail!("no tuning seed");
     }
     let b = glm_sim::benchmark();
-    let sim =
-        glm_sim::simulate(&b.world, &b.trajectory, &b.laser, args.seed).context("simulation")?;
-    let mut data: Dataset = dataset_from_simulation(
-        "benchmark",
-        &b.world,
-        &sim,
-        Default::default(),
-        Default::default(),
-    )?;
-    if let Some(n) = args.scans {
-        data.truncate(n);
+    let mut tuning: Vec<(u64, Dataset)> = Vec::new();
+    for &seed in &args.seeds {
+        let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, seed)
+            .with_context(|| format!("simulation, seed {seed}"))?;
+        let mut data = dataset_from_simulation(
+            "benchmark",
+            &b.world,
+            &sim,
+            Default::default(),
+            Default::default(),
+        )?;
+        if let Some(n) = args.scans {
+            data.truncate(n);
+        }
+        tuning.push((seed, data));
     }
+    let scans = tuning[0].1.cases().len();
     let (_, pool) = crate::thread_pool(args.threads)?;
     let all = knobs();
-    let selected: Vec<&Knob> = match &args.methods {
-        Some(m) => m
+    let selected: Vec<_> = match &args.methods {
+        Some(m) => all
             .iter()
-            .map(|n| {
-                all.iter()
-                    .find(|k| k.method == n.0)
-                    .with_context(|| format!("no tuning knob for method {:?}", n.0))
-            })
-            .collect::<Result<_>>()?,
+            .filter(|k| m.iter().any(|n| n.0 == k.method))
+            .collect(),
         None => all.iter().collect(),
     };
-    let bar = indicatif::ProgressBar::new(selected.iter().map(|k| k.grid.len() as u64).sum());
-    let mut rows = Vec::new();
-    let mut json = Vec::new();
-    for k in selected {
-        let mut best: Option<(f64, MethodResult)> = None;
-        let mut at_default: Option<MethodResult> = None;
-        let mut sweep = Vec::new();
-        for &v in k.grid {
-            bar.set_message(format!("{} {}", k.method, v));
-            let e = (k.build)(v)?;
-            let r = pool
-                .install(|| run_method(e.as_ref(), &data, args.seed, &|| {}))
-                .result;
-            bar.inc(1);
-            sweep.push(SweepPoint {
-                assertiveness: r.assertiveness,
-                f1: r.f1,
-                mean_abs_dr_mm: r.mean_abs_dr_mm,
-                recall: r.recall,
-                value: v,
-            });
-            if (v - k.default).abs() < 1e-12 {
-                at_default = Some(r.clone());
+    let total = selected.iter().map(|k| k.grid().len()).sum::<usize>() * tuning.len();
+    let bar = indicatif::ProgressBar::new(total as u64);
+    let mut file = match (&args.methods, std::fs::read_to_string(&args.tuned)) {
+        (Some(_), Ok(text)) => {
+            let f = TunedFile::from_json(&text)
+                .with_context(|| format!("reading {}", args.tuned.display()))?;
+            if f.tuning_seeds != args.seeds || f.scans != scans {
+                bail!(
+                    "{} was tuned on seeds {:?} ({} scans); retune every method",
+                    args.tuned.display(),
+                    f.tuning_seeds,
+                    f.scans
+                );
             }
-            if best.as_ref().is_none_or(|(_, b)| better(&r, b)) {
-                best = Some((v, r));
-            }
+            f
         }
-        let Some((v, r)) = best else { continue };
-        let f =
-            |m: &Option<MethodResult>| m.as_ref().map_or("—".into(), |m| format!("{:.3}", m.f1));
-        rows.push(vec![
-            display_name(k.method),
-            k.parameter.to_string(),
-            format!("{:?}", k.grid),
-            format!("{}", k.default),
-            format!("{v}"),
-            f(&at_default),
-            format!("{:.3}", r.f1),
-            r.mean_abs_dr_mm.map_or("—".into(), |x| format!("{x:.2}")),
-        ]);
-        json.push(TuneEntry {
-            chosen: v,
-            default: k.default,
-            method: k.method.to_string(),
-            parameter: k.parameter.to_string(),
-            sweep,
-        });
+        _ => TunedFile {
+            protocol: String::new(),
+            tuning_seeds: args.seeds.clone(),
+            scans,
+            evaluations_per_seed: glm_eval::EVALUATIONS_PER_SEED,
+            methods: Vec::new(),
+        },
+    };
+    file.protocol = "each method's two main parameters swept over the full grid (4 × 4 \
+                     values, the defaults among them) on the tuning seeds of the benchmark \
+                     trajectory; the values with the best mean F1 (3 decimals), then the \
+                     smallest mean abs Δr, are chosen."
+        .into();
+    for k in selected {
+        bar.set_message(k.method);
+        let t = pool.install(|| tune_method(k, &tuning, &|| bar.inc(1)))?;
+        tracing::info!(
+            "{}: F1 {:.3} → {:.3}, chosen {:?}",
+            k.method,
+            t.f1_default,
+            t.f1_chosen,
+            t.parameters.iter().map(|p| p.chosen).collect::<Vec<_>>()
+        );
+        file.methods.retain(|m| m.method != t.method);
+        file.methods.push(t);
     }
     bar.finish_and_clear();
-    let table = Table {
-        caption: format!(
-            "Tuning sweep on seed {} ({} scans of the benchmark trajectory; not the benchmark seed {})",
-            args.seed,
-            data.cases().len(),
-            glm_sim::BENCHMARK_SEED
-        ),
-        headers: [
-            "method",
-            "parameter",
-            "grid",
-            "default",
-            "chosen",
-            "F1 at default",
-            "F1 at chosen",
-            "mean abs Δr at chosen [mm]",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    };
+    // Registry order, whatever order the entries were tuned in.
+    let order = |m: &str| glm_extract::names().iter().position(|n| *n == m);
+    file.methods.sort_by_key(|m| order(&m.method));
+    write_atomic(&args.tuned, &file.to_json()?)?;
     let md = format!(
-        "Procedure (SPEC §4 \"Fair comparison\"): every method's distance threshold is swept \
-         over the same small grid (multiples of the sensor σ_r = 2 cm) on a tuning seed, \
-         scoring with the benchmark's rule; the value with the best F1 (3 decimals), then \
-         the smallest mean abs Δr, is chosen. Generated by `{} -- tune --seed {}`.\n\n{}",
+        "{}\nGenerated by `{} -- tune` (writes {}).\n",
+        file.to_markdown(),
         crate::MAIN_COMMAND,
-        args.seed,
-        table.to_markdown()
+        args.tuned.display()
     );
-    std::fs::create_dir_all(&args.out)?;
     write_atomic(&args.out.join("tune.md"), &md)?;
-    write_atomic(
-        &args.out.join("tune.json"),
-        &(serde_json::to_string_pretty(&json)? + "\n"),
-    )?;
     Ok(md)
 }
