@@ -497,12 +497,16 @@ fn targets_table_reports_each_goal() {
         ],
     };
     let t = glm_eval::report::targets_table(&results);
-    assert_eq!(t.rows.len(), 8);
+    assert_eq!(t.rows.len(), 11);
     let met = |goal: &str| t.rows.iter().find(|r| r[0].starts_with(goal)).unwrap()[2].clone();
-    assert_eq!(met("WSAC-GE mean abs Δr ≤"), "no");
-    assert_eq!(met("WSAC-GE mean abs Δα"), "yes");
-    assert_eq!(met("WSAC assertiveness ≥"), "yes");
-    assert_eq!(met("WSAC-GE assertiveness >"), "yes");
+    assert_eq!(met("WSAC-GE, GLM mean abs Δr ≤"), "no");
+    assert_eq!(met("WSAC-GE, GLM mean abs Δα"), "yes");
+    assert_eq!(met("WSAC, GLM assertiveness ≥"), "yes");
+    assert_eq!(met("WSAC-GE, GLM assertiveness >"), "yes");
+    // Best of all methods (one seed: sd 0): |Δr| 4.5 < 5.0 yes, |Δα| 0.12 > 0.1 no.
+    assert_eq!(met("WSAC-GE, GLM lowest mean abs Δr"), "yes");
+    assert_eq!(met("WSAC-GE, GLM lowest mean abs Δα"), "no");
+    assert_eq!(met("WSAC-GE, GLM best F1"), "no");
 }
 
 #[test]

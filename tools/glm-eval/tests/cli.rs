@@ -160,67 +160,77 @@ fn unknown_method_and_missing_file_fail_cleanly() {
 }
 
 #[test]
-fn tune_sweeps_on_a_tuning_seed_and_its_choice_can_be_used() {
+fn tune_sweeps_on_tuning_seeds_and_the_main_job_uses_its_file() {
     let out = tmp("tune");
+    let tuned = out.join("tuned.json");
     let o = bin()
         .args([
-            "tune",
-            "--scans",
-            "5",
-            "--methods",
-            "lt,smsm",
-            "--seed",
-            "1001",
-            "--out",
+            "tune", "--scans", "5", "--methods", "lt,smsm", "--seeds", "1001", "--out",
         ])
         .arg(&out)
+        .arg("--tuned")
+        .arg(&tuned)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(out.join("tune.json")).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let entries = v.as_array().unwrap();
-    assert_eq!(entries.len(), 2);
-    assert_eq!(entries[0]["method"], "lt");
-    let sweep = entries[0]["sweep"].as_array().unwrap();
-    assert_eq!(sweep.len(), 5);
-    let chosen = entries[0]["chosen"].as_f64().unwrap();
-    assert!(sweep.iter().any(|s| s["value"].as_f64() == Some(chosen)));
-    assert!(
-        std::fs::read_to_string(out.join("tune.md"))
+    let file = glm_eval::TunedFile::from_json(&std::fs::read_to_string(&tuned).unwrap()).unwrap();
+    assert_eq!(file.tuning_seeds, [1001]);
+    assert_eq!(file.evaluations_per_seed, glm_eval::EVALUATIONS_PER_SEED);
+    let names: Vec<&str> = file.methods.iter().map(|m| m.method.as_str()).collect();
+    assert_eq!(names, ["lt", "smsm"]);
+    for m in &file.methods {
+        assert_eq!(m.parameters.len(), glm_eval::PARAMETERS_PER_METHOD);
+        for p in &m.parameters {
+            assert!(p.grid.contains(&p.chosen) && p.grid.contains(&p.default));
+        }
+        // The chosen values are at least as good as the defaults on the tuning seed.
+        assert!(m.f1_chosen >= m.f1_default - 5e-4, "{}", m.method);
+    }
+    let md = std::fs::read_to_string(out.join("tune.md")).unwrap();
+    assert!(md.contains(&file.to_markdown()));
+    // A reported seed is refused for tuning.
+    let o = bin()
+        .args(["tune", "--seeds", &glm_sim::BENCHMARK_SEED.to_string()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // The main job with that file records the values in the report...
+    let run = |seed: &str| {
+        bin()
+            .args(["--json", "--scans", "3", "--methods", "lt", "--seed", seed])
+            .arg("--tuned")
+            .arg(&tuned)
+            .arg("--out")
+            .arg(&out)
+            .output()
             .unwrap()
-            .contains("seed 1001")
-    );
-    // Only methods with a tuning knob are accepted (clap lists them).
+    };
+    let o = run("7");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("Tuned parameters") && md.contains(&file.to_markdown()));
+    // ...and refuses to report a tuning seed.
+    assert_eq!(run("1001").status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn default_run_reports_five_seeds_and_untuned_runs_defaults() {
+    let out = tmp("seeds");
     let o = bin()
-        .args(["tune", "--methods", "wsac-ge/window"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.contains("wsac-ge/window") && err.contains("ransac+clus"),
-        "{err}"
-    );
-    // The benchmark seed is refused for tuning.
-    let o = bin()
-        .args(["tune", "--seed", &glm_sim::BENCHMARK_SEED.to_string()])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    // A run with the tuned values records them in the report.
-    let o = bin()
-        .args(["--json", "--scans", "3", "--methods", "lt", "--tuned"])
-        .arg(out.join("tune.json"))
-        .arg("--tuning")
-        .arg(out.join("tune.md"))
-        .arg("--out")
+        .args(["--json", "--scans", "3", "--methods", "lt,wsac", "--untuned", "--out"])
         .arg(&out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let f = glm_eval::ResultsFile::from_json(&String::from_utf8(o.stdout).unwrap()).unwrap();
+    let over = f.over_seeds.unwrap();
+    assert_eq!(over.seeds, [7, 8, 9, 10, 11]);
+    assert_eq!(over.methods.len(), 2);
+    assert_eq!(over.methods[1].f1.n, 5);
+    assert_eq!(f.benchmark.unwrap().seed, 7);
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(md.contains("Tuned values used in this run") && md.contains("Tuning (fair comparison"));
+    assert!(md.contains("mean ± sd over 5 seeds") && md.contains("--untuned"));
     let _ = std::fs::remove_dir_all(&out);
 }
 
