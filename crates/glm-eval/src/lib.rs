@@ -50,8 +50,8 @@ mod score;
 mod seeds;
 mod sim;
 pub mod slam;
-mod tuning;
 pub mod slam_global;
+mod tuning;
 mod visibility;
 
 pub use error::EvalError;

@@ -100,8 +100,8 @@ impl TunedFile {
 
     /// Pretty JSON text (ends with a newline).
     pub fn to_json(&self) -> Result<String, crate::EvalError> {
-        let mut s =
-            serde_json::to_string_pretty(self).map_err(|e| crate::EvalError::Json(e.to_string()))?;
+        let mut s = serde_json::to_string_pretty(self)
+            .map_err(|e| crate::EvalError::Json(e.to_string()))?;
         s.push('\n');
         Ok(s)
     }
@@ -377,7 +377,11 @@ pub fn knobs() -> Vec<Knobs> {
     ];
     let em_p = [
         ("EmOptions.t [m]", em_d.t, &T[..]),
-        ("EmOptions.sigma [m]", em_d.sigma, &[0.01, 0.015, 0.02, 0.03][..]),
+        (
+            "EmOptions.sigma [m]",
+            em_d.sigma,
+            &[0.01, 0.015, 0.02, 0.03][..],
+        ),
     ];
     let ra_p = [
         ("RansacOptions.t [m]", ra_d.t, &T[..]),

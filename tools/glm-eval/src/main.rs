@@ -299,8 +299,8 @@ fn run_bench(a: &BenchArgs) -> Result<()> {
         }
         for (k, n) in names.iter().enumerate() {
             if let Some(m) = t.method(n) {
-                extractors[k] = glm_eval::tuned_extractor(m)
-                    .with_context(|| format!("{from}: method {n}"))?;
+                extractors[k] =
+                    glm_eval::tuned_extractor(m).with_context(|| format!("{from}: method {n}"))?;
             }
         }
     }

@@ -165,7 +165,14 @@ fn tune_sweeps_on_tuning_seeds_and_the_main_job_uses_its_file() {
     let tuned = out.join("tuned.json");
     let o = bin()
         .args([
-            "tune", "--scans", "5", "--methods", "lt,smsm", "--seeds", "1001", "--out",
+            "tune",
+            "--scans",
+            "5",
+            "--methods",
+            "lt,smsm",
+            "--seeds",
+            "1001",
+            "--out",
         ])
         .arg(&out)
         .arg("--tuned")
@@ -218,7 +225,15 @@ fn tune_sweeps_on_tuning_seeds_and_the_main_job_uses_its_file() {
 fn default_run_reports_five_seeds_and_untuned_runs_defaults() {
     let out = tmp("seeds");
     let o = bin()
-        .args(["--json", "--scans", "3", "--methods", "lt,wsac", "--untuned", "--out"])
+        .args([
+            "--json",
+            "--scans",
+            "3",
+            "--methods",
+            "lt,wsac",
+            "--untuned",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();

@@ -116,7 +116,10 @@ fn seeds_note(o: &OverSeeds) -> String {
 /// assert_eq!(glm_eval::report::table_5_4(&r).rows.len(), 3); // thesis rows only
 /// ```
 pub fn table_5_4(results: &Results) -> Table {
-    table_5_4_over(&OverSeeds::from_results(std::slice::from_ref(results), vec![]))
+    table_5_4_over(&OverSeeds::from_results(
+        std::slice::from_ref(results),
+        vec![],
+    ))
 }
 
 /// Table 5.4 over seeds: each figure of ours is the mean ± sd over the seeds.
@@ -186,7 +189,10 @@ pub fn table_5_4_over(o: &OverSeeds) -> Table {
 /// assert!(glm_eval::report::table_3_1(&r).rows.is_empty());
 /// ```
 pub fn table_3_1(results: &Results) -> Table {
-    table_3_1_over(&OverSeeds::from_results(std::slice::from_ref(results), vec![]))
+    table_3_1_over(&OverSeeds::from_results(
+        std::slice::from_ref(results),
+        vec![],
+    ))
 }
 
 /// Table 3.1 over seeds: each figure is the mean ± sd over the seeds.
@@ -330,7 +336,10 @@ pub fn ablation_table(results: &Results) -> Table {
 /// assert!(glm_eval::report::targets_table(&r).rows.is_empty());
 /// ```
 pub fn targets_table(results: &Results) -> Table {
-    targets_table_over(&OverSeeds::from_results(std::slice::from_ref(results), vec![]))
+    targets_table_over(&OverSeeds::from_results(
+        std::slice::from_ref(results),
+        vec![],
+    ))
 }
 
 /// The targets on the means over seeds, and whether WSAC-GE (GLM) is the best method

@@ -237,7 +237,11 @@ fn noisy_office_precision_and_small_walls() {
     );
     assert!(sw.extracted >= 60 && sg.extracted >= 60);
     assert!(sw.precision() >= 0.97, "WSAC precision {}", sw.precision());
-    assert!(sg.precision() >= 0.93, "WSAC-GE precision {}", sg.precision());
+    assert!(
+        sg.precision() >= 0.93,
+        "WSAC-GE precision {}",
+        sg.precision()
+    );
     // Counted, not asserted (see the doc): 0 of 5.
     assert_eq!(small_visible, 5);
 }
