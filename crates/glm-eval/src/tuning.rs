@@ -419,15 +419,15 @@ pub fn knobs() -> Vec<Knobs> {
                 })?))
             },
         ),
-        knob("ht", ht_p.clone(), |v| Ok(boxed(ht(v)?))),
+        knob("ht", ht_p, |v| Ok(boxed(ht(v)?))),
         knob("ht+clus", ht_p, move |v| {
             Ok(boxed(Clus::new(ht(v)?, clus())?))
         }),
-        knob("em", em_p.clone(), |v| Ok(boxed(em(v)?))),
+        knob("em", em_p, |v| Ok(boxed(em(v)?))),
         knob("em+clus", em_p, move |v| {
             Ok(boxed(Clus::new(em(v)?, clus())?))
         }),
-        knob("ransac", ra_p.clone(), |v| Ok(boxed(ransac(v)?))),
+        knob("ransac", ra_p, |v| Ok(boxed(ransac(v)?))),
         knob("ransac+clus", ra_p, move |v| {
             Ok(boxed(Clus::new(ransac(v)?, clus())?))
         }),

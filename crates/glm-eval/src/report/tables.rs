@@ -450,7 +450,8 @@ pub fn targets_table_over(o: &OverSeeds) -> Table {
             })
         };
         let f1 = |m: &MethodSpread| m.f1;
-        let checks: [(&str, &dyn Fn(&MethodSpread) -> Spread, bool, usize); 3] = [
+        type Key<'a> = &'a dyn Fn(&MethodSpread) -> Spread;
+        let checks: [(&str, Key, bool, usize); 3] = [
             ("best F1", &f1, true, 3),
             ("lowest mean abs Δr", &dr, false, 2),
             ("lowest mean abs Δα", &da, false, 4),
