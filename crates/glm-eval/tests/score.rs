@@ -582,3 +582,54 @@ fn a_panicking_extractor_is_caught_and_reported() {
     assert_eq!(r.result.lines_total, 0);
     assert_eq!(r.result.recall, 0.0);
 }
+
+/// Short walls (≤ 25 cm): seen with ≥ 5 case-C readings, determined by the exact fit
+/// of those readings, found by the oracle and not by an extractor that finds nothing.
+#[test]
+fn short_walls_count_seen_determined_and_found() {
+    let mut walls = room();
+    walls.push(wall(4, (1.0, -0.1), (1.0, 0.1)));
+    let g = geometry();
+    let poses = [Pose2::identity(), Pose2::new(0.0, 0.0, 0.02)];
+    let cases = poses.iter().map(|p| cast(&walls, p, &g, 360)).collect();
+    let d = Dataset::new(
+        "pillar",
+        walls.clone(),
+        cases,
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap();
+    struct Nothing;
+    impl Extractor for Nothing {
+        fn name(&self) -> &str {
+            "nothing"
+        }
+        fn extract_into(&self, _: &Scan, _: &mut GlmRng, out: &mut LineMap) {
+            out.clear();
+        }
+    }
+    let oracle = Oracle {
+        walls,
+        poses: poses.to_vec(),
+        shift: 0.0,
+    };
+    let runs = [
+        run_method(&oracle, &d, 1, &|| {}),
+        run_method(&Nothing, &d, 1, &|| {}),
+    ];
+    let mut total = glm_eval::short_walls(&d, &runs);
+    assert_eq!(total.len(), 1, "only the 20 cm wall is short");
+    let s = &total[0];
+    assert_eq!((s.label, s.seen, s.determined), (4, 2, 2));
+    assert_eq!(
+        (s.methods[0].found_seen, s.methods[0].found_determined),
+        (2, 2)
+    );
+    assert_eq!(
+        (s.methods[1].found_seen, s.methods[1].found_determined),
+        (0, 0)
+    );
+    glm_eval::add_short_walls(&mut total, glm_eval::short_walls(&d, &runs));
+    assert_eq!((total[0].seen, total[0].methods[0].found_seen), (4, 4));
+}
