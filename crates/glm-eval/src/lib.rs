@@ -10,13 +10,19 @@
 //! # Statistics and results
 //! - [`MethodAccumulator`] → [`MethodResult`], [`WallResult`]; [`Results`] is the
 //!   benchmark's part of the `results.json` file, [`ResultsFile`] the whole file
-//!   (docs/formats.md).
+//!   (docs/formats.md); [`OverSeeds`], [`Spread`]: figures over several seeds and the
+//!   short-wall counts ([`short_walls`]).
 //!
 //! # Running
 //! - [`dataset_from_simulation`], [`walls_of`], [`scan_from_sim`]: datasets from glm-sim
 //!   simulations.
 //! - [`Dataset`], [`ScanCase`]: scans with truth; [`run_method`] runs one extractor over
 //!   every scan in parallel, deterministically ([`scan_rng`]), timing the extract call.
+//!
+//! # Tuning
+//! - [`knobs`], [`tune_method`], [`TunedFile`]: the one tuning protocol of every
+//!   method (2 main parameters, the same grid budget, tuning seeds only) and
+//!   `fixtures/tuned.json`, which the main job uses by default.
 //!
 //! # Reports
 //! - [`report`]: tables 5.3, 5.4 and 3.1 (ours beside the thesis's), report.md and
@@ -41,9 +47,11 @@ pub mod report;
 mod results;
 mod run;
 mod score;
+mod seeds;
 mod sim;
 pub mod slam;
 pub mod slam_global;
+mod tuning;
 mod visibility;
 
 pub use error::EvalError;
@@ -51,5 +59,14 @@ pub use glm_fit::{scan_rng, scan_seed};
 pub use results::{MethodAccumulator, MethodResult, Results, ResultsFile, WallResult};
 pub use run::{Dataset, MethodRun, ScanCase, extract_case, run_method};
 pub use score::{Correspondence, LabelledWall, ScanScore, ScoreOptions, Scorer};
+pub use seeds::{
+    MethodSpread, OverSeeds, SHORT_WALL_MAX_LENGTH, SHORT_WALL_MIN_READINGS, ShortWall,
+    ShortWallFound, Spread, add_short_walls, short_walls,
+};
 pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
+pub use tuning::{
+    EVALUATIONS_PER_SEED, GRID_POINTS, Knobs, Objective, PARAMETERS_PER_METHOD, TUNED_JSON,
+    TUNING_SEEDS, TuneError, TunedFile, TunedMethod, TunedParameter, better, knobs, tune_method,
+    tuned_extractor,
+};
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

@@ -357,6 +357,7 @@ fn accumulator_statistics() {
             matches: vec![c(0, 0.01, 0.0), c(1, -0.01, 0.002)],
             visible: 2,
             detected: 2,
+            map_lines: 1,
         },
         0.001,
     );
@@ -366,12 +367,14 @@ fn accumulator_statistics() {
             matches: vec![],
             visible: 2,
             detected: 0,
+            map_lines: 0,
         },
         0.003,
     );
     let r = acc.finish();
     assert_eq!(r.lines_total, 4);
-    assert_eq!(r.lines_associated, 2);
+    assert_eq!(r.segments_associated, 2);
+    assert_eq!(r.lines_associated, 1);
     assert_eq!(r.assertiveness, 0.5);
     assert_eq!(r.recall, 0.5);
     assert!((r.f1 - 0.5).abs() < 1e-12);
@@ -417,6 +420,7 @@ fn results_json_round_trip_and_schema() {
         "max_ms",
         "lines_total",
         "lines_associated",
+        "segments_associated",
         "assertiveness",
         "recall",
         "f1",
@@ -493,12 +497,16 @@ fn targets_table_reports_each_goal() {
         ],
     };
     let t = glm_eval::report::targets_table(&results);
-    assert_eq!(t.rows.len(), 8);
+    assert_eq!(t.rows.len(), 11);
     let met = |goal: &str| t.rows.iter().find(|r| r[0].starts_with(goal)).unwrap()[2].clone();
-    assert_eq!(met("WSAC-GE mean abs Δr ≤"), "no");
-    assert_eq!(met("WSAC-GE mean abs Δα"), "yes");
-    assert_eq!(met("WSAC assertiveness ≥"), "yes");
-    assert_eq!(met("WSAC-GE assertiveness >"), "yes");
+    assert_eq!(met("WSAC-GE, GLM mean abs Δr ≤"), "no");
+    assert_eq!(met("WSAC-GE, GLM mean abs Δα"), "yes");
+    assert_eq!(met("WSAC, GLM assertiveness ≥"), "yes");
+    assert_eq!(met("WSAC-GE, GLM assertiveness >"), "yes");
+    // Best of all methods (one seed: sd 0): |Δr| 4.5 < 5.0 yes, |Δα| 0.12 > 0.1 no.
+    assert_eq!(met("WSAC-GE, GLM lowest mean abs Δr"), "yes");
+    assert_eq!(met("WSAC-GE, GLM lowest mean abs Δα"), "no");
+    assert_eq!(met("WSAC-GE, GLM best F1"), "no");
 }
 
 #[test]
@@ -573,4 +581,55 @@ fn a_panicking_extractor_is_caught_and_reported() {
     assert_eq!(r.panicked, vec![0, 1]);
     assert_eq!(r.result.lines_total, 0);
     assert_eq!(r.result.recall, 0.0);
+}
+
+/// Short walls (≤ 25 cm): seen with ≥ 5 case-C readings, determined by the exact fit
+/// of those readings, found by the oracle and not by an extractor that finds nothing.
+#[test]
+fn short_walls_count_seen_determined_and_found() {
+    let mut walls = room();
+    walls.push(wall(4, (1.0, -0.1), (1.0, 0.1)));
+    let g = geometry();
+    let poses = [Pose2::identity(), Pose2::new(0.0, 0.0, 0.02)];
+    let cases = poses.iter().map(|p| cast(&walls, p, &g, 360)).collect();
+    let d = Dataset::new(
+        "pillar",
+        walls.clone(),
+        cases,
+        Default::default(),
+        Default::default(),
+    )
+    .unwrap();
+    struct Nothing;
+    impl Extractor for Nothing {
+        fn name(&self) -> &str {
+            "nothing"
+        }
+        fn extract_into(&self, _: &Scan, _: &mut GlmRng, out: &mut LineMap) {
+            out.clear();
+        }
+    }
+    let oracle = Oracle {
+        walls,
+        poses: poses.to_vec(),
+        shift: 0.0,
+    };
+    let runs = [
+        run_method(&oracle, &d, 1, &|| {}),
+        run_method(&Nothing, &d, 1, &|| {}),
+    ];
+    let mut total = glm_eval::short_walls(&d, &runs);
+    assert_eq!(total.len(), 1, "only the 20 cm wall is short");
+    let s = &total[0];
+    assert_eq!((s.label, s.seen, s.determined), (4, 2, 2));
+    assert_eq!(
+        (s.methods[0].found_seen, s.methods[0].found_determined),
+        (2, 2)
+    );
+    assert_eq!(
+        (s.methods[1].found_seen, s.methods[1].found_determined),
+        (0, 0)
+    );
+    glm_eval::add_short_walls(&mut total, glm_eval::short_walls(&d, &runs));
+    assert_eq!((total[0].seen, total[0].methods[0].found_seen), (4, 4));
 }
