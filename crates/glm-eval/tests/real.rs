@@ -159,12 +159,33 @@ fn every_extractor_keeps_the_map_invariants() {
     scans.extend(sampled_log_scans(15));
     let mut map = LineMap::new();
     let mut failures = Vec::new();
-    for &name in names() {
-        let ex = extractor(name).unwrap();
-        let gates = ex.gates();
+    // Every registered extractor, and WSAC and WSAC-GE under a per-scan sensor model.
+    let sensor = glm_extract::SensorModel::RangeScaled {
+        sigma0: 0.01,
+        per_metre: 0.004,
+        gap_beams: 3.0,
+    };
+    let mut all: Vec<(String, Box<dyn glm_extract::Extractor>)> = names()
+        .iter()
+        .map(|&n| (n.to_string(), extractor(n).unwrap()))
+        .collect();
+    let mut w = glm_extract::WsacOptions::default();
+    w.common.sensor = sensor;
+    all.push((
+        "wsac (range-scaled)".into(),
+        Box::new(glm_extract::Wsac::new(w).unwrap()),
+    ));
+    let mut g = glm_extract::WsacGeOptions::default();
+    g.common.sensor = sensor;
+    all.push((
+        "wsac-ge (range-scaled)".into(),
+        Box::new(glm_extract::WsacGe::new(g).unwrap()),
+    ));
+    for (name, ex) in &all {
+        let name = name.as_str();
         for (log, k, scan) in &scans {
             ex.extract_into(scan, &mut scan_rng(1, name, *k), &mut map);
-            for v in check_map(scan, &map, &gates) {
+            for v in check_map(scan, &map, &ex.gates_for(scan)) {
                 failures.push(format!(
                     "{name} {log} scan {k} line {}: {:?} {}",
                     v.line, v.kind, v.value

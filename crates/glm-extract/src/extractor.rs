@@ -34,6 +34,16 @@ pub trait Extractor: Send + Sync {
         ReportGates::geometric()
     }
 
+    /// The gates the lines this extractor reports on `scan` satisfy: [`gates`]
+    /// unless the extractor's thresholds follow the scan (WSAC's and WSAC-GE's
+    /// [`SensorModel`](crate::SensorModel)).
+    ///
+    /// [`gates`]: Extractor::gates
+    fn gates_for(&self, scan: &Scan) -> ReportGates {
+        let _ = scan;
+        self.gates()
+    }
+
     /// Extracts the lines of `scan` into a new map.
     fn extract(&self, scan: &Scan, rng: &mut GlmRng) -> LineMap {
         let mut out = LineMap::new();

@@ -105,7 +105,6 @@ fn run_method(
     poses: Option<&[Pose2]>,
     seed: u64,
 ) -> (RealRow, Vec<LineMap>) {
-    let gates = ex.gates();
     let mut acc = RealAccumulator::new(RepeatOptions::default());
     let mut maps = Vec::with_capacity(scans.len());
     let mut map = LineMap::new();
@@ -114,7 +113,7 @@ fn run_method(
         let t = Instant::now();
         ex.extract_into(scan, &mut rng, &mut map);
         let us = t.elapsed().as_secs_f64() * 1e6;
-        acc.add(scan, &map, poses.map(|p| &p[k]), us, &gates);
+        acc.add(scan, &map, poses.map(|p| &p[k]), us, &ex.gates_for(scan));
         maps.push(map.clone());
     }
     (acc.finish(log, name, seed), maps)

@@ -7,6 +7,7 @@
 //! - `ge`: WSAC-GE.
 //! - `segments`: the segment cutting, step test and reporting both use.
 //! - `refine`: the IRLS (Tukey) refinement both use.
+//! - `sensor`: [`SensorModel`], σ and its thresholds per scan.
 //!
 //! Both keep their per-scan buffers in a thread-local scratch, so that once warmed up
 //! an extraction allocates nothing (the output [`LineMap`](crate::LineMap) is reused
@@ -17,11 +18,13 @@ mod options;
 mod refine;
 mod report;
 mod segments;
+mod sensor;
 mod window;
 
 pub use ge::{GeTestKind, GeTestRecord, Hypotheses, WsacGe, WsacGeOptions};
 pub use options::{WsacCommon, WsacOptions};
 pub use refine::{RefineOptions, RefineScale};
+pub use sensor::{SensorModel, median_valid_range};
 pub use window::Wsac;
 
 pub(crate) use crate::options::check;

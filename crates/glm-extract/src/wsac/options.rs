@@ -1,5 +1,6 @@
 //! Options of WSAC (SPEC §2.5) and the part WSAC-GE (SPEC §2.6) shares with it.
-use super::{RefineOptions, check};
+use super::{RefineOptions, SensorModel, check};
+use crate::Scan;
 use crate::OptionsError;
 use crate::SldOptions;
 use glm_fit::TUKEY_K;
@@ -91,6 +92,11 @@ pub struct WsacCommon {
     /// of every piece make the short pieces far less precise (docs/algorithms.md,
     /// "Reported segments").
     pub own_piece_fits: bool,
+    /// Beyond the thesis: how σ and the thresholds tied to it follow each scan
+    /// ([`SensorModel`]). Default [`SensorModel::Fixed`]: the values above on every
+    /// scan.
+    #[serde(default)]
+    pub sensor: SensorModel,
 }
 
 impl Default for WsacCommon {
@@ -111,6 +117,7 @@ impl Default for WsacCommon {
             refine: RefineOptions::default(),
             split_segments: true,
             own_piece_fits: false,
+            sensor: SensorModel::Fixed,
         }
     }
 }
@@ -155,7 +162,21 @@ impl WsacCommon {
             "positive (∞ disables)",
         )?;
         self.refine.validate().map_err(|e| e.within("refine"))?;
+        self.sensor.validate().map_err(|e| e.within("sensor"))?;
         self.sld.validate().map_err(|e| e.within("sld"))
+    }
+
+    /// These options for `scan` under the sensor model: `(options, σ / nominal σ)`,
+    /// or `None` when they apply as given. σ, `see_through_margin` and `max_r_std`
+    /// scale by the ratio; SLD's t_b is the model's.
+    pub(crate) fn for_scan(&self, scan: &Scan) -> Option<(WsacCommon, f64)> {
+        let (s, t_b) = self.sensor.resolve(scan, self.sigma, self.sld.max_gap)?;
+        let mut c = *self;
+        c.sigma *= s;
+        c.see_through_margin *= s;
+        c.max_r_std *= s;
+        c.sld.max_gap = t_b;
+        Some((c, s))
     }
 }
 
@@ -217,6 +238,17 @@ impl Default for WsacOptions {
 }
 
 impl WsacOptions {
+    /// These options for `scan` under `common.sensor` (`band` scales with σ), or
+    /// `None` when they apply as given.
+    pub(crate) fn for_scan(&self, scan: &Scan) -> Option<WsacOptions> {
+        let (common, s) = self.common.for_scan(scan)?;
+        Some(WsacOptions {
+            band: self.band * s,
+            common,
+            ..*self
+        })
+    }
+
     /// Checks every parameter's domain.
     ///
     /// ```

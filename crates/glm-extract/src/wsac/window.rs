@@ -417,11 +417,29 @@ impl Extractor for Wsac {
     }
 
     fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {
+        // Under a per-scan sensor model, a copy with the scan's options runs (an
+        // empty name does not allocate).
+        let resolved = self.options.for_scan(scan).map(|options| Wsac {
+            options,
+            name: String::new(),
+        });
+        let this = resolved.as_ref().unwrap_or(self);
         out.clear();
         WSAC_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut sc) => self.run(scan, rng, out, &mut sc),
-            Err(_) => self.run(scan, rng, out, &mut WsacScratch::default()),
+            Ok(mut sc) => this.run(scan, rng, out, &mut sc),
+            Err(_) => this.run(scan, rng, out, &mut WsacScratch::default()),
         });
         out.finish(scan);
+    }
+
+    fn gates_for(&self, scan: &Scan) -> crate::ReportGates {
+        match self.options.for_scan(scan) {
+            Some(options) => Wsac {
+                options,
+                name: String::new(),
+            }
+            .gates(),
+            None => self.gates(),
+        }
     }
 }

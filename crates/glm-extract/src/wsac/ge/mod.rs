@@ -282,10 +282,29 @@ impl Extractor for WsacGe {
     }
 
     fn extract_into(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap) {
-        self.extract_with(scan, rng, out, None);
+        match self.options.for_scan(scan) {
+            // The name is not used by the extraction; an empty one does not allocate.
+            Some(options) => WsacGe {
+                options,
+                name: String::new(),
+            }
+            .extract_with(scan, rng, out, None),
+            None => self.extract_with(scan, rng, out, None),
+        }
     }
 
     fn gates(&self) -> crate::ReportGates {
         self.report_gates().public()
+    }
+
+    fn gates_for(&self, scan: &Scan) -> crate::ReportGates {
+        match self.options.for_scan(scan) {
+            Some(options) => WsacGe {
+                options,
+                name: String::new(),
+            }
+            .gates(),
+            None => self.gates(),
+        }
     }
 }

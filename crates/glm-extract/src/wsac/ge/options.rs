@@ -112,6 +112,17 @@ impl Default for WsacGeOptions {
 }
 
 impl WsacGeOptions {
+    /// These options for `scan` under `common.sensor` (`regather_band` scales with
+    /// σ), or `None` when they apply as given.
+    pub(crate) fn for_scan(&self, scan: &crate::Scan) -> Option<WsacGeOptions> {
+        let (common, s) = self.common.for_scan(scan)?;
+        Some(WsacGeOptions {
+            regather_band: self.regather_band * s,
+            common,
+            ..*self
+        })
+    }
+
     /// Checks every parameter's domain.
     ///
     /// ```
