@@ -14,6 +14,7 @@ use std::time::Instant;
 
 mod names;
 mod real;
+mod sensor;
 mod slam;
 mod slam_global;
 mod tune;
@@ -63,6 +64,9 @@ enum Command {
     /// Line quality on real logs: repeatability, explained readings, residuals, time
     /// and invariant violations of every extractor (rows under "real" in results.json).
     Real(real::RealArgs),
+    /// The protocol that picks WSAC/WSAC-GE's default sensor model on tuning data of
+    /// the simulator and the public logs; writes sensor.md and sensor.json.
+    Sensor(sensor::SensorArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -132,6 +136,17 @@ fn main() {
             if let Err(e) = real::run(&a) {
                 eprintln!("glm-eval: error: {e:#}");
                 std::process::exit(2);
+            }
+            return;
+        }
+        Some(Command::Sensor(a)) => {
+            init_logs(false);
+            match sensor::run(&a) {
+                Ok(md) => println!("{md}"),
+                Err(e) => {
+                    eprintln!("glm-eval: error: {e:#}");
+                    std::process::exit(2);
+                }
             }
             return;
         }

@@ -45,7 +45,7 @@ pub struct RealArgs {
 }
 
 /// The logs in the data folder: CARMEN logs, then bags.
-fn default_logs(data: &Path) -> Vec<PathBuf> {
+pub(crate) fn default_logs(data: &Path) -> Vec<PathBuf> {
     let list = |dir: PathBuf| -> Vec<PathBuf> {
         let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
             .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
@@ -69,7 +69,7 @@ fn default_logs(data: &Path) -> Vec<PathBuf> {
     logs
 }
 
-fn log_name(path: &Path) -> String {
+pub(crate) fn log_name(path: &Path) -> String {
     let f = path.file_name().and_then(|s| s.to_str()).unwrap_or("log");
     f.trim_end_matches(".gz")
         .trim_end_matches(".log")
@@ -77,7 +77,7 @@ fn log_name(path: &Path) -> String {
 }
 
 /// The scans of a log and their world poses (all of them, or none).
-fn read_log(path: &Path, take: usize) -> Result<(Vec<Scan>, Option<Vec<Pose2>>)> {
+pub(crate) fn read_log(path: &Path, take: usize) -> Result<(Vec<Scan>, Option<Vec<Pose2>>)> {
     let reader = glm_io::open_log(path, &Default::default())
         .with_context(|| format!("opening {}", path.display()))?;
     let mut scans = Vec::new();
