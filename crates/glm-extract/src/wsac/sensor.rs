@@ -42,6 +42,17 @@ pub enum SensorModel {
 }
 
 impl SensorModel {
+    /// The model `glm-eval sensor` chooses on tuning data (docs/algorithms.md,
+    /// "Sensor model"): σ = 0.02 m + 0.002 · ρ̃, t_b at least 5 beams at ρ̃. Not the
+    /// default: on the benchmark check it moves WSAC-GE's mean |Δr| past 4.5 mm, and
+    /// on the held-out pairs of the logs it raises the explained share but not the
+    /// repeatability.
+    pub const TUNED: SensorModel = SensorModel::RangeScaled {
+        sigma0: 0.02,
+        per_metre: 0.002,
+        gap_beams: 5.0,
+    };
+
     /// σ at range `rho` (m), or `None` for [`SensorModel::Fixed`].
     pub fn sigma_at(&self, rho: f64) -> Option<f64> {
         match *self {
