@@ -41,8 +41,24 @@ fn extract_into_does_not_allocate_once_warmed() {
         .step_by(35)
         .map(|s| from_sim(s, &b.laser))
         .collect();
-    for name in glm_extract::names() {
-        let ex = extractor(name).unwrap();
+    // Every registered extractor, and WSAC and WSAC-GE under the per-scan sensor model.
+    let mut all: Vec<(String, Box<dyn glm_extract::Extractor>)> = glm_extract::names()
+        .iter()
+        .map(|&n| (n.to_string(), extractor(n).unwrap()))
+        .collect();
+    let mut w = glm_extract::WsacOptions::default();
+    w.common.sensor = glm_extract::SensorModel::TUNED;
+    all.push((
+        "wsac (tuned sensor)".into(),
+        Box::new(glm_extract::Wsac::new(w).unwrap()),
+    ));
+    let mut g = glm_extract::WsacGeOptions::default();
+    g.common.sensor = glm_extract::SensorModel::TUNED;
+    all.push((
+        "wsac-ge (tuned sensor)".into(),
+        Box::new(glm_extract::WsacGe::new(g).unwrap()),
+    ));
+    for (name, ex) in &all {
         let mut map = LineMap::new();
         for _ in 0..2 {
             let mut rng = rng_from_seed(4);
