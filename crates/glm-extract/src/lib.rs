@@ -88,6 +88,6 @@ pub use scan::{Scan, ScanError, ScanGeometry};
 pub use sld::{SldOptions, split_segments};
 pub use smsm::{Smsm, SmsmOptions};
 pub use wsac::{
-    GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, SensorModel, Wsac, WsacCommon,
-    WsacGe, WsacGeOptions, WsacOptions, median_valid_range,
+    GeTestKind, GeTestRecord, Hypotheses, RefineOptions, RefineScale, SensorModel, Wsac,
+    WsacCommon, WsacGe, WsacGeOptions, WsacOptions, median_valid_range,
 };

@@ -1,7 +1,7 @@
 //! Options of WSAC (SPEC §2.5) and the part WSAC-GE (SPEC §2.6) shares with it.
 use super::{RefineOptions, SensorModel, check};
-use crate::Scan;
 use crate::OptionsError;
+use crate::Scan;
 use crate::SldOptions;
 use glm_fit::TUKEY_K;
 use serde::{Deserialize, Serialize};
