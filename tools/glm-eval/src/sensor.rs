@@ -185,12 +185,10 @@ struct Scored {
     explained: f64,
 }
 
-fn score(
-    c: &Candidate,
-    sim: &Dataset,
-    logs: &[(String, Vec<Scan>, Option<Vec<Pose2>>)],
-    args: &SensorArgs,
-) -> Result<Scored> {
+/// A log: its name, scans and reference poses (all or none).
+type Log = (String, Vec<Scan>, Option<Vec<Pose2>>);
+
+fn score(c: &Candidate, sim: &Dataset, logs: &[Log], args: &SensorArgs) -> Result<Scored> {
     let ge = c.wsac_ge()?;
     let w = c.wsac()?;
     let r_ge = run_method(&ge, sim, args.sim_seed, &|| {}).result;
