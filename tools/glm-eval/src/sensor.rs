@@ -442,3 +442,64 @@ fn markdown(
     }
     md
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scored(precision: f64, dr: f64, explained: &[f64], objective: f64) -> Scored {
+        let split = |e: f64| Split {
+            explained_tuning: e,
+            ..Split::default()
+        };
+        Scored {
+            candidate: Candidate {
+                sensor: SensorModel::Fixed,
+                own_piece_fits: false,
+            },
+            label: String::new(),
+            sim_precision: precision,
+            sim_abs_dr_mm: Some(dr),
+            sim_precision_wsac: precision,
+            sim_abs_dr_mm_wsac: Some(dr),
+            logs: explained
+                .iter()
+                .map(|&e| ("log".to_string(), split(e), split(e)))
+                .collect(),
+            admissible: false,
+            objective,
+            explained: explained.iter().sum::<f64>() / explained.len() as f64,
+        }
+    }
+
+    #[test]
+    fn bounds_relax_to_the_fixed_model_only_where_it_misses_them() {
+        // The fixed model misses |Δr| ≤ 4.5 (4.6) and explains 0.62 of the second log.
+        let mut s = vec![
+            scored(0.992, 4.6, &[0.66, 0.62], 0.54),
+            scored(0.995, 4.55, &[0.70, 0.63], 0.55),
+            scored(0.995, 4.7, &[0.70, 0.63], 0.60),
+            scored(0.995, 4.4, &[0.64, 0.70], 0.60),
+            scored(0.989, 4.4, &[0.70, 0.70], 0.60),
+        ];
+        mark_admissible(&mut s);
+        let a: Vec<bool> = s.iter().map(|s| s.admissible).collect();
+        assert_eq!(a, [true, true, false, false, false]);
+    }
+
+    #[test]
+    fn repeatability_at_two_decimals_then_explained_then_dr() {
+        let a = scored(0.99, 4.0, &[0.70], 0.544);
+        let b = scored(0.99, 4.0, &[0.68], 0.541);
+        assert!(better(&a, &b) && !better(&b, &a));
+        let c = scored(0.99, 4.0, &[0.60], 0.556);
+        assert!(better(&c, &a));
+        let d = scored(0.99, 3.9, &[0.70], 0.543);
+        assert!(better(&d, &a));
+        // The grid covers the fixed model and both fit choices.
+        let g = grid();
+        assert_eq!(g[0].sensor, SensorModel::Fixed);
+        assert!(g.iter().any(|c| c.sensor == SensorModel::TUNED));
+        assert!(g.iter().any(|c| c.own_piece_fits));
+    }
+}
