@@ -24,6 +24,7 @@ fn literal(base: WsacCommon) -> WsacCommon {
         step_sigmas: f64::INFINITY,
         split_segments: false,
         own_piece_fits: false,
+        sensor: super::SensorModel::Fixed,
         ..base
     }
 }
