@@ -12,7 +12,10 @@ use crate::EvalError;
 use glm_extract::{Extractor, LineMap, Scan};
 use glm_fit::{Point2, Pose2, rng_from_seed};
 use glm_io::SvgFigure;
-use glm_slam::{Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative};
+use glm_slam::{
+    Keyframe, Mapper, MapperOptions, MotionModel, PoseError, ate, fitness, matcher, mean_std,
+    relative,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -114,25 +117,29 @@ pub struct SlamPair {
     pub degenerate: bool,
     /// Time of the decision, ms.
     pub ms: f64,
+    /// [`glm_slam::fitness`] of the reference relative pose: above `fitness` when
+    /// the fitness preferred the reference to the chosen alignment.
+    pub reference_fitness: f64,
 }
 
 impl SlamPair {
     /// The CSV header of [`SlamPair::csv`] (after `dataset,matcher,`).
-    pub const CSV_HEADER: &'static str = "index,est_x,est_y,est_theta,ref_x,ref_y,ref_theta,error_m,error_deg,success,accepted,hypothesis,tried,fitness,degenerate,ms";
+    pub const CSV_HEADER: &'static str = "index,est_x,est_y,est_theta,ref_x,ref_y,ref_theta,error_m,error_deg,success,accepted,hypothesis,tried,fitness,degenerate,ms,ref_fitness";
 
     /// The pair as one CSV line (no newline), columns of [`SlamPair::CSV_HEADER`].
     ///
     /// ```
     /// let p = glm_eval::slam::SlamPair { index: 1, estimated: [0.0; 3], reference: [0.0; 3],
     ///     error_m: 0.0, error_deg: 0.0, success: true, accepted: true,
-    ///     hypothesis: "identity".into(), tried: 1, fitness: 1.0, degenerate: false, ms: 0.5 };
+    ///     hypothesis: "identity".into(), tried: 1, fitness: 1.0, degenerate: false, ms: 0.5,
+    ///     reference_fitness: 1.0 };
     /// assert!(p.csv().starts_with("1,0.000000,"));
     /// ```
     pub fn csv(&self) -> String {
         let [ex, ey, et] = self.estimated;
         let [rx, ry, rt] = self.reference;
         format!(
-            "{},{ex:.6},{ey:.6},{et:.6},{rx:.6},{ry:.6},{rt:.6},{:.6},{:.4},{},{},{},{},{:.4},{},{:.3}",
+            "{},{ex:.6},{ey:.6},{et:.6},{rx:.6},{ry:.6},{rt:.6},{:.6},{:.4},{},{},{},{},{:.4},{},{:.3},{:.4}",
             self.index,
             self.error_m,
             self.error_deg,
@@ -142,7 +149,8 @@ impl SlamPair {
             self.tried,
             self.fitness,
             self.degenerate,
-            self.ms
+            self.ms,
+            self.reference_fitness
         )
     }
 }
@@ -293,6 +301,8 @@ pub fn run_matcher(
         }
         errors.push(e);
     }
+    let keyframes: Vec<Keyframe> = d.scans.iter().map(|(s, l)| Keyframe::new(s, l)).collect();
+    let fd = opts.hypotheses.fitness_distance;
     let pairs: Vec<SlamPair> = steps
         .iter()
         .zip(&errors)
@@ -313,6 +323,7 @@ pub fn run_matcher(
                 fitness: st.fitness,
                 degenerate: st.weak_direction.is_some(),
                 ms: st.align_seconds * 1e3,
+                reference_fitness: fitness(&keyframes[i - 1], &keyframes[i], &tru, fd),
             }
         })
         .collect();

@@ -34,6 +34,14 @@ pub struct GlmOptions {
     /// supports no line is matched to that point's local tangent. Default true;
     /// false uses the lines only.
     pub use_unassociated: bool,
+    /// Levenberg damping of each step's translation, as a fraction of the summed
+    /// robust weights: along a direction the lines barely constrain (a corridor)
+    /// the pose no longer slides metres per iteration on a slight gradient, while
+    /// the converged pose is unchanged (the damping acts on the step, not on the
+    /// distance from the guess). Default 0 (plain Gauss–Newton): on the real logs
+    /// the damped matcher no longer jumps metres along corridors, but the success
+    /// rate does not rise (its value stays the prior's either way).
+    pub damping: f64,
 }
 
 impl Default for GlmOptions {
@@ -45,6 +53,7 @@ impl Default for GlmOptions {
             reassociate_translation: 0.01,
             reassociate_rotation: 0.25f64.to_radians(),
             use_unassociated: true,
+            damping: 0.0,
         }
     }
 }
@@ -78,7 +87,8 @@ impl GlmOptions {
         loss("loss", &self.loss)?;
         positive("sigma_floor", self.sigma_floor)?;
         non_negative("reassociate_translation", self.reassociate_translation)?;
-        non_negative("reassociate_rotation", self.reassociate_rotation)
+        non_negative("reassociate_rotation", self.reassociate_rotation)?;
+        non_negative("damping", self.damping)
     }
 }
 
@@ -169,7 +179,18 @@ impl ScanMatcher for GlmMatcher {
                 let k = k as usize;
                 sys.add(current.x()[k], current.y()[k], nx, ny, d, w);
             }
-            let step = Step::point_to_line(&sys)?;
+            let residual = (sys.cost() / sys.weight().max(1e-300)).sqrt();
+            let lambda = self.options.damping * sys.weight();
+            if lambda > 0.0 {
+                // Zero-residual terms on x and on y at the current pose: λ on the
+                // translation diagonal of the normal equations.
+                sys.add(0.0, 0.0, 1.0, 0.0, pose.x(), lambda);
+                sys.add(0.0, 0.0, 0.0, 1.0, pose.y(), lambda);
+            }
+            let step = Step {
+                residual,
+                ..Step::point_to_line(&sys)?
+            };
             if !fresh && converged(&pose, &step.next, o) {
                 // Converged on a reused association: associate once more at the
                 // converged pose before stopping.

@@ -24,11 +24,15 @@ pub enum Hypothesis {
     Lines,
     /// The correlative search around the prior ([`Correlative`]).
     Correlative,
+    /// The prior's rotation with the robot's remembered forward speed (the median
+    /// of its last accepted motions that translated): a robot that turned on the
+    /// spot, or whose prior reset after a rejection, resumes its speed.
+    Cruise,
 }
 
 impl Hypothesis {
     /// A short name (`odometry`, `constant-velocity`, `identity`, `lines`,
-    /// `correlative`).
+    /// `correlative`, `cruise`).
     ///
     /// ```
     /// assert_eq!(glm_slam::Hypothesis::Lines.name(), "lines");
@@ -40,6 +44,7 @@ impl Hypothesis {
             Hypothesis::Identity => "identity",
             Hypothesis::Lines => "lines",
             Hypothesis::Correlative => "correlative",
+            Hypothesis::Cruise => "cruise",
         }
     }
 }
@@ -83,6 +88,14 @@ pub struct HypothesisOptions {
     /// none (until then it stays the last accepted motion; a rejected motion is
     /// never one). Default 0: the prior resets at the first rejection.
     pub prior_patience: usize,
+    /// Motions translating less than this (metres) are stationary: they do not
+    /// update the remembered forward speed, and a stationary prior is followed by the
+    /// [`Hypothesis::Cruise`] guess. Default 0.1 m.
+    pub still_translation: f64,
+    /// Try the [`Hypothesis::Cruise`] guess when the prior is stationary or absent,
+    /// and take a degenerate alignment's translation along its weak direction from
+    /// the remembered speed in that case. Default true.
+    pub cruise: bool,
     /// The correlative search (its window is centred on the prior).
     pub correlative: CorrelativeOptions,
     /// The line-map hypotheses.
@@ -101,6 +114,8 @@ impl Default for HypothesisOptions {
             max_translation: 3.5,
             max_rotation: 100f64.to_radians(),
             prior_patience: 0,
+            still_translation: 0.1,
+            cruise: true,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
                 max_translation: 4.0,
@@ -127,6 +142,7 @@ impl HypothesisOptions {
         unit("min_fitness", self.min_fitness)?;
         positive("max_translation", self.max_translation)?;
         positive("max_rotation", self.max_rotation)?;
+        non_negative("still_translation", self.still_translation)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
@@ -204,19 +220,24 @@ pub(crate) fn decide(
     reference: &Keyframe,
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
+    cruise: Option<Pose2>,
     o: &HypothesisOptions,
 ) -> Decision {
     let score = |p: &Pose2| {
         let share = fitness(reference, current, p, o.fitness_distance);
-        let penalty = prior.map_or(0.0, |(h, q)| {
-            let (dt, dr) = pose_change(p, &q);
-            let w = if h == Hypothesis::Odometry {
-                o.odometry_weight
-            } else {
-                o.prior_weight
-            };
+        // The prior's term; with the cruise guess, the nearer of the two (the
+        // robot either repeats its last motion or resumes its speed).
+        let term = |q: &Pose2, w: f64| {
+            let (dt, dr) = pose_change(p, q);
             w * (dt + dr)
-        });
+        };
+        let penalty = match (prior, cruise) {
+            (Some((Hypothesis::Odometry, q)), _) => term(&q, o.odometry_weight),
+            (Some((_, q)), Some(c)) => term(&q, o.prior_weight).min(term(&c, o.prior_weight)),
+            (Some((_, q)), None) => term(&q, o.prior_weight),
+            (None, Some(c)) => term(&c, o.prior_weight),
+            (None, None) => 0.0,
+        };
         (share, share - penalty)
     };
     let mut d = Decision {
@@ -232,7 +253,8 @@ pub(crate) fn decide(
     let centre = prior.map_or(Pose2::identity(), |p| p.1);
     let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
         d.tried += 1;
-        match matcher.align(reference, current, start) {
+        let r = matcher.align(reference, current, start);
+        match r {
             Ok(a) if plausible(&a.pose, prior, o) => {
                 let (share, total) = score(&a.pose);
                 if total > best_total {
@@ -265,6 +287,11 @@ pub(crate) fn decide(
     if !o.enabled {
         // No prior and no other hypothesis: no motion.
         consider(Hypothesis::Identity, Pose2::identity(), &mut d);
+        return d;
+    }
+    if let Some(c) = cruise
+        && consider(Hypothesis::Cruise, c, &mut d)
+    {
         return d;
     }
     let moving = prior.is_some_and(|(_, p)| p.x().hypot(p.y()) > 1e-9 || p.theta().abs() > 1e-9);

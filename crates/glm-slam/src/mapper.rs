@@ -170,6 +170,10 @@ pub struct Mapper {
     /// False after a rejection: the last motion is no prior.
     prior_valid: bool,
     rejected_in_a_row: usize,
+    /// Signed forward speeds (metres per scan) of the last accepted motions that
+    /// were not stationary, a ring of [`SPEEDS`]; `speeds_seen` counts them all.
+    speeds: [f64; SPEEDS],
+    speeds_seen: usize,
     search: Correlative,
     points: Vec<Point2>,
     cells: HashSet<(i64, i64)>,
@@ -201,6 +205,8 @@ impl Mapper {
             last_motion: Pose2::identity(),
             prior_valid: true,
             rejected_in_a_row: 0,
+            speeds: [0.0; SPEEDS],
+            speeds_seen: 0,
             search: Correlative::build(options.hypotheses.correlative),
             points: Vec::new(),
             cells: HashSet::new(),
@@ -241,6 +247,17 @@ impl Mapper {
                 }),
             };
             let guess = prior.map_or(Pose2::identity(), |p| p.1);
+            let ho = &self.options.hypotheses;
+            // The remembered speed, when the prior does not move (or is gone) and
+            // odometry does not measure the motion.
+            let still = prior.is_none_or(|(h, p)| {
+                h != Hypothesis::Odometry && p.x().hypot(p.y()) < ho.still_translation
+            });
+            let speed = self.speed();
+            let cruise = match (speed, ho.cruise && still) {
+                (Some(v), true) => Some(forward(v, guess.theta())),
+                _ => None,
+            };
             let t0 = Instant::now();
             let d = decide(
                 self.matcher.as_ref(),
@@ -248,7 +265,8 @@ impl Mapper {
                 prev,
                 &kf,
                 prior,
-                &self.options.hypotheses,
+                cruise,
+                ho,
             );
             step.align_seconds = t0.elapsed().as_secs_f64();
             step.hypothesis = d.hypothesis;
@@ -276,8 +294,13 @@ impl Mapper {
                     let mut p = a.pose;
                     step.weak_direction = a.weak_direction;
                     // Along the unconstrained direction the matcher's value is
-                    // arbitrary: the prior's, else the correlative search's.
-                    let along = prior.map(|q| q.1).or(d.correlative);
+                    // arbitrary: the prior's (the remembered speed's when the
+                    // prior is stationary or gone), else the correlative search's.
+                    let along = match cruise {
+                        Some(_) => speed.map(|v| forward(v, p.theta())),
+                        None => prior.map(|q| q.1),
+                    }
+                    .or(d.correlative);
                     if let (Some(u), Some(g), true) = (
                         a.weak_direction,
                         along,
@@ -304,6 +327,11 @@ impl Mapper {
             if step.rejection.is_none() {
                 self.rejected_in_a_row = 0;
                 self.last_motion = motion;
+                let t = motion.x().hypot(motion.y());
+                if t >= self.options.hypotheses.still_translation {
+                    self.speeds[self.speeds_seen % SPEEDS] = t.copysign(motion.x());
+                    self.speeds_seen += 1;
+                }
             }
             step.guess = guess;
             step.alignment = Some(d.alignment);
@@ -316,6 +344,19 @@ impl Mapper {
         self.previous = Some(Arc::new(kf));
         self.previous_odometry = odometry;
         step
+    }
+
+    /// The remembered forward speed: the median of the last [`SPEEDS`] moving
+    /// accepted motions (robust to a few wrong ones).
+    fn speed(&self) -> Option<f64> {
+        let n = self.speeds_seen.min(SPEEDS);
+        if n == 0 {
+            return None;
+        }
+        let mut v = self.speeds;
+        let v = &mut v[..n];
+        v.sort_unstable_by(f64::total_cmp);
+        Some(v[n / 2])
     }
 
     fn add_to_maps(&mut self, scan: &Scan, lines: &LineMap, world_from_scan: &Pose2) {
@@ -450,6 +491,16 @@ impl Mapper {
     pub(crate) fn last_keyframe(&self) -> Option<Arc<Keyframe>> {
         self.previous.clone()
     }
+}
+
+/// Moving motions whose median is the remembered forward speed.
+const SPEEDS: usize = 9;
+
+/// A motion at signed forward speed `v` turning by `theta`: the chord of the arc,
+/// at half the rotation.
+fn forward(v: f64, theta: f64) -> Pose2 {
+    let (s, c) = (0.5 * theta).sin_cos();
+    Pose2::new(v * c, v * s, theta)
 }
 
 fn interval(line: &Line, seg: &Segment) -> (f64, f64) {
