@@ -3,7 +3,7 @@
 //! matcher optimises, and implausible or unfit alignments rejected.
 use crate::correlative::Correlative;
 use crate::lines::point_consensus;
-use crate::matcher::pose_change;
+use crate::matcher::{assess, pose_change};
 use crate::options::{OptionsError, non_negative, positive, unit};
 use crate::{
     Alignment, CorrelativeOptions, Keyframe, LineInitOptions, MatchError, ScanMatcher,
@@ -96,6 +96,9 @@ pub struct HypothesisOptions {
     /// and take a degenerate alignment's translation along its weak direction from
     /// the remembered speed in that case. Default true.
     pub cruise: bool,
+    /// When the refined correlative pose is not fit enough to stop, the search's
+    /// own (unrefined) pose competes too. Default true.
+    pub unrefined_correlative: bool,
     /// The correlative search (its window is centred on the prior).
     pub correlative: CorrelativeOptions,
     /// The line-map hypotheses.
@@ -116,6 +119,7 @@ impl Default for HypothesisOptions {
             prior_patience: 0,
             still_translation: 0.1,
             cruise: true,
+            unrefined_correlative: true,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
                 max_translation: 4.0,
@@ -251,9 +255,9 @@ pub(crate) fn decide(
     let mut best_total = f64::NEG_INFINITY;
     let mut last_err = None;
     let centre = prior.map_or(Pose2::identity(), |p| p.1);
-    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
-        d.tried += 1;
-        let r = matcher.align(reference, current, start);
+    // Keeps `r` when it is the best plausible alignment so far; true when it is fit
+    // enough to stop.
+    let mut take = |h: Hypothesis, r: Result<Alignment, MatchError>, d: &mut Decision| -> bool {
         match r {
             Ok(a) if plausible(&a.pose, prior, o) => {
                 let (share, total) = score(&a.pose);
@@ -278,6 +282,10 @@ pub(crate) fn decide(
                 false
             }
         }
+    };
+    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
+        d.tried += 1;
+        take(h, matcher.align(reference, current, start), d)
     };
     if let Some((h, p)) = prior
         && (consider(h, p, &mut d) || !o.enabled)
@@ -313,7 +321,21 @@ pub(crate) fn decide(
     }
     if let Ok(c) = search.search(reference, current, centre) {
         d.correlative = Some(c.pose);
-        consider(Hypothesis::Correlative, c.pose, &mut d);
+        d.tried += 1;
+        let refined = matcher.align(reference, current, c.pose);
+        // The refinement can leave a right search pose for a wrong minimum: when it
+        // moves farther than four search steps, the search's own pose competes by the
+        // same fitness.
+        let left = refined.as_ref().map_or(true, |a| {
+            let (dt, dr) = pose_change(&a.pose, &c.pose);
+            dt > 4.0 * o.correlative.resolution || dr > 4.0 * c.angular_step
+        });
+        if !take(Hypothesis::Correlative, refined, &mut d) && left && o.unrefined_correlative {
+            let lo = &o.correlative.local;
+            let mut a = assess(reference, current, c.pose, 0, 0.0, lo);
+            a.covariance = c.covariance;
+            take(Hypothesis::Correlative, Ok(a), &mut d);
+        }
     }
     if d.hypothesis.is_none()
         && let (Some(e), false) = (last_err, d.alignment.is_ok())

@@ -107,7 +107,11 @@ impl glm_slam::ScanMatcher for Jumper {
 fn implausible_motion_is_rejected_and_resets_the_prior() {
     let walls = room();
     let mut rng = rng_from_seed(12);
-    let mut m = Mapper::new(Box::new(Jumper), MapperOptions::default()).unwrap();
+    // Only the matcher's own alignments (the correlative search's pose would be a
+    // plausible one).
+    let mut opts = MapperOptions::default();
+    opts.hypotheses.unrefined_correlative = false;
+    let mut m = Mapper::new(Box::new(Jumper), opts).unwrap();
     for i in 0..4 {
         let scan = cast(&walls, Pose2::new(0.1 * i as f64, 0.0, 0.0), 0.01, &mut rng);
         let step = m.add(&scan, &lines_of(&scan), None);
@@ -144,6 +148,53 @@ fn hypotheses_recover_a_large_motion_without_odometry() {
                 "scan {i}: {e:?} by {:?}",
                 step.hypothesis
             );
+        }
+    }
+}
+
+/// A matcher that always ends 0.6 m sideways of where it starts (plausible, wrong).
+struct Drifter;
+impl glm_slam::ScanMatcher for Drifter {
+    fn name(&self) -> &str {
+        "drifter"
+    }
+    fn align(
+        &self,
+        _: &glm_slam::Keyframe,
+        _: &glm_slam::Keyframe,
+        start: Pose2,
+    ) -> Result<glm_slam::Alignment, glm_slam::MatchError> {
+        let p = Pose2::new(start.x(), start.y() + 0.6, start.theta());
+        let mut a = glm_slam::Alignment::unassessed(p, 1, 0.0);
+        a.inlier_ratio = 1.0;
+        Ok(a)
+    }
+}
+
+#[test]
+fn the_correlative_pose_competes_when_the_refinement_leaves_it() {
+    let walls = room();
+    let mut rng = rng_from_seed(14);
+    let truth = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(0.3, -0.1, 0.2)];
+    for unrefined in [true, false] {
+        let mut opts = MapperOptions::default();
+        opts.hypotheses.unrefined_correlative = unrefined;
+        let mut m = Mapper::new(Box::new(Drifter), opts).unwrap();
+        for t in truth {
+            let scan = cast(&walls, t, 0.01, &mut rng);
+            m.add(&scan, &lines_of(&scan), None);
+        }
+        let e = PoseError::between(
+            &relative(&m.trajectory()[0], &m.trajectory()[1]),
+            &relative(&truth[0], &truth[1]),
+        );
+        if unrefined {
+            assert!(
+                e.translation < 0.06 && e.rotation < 1f64.to_radians(),
+                "{e:?}"
+            );
+        } else {
+            assert!(e.translation > 0.3, "{e:?}");
         }
     }
 }
