@@ -13,8 +13,8 @@ use glm_extract::{Extractor, LineMap, Scan};
 use glm_fit::{Point2, Pose2, rng_from_seed};
 use glm_io::SvgFigure;
 use glm_slam::{
-    Keyframe, Mapper, MapperOptions, MotionModel, PoseError, ate, fitness, matcher, mean_std,
-    relative,
+    Keyframe, Mapper, MapperOptions, MotionModel, PoseError, ate, matcher, mean_std, relative,
+    surface_fitness,
 };
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -117,7 +117,7 @@ pub struct SlamPair {
     pub degenerate: bool,
     /// Time of the decision, ms.
     pub ms: f64,
-    /// [`glm_slam::fitness`] of the reference relative pose: above `fitness` when
+    /// [`glm_slam::surface_fitness`] of the reference relative pose: above `fitness` when
     /// the fitness preferred the reference to the chosen alignment.
     pub reference_fitness: f64,
 }
@@ -303,6 +303,7 @@ pub fn run_matcher(
     }
     let keyframes: Vec<Keyframe> = d.scans.iter().map(|(s, l)| Keyframe::new(s, l)).collect();
     let fd = opts.hypotheses.fitness_distance;
+    let fr = opts.hypotheses.fitness_radius;
     let pairs: Vec<SlamPair> = steps
         .iter()
         .zip(&errors)
@@ -323,7 +324,7 @@ pub fn run_matcher(
                 fitness: st.fitness,
                 degenerate: st.weak_direction.is_some(),
                 ms: st.align_seconds * 1e3,
-                reference_fitness: fitness(&keyframes[i - 1], &keyframes[i], &tru, fd),
+                reference_fitness: surface_fitness(&keyframes[i - 1], &keyframes[i], &tru, fd, fr),
             }
         })
         .collect();

@@ -63,11 +63,18 @@ pub struct HypothesisOptions {
     /// Default true.
     pub enabled: bool,
     /// A refined hypothesis at least this fit is taken without trying the rest (the
-    /// fast path); 1 or more tries every hypothesis. Default 0.75.
+    /// fast path); 1 or more tries every hypothesis. Default 0.9.
     pub accept_fitness: f64,
-    /// Distance defining the fitness: the share of current points within it of a
-    /// reference point (metres). Default 0.05 m.
+    /// Distance defining the fitness: the (range-weighted) share of current points
+    /// within it of the reference's surface ([`surface_fitness`]), or of a
+    /// reference point when `fitness_radius` is 0 ([`fitness`]) (metres).
+    /// Default 0.05 m.
     pub fitness_distance: f64,
+    /// Radius of the fitness's surface (metres): a current point also counts when it
+    /// is within `fitness_distance` of the line of its nearest reference point
+    /// within this radius ([`surface_fitness`]); 0 counts distances to reference
+    /// points only ([`fitness`]). Default 0.3 m.
+    pub fitness_radius: f64,
     /// Weight of the prior in the fitness: subtracted per metre of distance from the
     /// prior (rotation counted as its arc at 1 m). Default 0.1 per metre.
     pub prior_weight: f64,
@@ -109,8 +116,9 @@ impl Default for HypothesisOptions {
     fn default() -> Self {
         HypothesisOptions {
             enabled: true,
-            accept_fitness: 0.75,
+            accept_fitness: 0.9,
             fitness_distance: 0.05,
+            fitness_radius: 0.3,
             prior_weight: 0.1,
             odometry_weight: 0.2,
             min_fitness: 0.25,
@@ -141,6 +149,7 @@ impl HypothesisOptions {
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("accept_fitness", self.accept_fitness)?;
         positive("fitness_distance", self.fitness_distance)?;
+        non_negative("fitness_radius", self.fitness_radius)?;
         non_negative("prior_weight", self.prior_weight)?;
         non_negative("odometry_weight", self.odometry_weight)?;
         unit("min_fitness", self.min_fitness)?;
@@ -175,6 +184,68 @@ pub fn fitness(reference: &Keyframe, current: &Keyframe, pose: &Pose2, distance:
         hit += reference.nearest(qx, qy, distance).is_some() as usize;
     }
     hit as f64 / current.len().max(1) as f64
+}
+
+/// Ranges above this (metres) weigh as much as it in [`surface_fitness`].
+pub const SURFACE_RANGE_CAP: f64 = 10.0;
+
+/// The share of `current`'s points on the reference's surface when placed at `pose`
+/// (`reference_from_current`), in [0, 1], each point weighted by its range (capped at
+/// [`SURFACE_RANGE_CAP`]): a point counts when its nearest reference point within
+/// `radius` is within `distance` of it, or within `distance` of that point's line
+/// (its GLM line, else its local tangent). Unlike [`fitness`] it does not depend on
+/// where the two scans' beams happen to sample a wall, nor on how densely: along a
+/// corridor, point-to-point distances and the dense near returns both favour no
+/// motion (the same beams hit the walls at the same places).
+///
+/// ```
+/// use glm_extract::Scan;
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Keyframe, surface_fitness};
+/// let pts: Vec<Point2> = (0..20).map(|i| Point2::new(2.0, -1.0 + 0.1 * i as f64)).collect();
+/// let kf = Keyframe::from_scan(&Scan::from_points(&pts).unwrap());
+/// // Half a sample spacing along the wall: off every point, still on the wall.
+/// let along = Pose2::new(0.0, 0.05, 0.0);
+/// assert_eq!(surface_fitness(&kf, &kf, &along, 0.02, 0.3), 1.0);
+/// assert_eq!(glm_slam::fitness(&kf, &kf, &along, 0.02), 0.0);
+/// assert_eq!(surface_fitness(&kf, &kf, &Pose2::new(0.5, 0.0, 0.0), 0.05, 0.3), 0.0);
+/// ```
+pub fn surface_fitness(
+    reference: &Keyframe,
+    current: &Keyframe,
+    pose: &Pose2,
+    distance: f64,
+    radius: f64,
+) -> f64 {
+    let (s, c) = pose.theta().sin_cos();
+    let d2 = distance * distance;
+    let (line_of, normals) = (reference.line_of(), reference.line_normals());
+    let mut hit = 0.0;
+    let mut all = 0.0;
+    for (&px, &py) in current.x().iter().zip(current.y()) {
+        // Beams sample a surface at a spacing proportional to range: weighting by
+        // range measures surface length, so the dense returns of nearby walls (which
+        // match best with no motion along a corridor) do not dominate.
+        let w = (px * px + py * py).sqrt().min(SURFACE_RANGE_CAP);
+        all += w;
+        let (qx, qy) = (c * px - s * py + pose.x(), s * px + c * py + pose.y());
+        let Some((j, e2)) = reference.nearest(qx, qy, radius.max(distance)) else {
+            continue;
+        };
+        let on = e2 <= d2 || {
+            let l = line_of[j];
+            let n = if l != crate::NO_LINE {
+                Some(normals[l as usize])
+            } else {
+                reference.normal(j)
+            };
+            n.is_some_and(|[nx, ny]| {
+                (nx * (qx - reference.x()[j]) + ny * (qy - reference.y()[j])).abs() <= distance
+            })
+        };
+        hit += if on { w } else { 0.0 };
+    }
+    if all > 0.0 { hit / all } else { 0.0 }
 }
 
 /// Why the Mapper did not use an alignment.
@@ -228,7 +299,11 @@ pub(crate) fn decide(
     o: &HypothesisOptions,
 ) -> Decision {
     let score = |p: &Pose2| {
-        let share = fitness(reference, current, p, o.fitness_distance);
+        let share = if o.fitness_radius > 0.0 {
+            surface_fitness(reference, current, p, o.fitness_distance, o.fitness_radius)
+        } else {
+            fitness(reference, current, p, o.fitness_distance)
+        };
         // The prior's term; with the cruise guess, the nearer of the two (the
         // robot either repeats its last motion or resumes its speed).
         let term = |q: &Pose2, w: f64| {

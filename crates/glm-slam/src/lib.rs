@@ -106,7 +106,9 @@ pub use error::MatchError;
 pub use fused::{FusedLine, FusedLineMap, FusedOptions};
 pub use glm::{GlmMatcher, GlmOptions};
 pub use graph::{Edge, EdgeKind, GraphError, GraphOptions, PoseGraph, SolveReport};
-pub use hypotheses::{Hypothesis, HypothesisOptions, Rejection, fitness};
+pub use hypotheses::{
+    Hypothesis, HypothesisOptions, Rejection, SURFACE_RANGE_CAP, fitness, surface_fitness,
+};
 pub use icp::{Icp, IcpOptions};
 pub use keyframe::{Keyframe, KeyframeOptions, NO_LINE};
 pub use lines::{LineHypothesis, LineInitOptions, LinesThen, line_hypotheses};

@@ -131,7 +131,7 @@ pub struct MapperStep {
     pub hypothesis: Option<Hypothesis>,
     /// Hypotheses refined for this scan.
     pub hypotheses_tried: usize,
-    /// [`crate::fitness`] of the chosen alignment.
+    /// The fitness of the chosen alignment ([`crate::surface_fitness`] by default).
     pub fitness: f64,
     /// The unconstrained direction of translation of a degenerate alignment; the
     /// translation along it was taken from the prior, else the correlative search.

@@ -16,7 +16,7 @@ fn success_spread_over_extractor_seeds_is_at_most_2_points() {
         return;
     }
     let reader = glm_io::CarmenReader::open(&p, glm_io::CarmenOptions::default()).unwrap();
-    let recs: Vec<_> = reader.scans().take(150).map(|r| r.unwrap()).collect();
+    let recs: Vec<_> = reader.scans().take(300).map(|r| r.unwrap()).collect();
     let ex = glm_extract::extractor("wsac-ge").unwrap();
     let mut rates = Vec::new();
     for seed in 1..=5u64 {
@@ -38,7 +38,7 @@ fn success_spread_over_extractor_seeds_is_at_most_2_points() {
     }
     let lo = rates.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = rates.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    eprintln!("intel 0..150, {DEFAULT_MATCHER}, seeds 1-5: {rates:?}");
+    eprintln!("intel 0..300, {DEFAULT_MATCHER}, seeds 1-5: {rates:?}");
     assert!(
         hi - lo <= 2.0 + 1e-9,
         "spread {:.1} points: {rates:?}",

@@ -66,6 +66,44 @@ pub struct SlamArgs {
     /// Skip the pose-graph runs (loop closure, fused line map, slam-global.json).
     #[arg(long)]
     pub no_loops: bool,
+    /// A held-out simulated log, `WORLD.json,TRAJECTORY.json` (glm-sim files; e.g.
+    /// fixtures/slam): mapped without odometry, like the real logs, and scored
+    /// against the simulator's true poses; repeatable. The dataset is named after
+    /// the trajectory file.
+    #[arg(long, value_name = "WORLD,TRAJECTORY")]
+    pub sim: Vec<String>,
+}
+
+/// A held-out simulated log (`--sim WORLD,TRAJECTORY`) without odometry.
+fn held_out(spec: &str, args: &SlamArgs, ex: &dyn Extractor) -> Result<SlamDataset> {
+    let Some((w, t)) = spec.split_once(',') else {
+        bail!("--sim {spec:?}: expected WORLD.json,TRAJECTORY.json");
+    };
+    let read = |p: &str| std::fs::read_to_string(p).with_context(|| format!("reading {p:?}"));
+    let world = glm_sim::World::from_json(&read(w)?).with_context(|| format!("{w:?}"))?;
+    let traj = glm_sim::Trajectory::from_json(&read(t)?).with_context(|| format!("{t:?}"))?;
+    let laser = glm_sim::benchmark().laser;
+    let sim = glm_sim::simulate(&world, &traj, &laser, args.seed)
+        .with_context(|| format!("simulating {spec:?}"))?;
+    let take = args.scans.unwrap_or(usize::MAX);
+    let mut scans = Vec::new();
+    let mut truth = Vec::new();
+    for s in sim.scans.iter().take(take) {
+        scans.push(glm_eval::scan_from_sim(s, &sim.laser).context("simulated scan")?);
+        truth.push(s.pose);
+    }
+    let name = Path::new(t)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("sim");
+    Ok(prepare(
+        &format!("sim-{name}"),
+        scans,
+        truth,
+        None,
+        ex,
+        args.extractor_seed,
+    ))
 }
 
 fn data_dir(args: &SlamArgs) -> PathBuf {
@@ -224,6 +262,9 @@ pub fn run(args: &SlamArgs) -> Result<()> {
             }
         }
     }
+    for spec in &args.sim {
+        datasets.push(held_out(spec, args, ex.as_ref())?);
+    }
     let mut rows = Vec::new();
     let csv = std::cell::RefCell::new(format!("dataset,matcher,{}\n", SlamPair::CSV_HEADER));
     let emit = |d: &SlamDataset, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
@@ -259,7 +300,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
         for m in &matchers {
             emit(d, m, &mut rows)?;
         }
-        if !args.no_loops {
+        if !args.no_loops && d.name == "benchmark" {
             let walls = glm_eval::walls_of(&glm_sim::benchmark().world)?;
             global.push(crate::slam_global::run(d, Some(&walls), &args.out)?);
         }
