@@ -54,25 +54,32 @@
 //! - [`rpe`], [`ate`], [`PoseError`], [`relative`], [`mean_std`].
 //!
 //! # Measured
-//! `glm-eval slam --matcher glm,correlative+glm` (wsac-ge GLMs, the Mapper's
-//! hypotheses and rejection at their defaults; shared, loaded machine). A pair
-//! succeeds when its RPE against the reference is below 0.10 m and 2°; RPE is the
-//! mean over successful pairs; ms is the median per scan with every hypothesis
-//! tried (in brackets: when the first hypothesis is taken); "run" is the longest
-//! stretch of failed pairs.
+//! `glm-eval slam --matcher glm,correlative+glm --sim fixtures/slam/ring-world.json,fixtures/slam/ring-trajectory.json
+//! --sim crates/glm-sim/data/office-world.json,fixtures/slam/office-coarse-trajectory.json`
+//! (wsac-ge GLMs, the Mapper's hypotheses and rejection at their defaults; shared
+//! machine at load 6–7 on 2 cores, so the times are high). A pair succeeds when its
+//! RPE against the reference is below 0.10 m and 2°; RPE is the mean over successful
+//! pairs; ms is the median per scan with every hypothesis tried (in brackets: when
+//! the first hypothesis is taken); "run" is the longest stretch of failed pairs.
+//! The `sim-` rows are held-out simulated logs (no odometry, 0.8–0.9 m steps, never
+//! used to choose a default).
 //!
 //! | dataset (prior) | `glm` | `correlative+glm` | RPE (`glm`) | ms (`glm`) | run |
 //! |---|---|---|---|---|---|
-//! | glm-sim benchmark (odometry) | 100 % | 99.4 % | 4.8 mm, 0.052° (ATE 13.8 cm) | 34.8 (0.25) | 0 |
-//! | intel (constant velocity) | 95.3 % | 95.7 % | 2.7 cm, 0.42° | 1.75 (0.15) | 3 |
-//! | aces | 85.2 % | 87.0 % | 3.2 cm, 0.32° | 3.0 (0.20) | 11 |
-//! | csail | 94.3 % | 94.8 % | 2.6 cm, 0.38° | 8.6 (0.42) | 2 |
-//! | freiburg-079 | 98.2 % | 98.1 % | 2.4 cm, 0.46° | 0.37 (0.37) | 2 |
+//! | glm-sim benchmark (odometry) | 100 % | 99.4 % | 4.6 mm, 0.051° (ATE 10.4 cm) | 38 (0.25) | 0 |
+//! | intel (constant velocity) | 95.5 % | 95.4 % | 2.65 cm, 0.41° | 4.1 (0.20) | 3 |
+//! | aces | 89.3 % | 87.7 % | 3.31 cm, 0.32° | 21 (0.15) | 10 |
+//! | csail | 95.1 % | 95.3 % | 2.61 cm, 0.38° | 9.4 (0.38) | 2 |
+//! | freiburg-079 | 98.2 % | 98.1 % | 2.35 cm, 0.46° | 3.1 (0.38) | 2 |
+//! | sim ring corridor (held out) | 81.7 % | 13.9 % | 7.3 mm, 0.053° | 46 | 11 |
+//! | sim office, 0.8 m steps (held out) | 83.3 % | 70.8 % | 5.0 mm, 0.067° | 93 | 1 |
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
-//! the best pairs sit at about 2 cm / 0.4° from them. Most remaining failures are
-//! along corridors (a 1 m step estimated as 0–0.3 m, aliased by a repetitive
-//! corridor) and a few 2–3° rotation disagreements with a high fitness.
+//! the best pairs sit at about 2 cm / 0.4° from them. On freiburg-079, 84 of the 87
+//! failed pairs fit the scans better at the estimate than at the reference
+//! (`ref_fitness` of `--pairs`): mostly 2–3° disagreements at a fitness above 0.8.
+//! Most remaining aces failures are along aliased corridors (a 1 m step estimated
+//! 0.1–0.7 m, the fitness at the reference no higher than at the estimate).
 #![warn(missing_docs)]
 
 mod correlative;
