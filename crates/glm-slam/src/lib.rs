@@ -74,6 +74,9 @@
 //! | sim ring corridor (held out) | 81.7 % | 13.9 % | 7.3 mm, 0.053° | 46 | 11 |
 //! | sim office, 0.8 m steps (held out) | 83.3 % | 70.8 % | 5.0 mm, 0.067° | 93 | 1 |
 //!
+//! Over the extractor's seeds 1–5 (`--extractor-seed N`), `glm` succeeds on aces in
+//! 88.8–90.2 %, intel 95.3–95.9 %, csail 95.1–95.8 %, freiburg-079 98.1–98.2 %.
+//!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
 //! the best pairs sit at about 2 cm / 0.4° from them. On freiburg-079, 84 of the 87
 //! failed pairs fit the scans better at the estimate than at the reference
