@@ -3,7 +3,7 @@
 //! matcher optimises, and implausible or unfit alignments rejected.
 use crate::correlative::Correlative;
 use crate::lines::point_consensus;
-use crate::matcher::pose_change;
+use crate::matcher::{assess, pose_change};
 use crate::options::{OptionsError, non_negative, positive, unit};
 use crate::{
     Alignment, CorrelativeOptions, Keyframe, LineInitOptions, MatchError, ScanMatcher,
@@ -24,11 +24,15 @@ pub enum Hypothesis {
     Lines,
     /// The correlative search around the prior ([`Correlative`]).
     Correlative,
+    /// The prior's rotation with the robot's remembered forward speed (the median
+    /// of its last accepted motions that translated): a robot that turned on the
+    /// spot, or whose prior reset after a rejection, resumes its speed.
+    Cruise,
 }
 
 impl Hypothesis {
     /// A short name (`odometry`, `constant-velocity`, `identity`, `lines`,
-    /// `correlative`).
+    /// `correlative`, `cruise`).
     ///
     /// ```
     /// assert_eq!(glm_slam::Hypothesis::Lines.name(), "lines");
@@ -40,6 +44,7 @@ impl Hypothesis {
             Hypothesis::Identity => "identity",
             Hypothesis::Lines => "lines",
             Hypothesis::Correlative => "correlative",
+            Hypothesis::Cruise => "cruise",
         }
     }
 }
@@ -58,11 +63,18 @@ pub struct HypothesisOptions {
     /// Default true.
     pub enabled: bool,
     /// A refined hypothesis at least this fit is taken without trying the rest (the
-    /// fast path); 1 or more tries every hypothesis. Default 0.75.
+    /// fast path); 1 or more tries every hypothesis. Default 0.9.
     pub accept_fitness: f64,
-    /// Distance defining the fitness: the share of current points within it of a
-    /// reference point (metres). Default 0.05 m.
+    /// Distance defining the fitness: the (range-weighted) share of current points
+    /// within it of the reference's surface ([`surface_fitness`]), or of a
+    /// reference point when `fitness_radius` is 0 ([`fitness`]) (metres).
+    /// Default 0.05 m.
     pub fitness_distance: f64,
+    /// Radius of the fitness's surface (metres): a current point also counts when it
+    /// is within `fitness_distance` of the line of its nearest reference point
+    /// within this radius ([`surface_fitness`]); 0 counts distances to reference
+    /// points only ([`fitness`]). Default 0.3 m.
+    pub fitness_radius: f64,
     /// Weight of the prior in the fitness: subtracted per metre of distance from the
     /// prior (rotation counted as its arc at 1 m). Default 0.1 per metre.
     pub prior_weight: f64,
@@ -83,6 +95,17 @@ pub struct HypothesisOptions {
     /// none (until then it stays the last accepted motion; a rejected motion is
     /// never one). Default 0: the prior resets at the first rejection.
     pub prior_patience: usize,
+    /// Motions translating less than this (metres) are stationary: they do not
+    /// update the remembered forward speed, and a stationary prior is followed by the
+    /// [`Hypothesis::Cruise`] guess. Default 0.1 m.
+    pub still_translation: f64,
+    /// Try the [`Hypothesis::Cruise`] guess when the prior is stationary or absent,
+    /// and take a degenerate alignment's translation along its weak direction from
+    /// the remembered speed in that case. Default true.
+    pub cruise: bool,
+    /// When the refined correlative pose is not fit enough to stop, the search's
+    /// own (unrefined) pose competes too. Default true.
+    pub unrefined_correlative: bool,
     /// The correlative search (its window is centred on the prior).
     pub correlative: CorrelativeOptions,
     /// The line-map hypotheses.
@@ -93,14 +116,18 @@ impl Default for HypothesisOptions {
     fn default() -> Self {
         HypothesisOptions {
             enabled: true,
-            accept_fitness: 0.75,
+            accept_fitness: 0.9,
             fitness_distance: 0.05,
+            fitness_radius: 0.3,
             prior_weight: 0.1,
             odometry_weight: 0.2,
             min_fitness: 0.25,
             max_translation: 3.5,
             max_rotation: 100f64.to_radians(),
             prior_patience: 0,
+            still_translation: 0.1,
+            cruise: true,
+            unrefined_correlative: true,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
                 max_translation: 4.0,
@@ -122,11 +149,13 @@ impl HypothesisOptions {
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("accept_fitness", self.accept_fitness)?;
         positive("fitness_distance", self.fitness_distance)?;
+        non_negative("fitness_radius", self.fitness_radius)?;
         non_negative("prior_weight", self.prior_weight)?;
         non_negative("odometry_weight", self.odometry_weight)?;
         unit("min_fitness", self.min_fitness)?;
         positive("max_translation", self.max_translation)?;
         positive("max_rotation", self.max_rotation)?;
+        non_negative("still_translation", self.still_translation)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
@@ -155,6 +184,68 @@ pub fn fitness(reference: &Keyframe, current: &Keyframe, pose: &Pose2, distance:
         hit += reference.nearest(qx, qy, distance).is_some() as usize;
     }
     hit as f64 / current.len().max(1) as f64
+}
+
+/// Ranges above this (metres) weigh as much as it in [`surface_fitness`].
+pub const SURFACE_RANGE_CAP: f64 = 10.0;
+
+/// The share of `current`'s points on the reference's surface when placed at `pose`
+/// (`reference_from_current`), in [0, 1], each point weighted by its range (capped at
+/// [`SURFACE_RANGE_CAP`]): a point counts when its nearest reference point within
+/// `radius` is within `distance` of it, or within `distance` of that point's line
+/// (its GLM line, else its local tangent). Unlike [`fitness`] it does not depend on
+/// where the two scans' beams happen to sample a wall, nor on how densely: along a
+/// corridor, point-to-point distances and the dense near returns both favour no
+/// motion (the same beams hit the walls at the same places).
+///
+/// ```
+/// use glm_extract::Scan;
+/// use glm_fit::{Point2, Pose2};
+/// use glm_slam::{Keyframe, surface_fitness};
+/// let pts: Vec<Point2> = (0..20).map(|i| Point2::new(2.0, -1.0 + 0.1 * i as f64)).collect();
+/// let kf = Keyframe::from_scan(&Scan::from_points(&pts).unwrap());
+/// // Half a sample spacing along the wall: off every point, still on the wall.
+/// let along = Pose2::new(0.0, 0.05, 0.0);
+/// assert_eq!(surface_fitness(&kf, &kf, &along, 0.02, 0.3), 1.0);
+/// assert_eq!(glm_slam::fitness(&kf, &kf, &along, 0.02), 0.0);
+/// assert_eq!(surface_fitness(&kf, &kf, &Pose2::new(0.5, 0.0, 0.0), 0.05, 0.3), 0.0);
+/// ```
+pub fn surface_fitness(
+    reference: &Keyframe,
+    current: &Keyframe,
+    pose: &Pose2,
+    distance: f64,
+    radius: f64,
+) -> f64 {
+    let (s, c) = pose.theta().sin_cos();
+    let d2 = distance * distance;
+    let (line_of, normals) = (reference.line_of(), reference.line_normals());
+    let mut hit = 0.0;
+    let mut all = 0.0;
+    for (&px, &py) in current.x().iter().zip(current.y()) {
+        // Beams sample a surface at a spacing proportional to range: weighting by
+        // range measures surface length, so the dense returns of nearby walls (which
+        // match best with no motion along a corridor) do not dominate.
+        let w = (px * px + py * py).sqrt().min(SURFACE_RANGE_CAP);
+        all += w;
+        let (qx, qy) = (c * px - s * py + pose.x(), s * px + c * py + pose.y());
+        let Some((j, e2)) = reference.nearest(qx, qy, radius.max(distance)) else {
+            continue;
+        };
+        let on = e2 <= d2 || {
+            let l = line_of[j];
+            let n = if l != crate::NO_LINE {
+                Some(normals[l as usize])
+            } else {
+                reference.normal(j)
+            };
+            n.is_some_and(|[nx, ny]| {
+                (nx * (qx - reference.x()[j]) + ny * (qy - reference.y()[j])).abs() <= distance
+            })
+        };
+        hit += if on { w } else { 0.0 };
+    }
+    if all > 0.0 { hit / all } else { 0.0 }
 }
 
 /// Why the Mapper did not use an alignment.
@@ -204,19 +295,28 @@ pub(crate) fn decide(
     reference: &Keyframe,
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
+    cruise: Option<Pose2>,
     o: &HypothesisOptions,
 ) -> Decision {
     let score = |p: &Pose2| {
-        let share = fitness(reference, current, p, o.fitness_distance);
-        let penalty = prior.map_or(0.0, |(h, q)| {
-            let (dt, dr) = pose_change(p, &q);
-            let w = if h == Hypothesis::Odometry {
-                o.odometry_weight
-            } else {
-                o.prior_weight
-            };
+        let share = if o.fitness_radius > 0.0 {
+            surface_fitness(reference, current, p, o.fitness_distance, o.fitness_radius)
+        } else {
+            fitness(reference, current, p, o.fitness_distance)
+        };
+        // The prior's term; with the cruise guess, the nearer of the two (the
+        // robot either repeats its last motion or resumes its speed).
+        let term = |q: &Pose2, w: f64| {
+            let (dt, dr) = pose_change(p, q);
             w * (dt + dr)
-        });
+        };
+        let penalty = match (prior, cruise) {
+            (Some((Hypothesis::Odometry, q)), _) => term(&q, o.odometry_weight),
+            (Some((_, q)), Some(c)) => term(&q, o.prior_weight).min(term(&c, o.prior_weight)),
+            (Some((_, q)), None) => term(&q, o.prior_weight),
+            (None, Some(c)) => term(&c, o.prior_weight),
+            (None, None) => 0.0,
+        };
         (share, share - penalty)
     };
     let mut d = Decision {
@@ -230,9 +330,10 @@ pub(crate) fn decide(
     let mut best_total = f64::NEG_INFINITY;
     let mut last_err = None;
     let centre = prior.map_or(Pose2::identity(), |p| p.1);
-    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
-        d.tried += 1;
-        match matcher.align(reference, current, start) {
+    // Keeps `r` when it is the best plausible alignment so far; true when it is fit
+    // enough to stop.
+    let mut take = |h: Hypothesis, r: Result<Alignment, MatchError>, d: &mut Decision| -> bool {
+        match r {
             Ok(a) if plausible(&a.pose, prior, o) => {
                 let (share, total) = score(&a.pose);
                 if total > best_total {
@@ -257,6 +358,10 @@ pub(crate) fn decide(
             }
         }
     };
+    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
+        d.tried += 1;
+        take(h, matcher.align(reference, current, start), d)
+    };
     if let Some((h, p)) = prior
         && (consider(h, p, &mut d) || !o.enabled)
     {
@@ -265,6 +370,11 @@ pub(crate) fn decide(
     if !o.enabled {
         // No prior and no other hypothesis: no motion.
         consider(Hypothesis::Identity, Pose2::identity(), &mut d);
+        return d;
+    }
+    if let Some(c) = cruise
+        && consider(Hypothesis::Cruise, c, &mut d)
+    {
         return d;
     }
     let moving = prior.is_some_and(|(_, p)| p.x().hypot(p.y()) > 1e-9 || p.theta().abs() > 1e-9);
@@ -286,7 +396,21 @@ pub(crate) fn decide(
     }
     if let Ok(c) = search.search(reference, current, centre) {
         d.correlative = Some(c.pose);
-        consider(Hypothesis::Correlative, c.pose, &mut d);
+        d.tried += 1;
+        let refined = matcher.align(reference, current, c.pose);
+        // The refinement can leave a right search pose for a wrong minimum: when it
+        // moves farther than four search steps, the search's own pose competes by the
+        // same fitness.
+        let left = refined.as_ref().map_or(true, |a| {
+            let (dt, dr) = pose_change(&a.pose, &c.pose);
+            dt > 4.0 * o.correlative.resolution || dr > 4.0 * c.angular_step
+        });
+        if !take(Hypothesis::Correlative, refined, &mut d) && left && o.unrefined_correlative {
+            let lo = &o.correlative.local;
+            let mut a = assess(reference, current, c.pose, 0, 0.0, lo);
+            a.covariance = c.covariance;
+            take(Hypothesis::Correlative, Ok(a), &mut d);
+        }
     }
     if d.hypothesis.is_none()
         && let (Some(e), false) = (last_err, d.alignment.is_ok())
