@@ -67,6 +67,14 @@ pub struct GraphOptions {
     pub iterations: usize,
     /// A stage ends when the cost decreases by less than this fraction. Default 1e-6.
     pub tolerance: f64,
+    /// Sequential edges go through the kernel too (with Φ scaled by
+    /// [`GraphOptions::sequential_phi_scale`]): a confident but wrong registration
+    /// step then yields to the loops instead of bending the map around it; the
+    /// edges' weights then differ from least squares even without loops. Default
+    /// false (on intel: ATE 0.338 → 0.335 m, within noise).
+    pub robust_sequential: bool,
+    /// Φ of the sequential edges relative to the loops'. Default 1.
+    pub sequential_phi_scale: f64,
 }
 
 impl Default for GraphOptions {
@@ -77,6 +85,8 @@ impl Default for GraphOptions {
             phi_factor: 4.0,
             iterations: 10,
             tolerance: 1e-6,
+            robust_sequential: false,
+            sequential_phi_scale: 1.0,
         }
     }
 }
@@ -102,6 +112,7 @@ impl GraphOptions {
             ));
         }
         at_least("iterations", self.iterations, 1)?;
+        positive("sequential_phi_scale", self.sequential_phi_scale)?;
         positive("tolerance", self.tolerance)
     }
 }
@@ -300,7 +311,16 @@ impl PoseGraph {
     }
 
     /// The robust cost at `phi`, and each edge's weight.
-    fn cost(&self, poses: &[Pose2], phi: f64, weights: Option<&mut Vec<f64>>) -> f64 {
+    fn cost(
+        &self,
+        poses: &[Pose2],
+        phi: f64,
+        opts: &GraphOptions,
+        weights: Option<&mut Vec<f64>>,
+    ) -> f64 {
+        let phi_sequential = opts
+            .robust_sequential
+            .then_some(phi * opts.sequential_phi_scale);
         let mut total = 0.0;
         let mut w = weights;
         if let Some(w) = w.as_deref_mut() {
@@ -310,7 +330,10 @@ impl PoseGraph {
             let (e, _, _) = linearise(&poses[ed.from], &poses[ed.to], &ed.measurement);
             let chi2 = (e.transpose() * ed.information * e)[(0, 0)];
             let (c, wt) = match ed.kind {
-                EdgeKind::Sequential => (chi2, 1.0),
+                EdgeKind::Sequential => match phi_sequential {
+                    Some(p) => kernel(chi2, p),
+                    None => (chi2, 1.0),
+                },
                 EdgeKind::Loop => kernel(chi2, phi),
             };
             total += c;
@@ -332,7 +355,7 @@ impl PoseGraph {
             return Err(GraphError::Invalid { what: "pose" });
         }
         let mut report = SolveReport {
-            initial_cost: self.cost(&self.poses, opts.phi, None),
+            initial_cost: self.cost(&self.poses, opts.phi, opts, None),
             ..SolveReport::default()
         };
         let n = self.poses.len();
@@ -351,7 +374,7 @@ impl PoseGraph {
             phi = (phi / opts.phi_factor).max(opts.phi);
         }
         let mut w = Vec::new();
-        report.final_cost = self.cost(&self.poses, opts.phi, Some(&mut w));
+        report.final_cost = self.cost(&self.poses, opts.phi, opts, Some(&mut w));
         for (ed, wt) in self.edges.iter_mut().zip(w) {
             ed.weight = wt;
         }
@@ -366,11 +389,11 @@ impl PoseGraph {
         opts: &GraphOptions,
     ) -> Result<usize, GraphError> {
         let mut lambda = 1e-6;
-        let mut cost = self.cost(&self.poses, phi, None);
+        let mut cost = self.cost(&self.poses, phi, opts, None);
         let mut weights = Vec::new();
         let mut trial = self.poses.clone();
         for it in 1..=opts.iterations {
-            self.cost(&self.poses, phi, Some(&mut weights));
+            self.cost(&self.poses, phi, opts, Some(&mut weights));
             solver.assemble(self, &weights);
             let mut improved = false;
             for _ in 0..8 {
@@ -380,7 +403,7 @@ impl PoseGraph {
                     trial[i] = Pose2::new(p.x() + d[0], p.y() + d[1], p.theta() + d[2]);
                 }
                 trial[0] = self.poses[0];
-                let c = self.cost(&trial, phi, None);
+                let c = self.cost(&trial, phi, opts, None);
                 if c.is_finite() && c <= cost {
                     let gain = (cost - c) / cost.max(1e-300);
                     self.poses.copy_from_slice(&trial);

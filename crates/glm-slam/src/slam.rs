@@ -5,17 +5,17 @@
 //! each by a correlative search refined by the mapper's matcher, and adds the
 //! accepted ones as robust loop edges; the graph is optimised when loops arrive and
 //! at the end.
-use crate::correlative::Correlative;
 use crate::graph::{EdgeKind, GraphError, PoseGraph};
-use crate::matcher::pose_change;
 use crate::options::OptionsError;
 use crate::place::PlaceSignature;
-use crate::{Keyframe, Mapper, MapperStep, ScanMatcher, SlamOptions, fitness};
+use crate::{Keyframe, Mapper, MapperStep, ScanMatcher, SlamOptions};
 use glm_extract::{LineMap, Scan};
 use glm_fit::Pose2;
 use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
+
+mod loops;
 
 /// Why a loop-closure candidate was not accepted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,10 +67,6 @@ struct Node {
     signature: PlaceSignature,
     /// Path length from the first scan (metres, along the chain).
     path: f64,
-    /// Covariance of the sequential edge into this node (zero for the first).
-    edge_covariance: Matrix3<f64>,
-    /// The sequential edge's measurement (`previous_from_this`).
-    edge_measurement: Pose2,
 }
 
 /// Counts of a run.
@@ -118,9 +114,12 @@ pub struct GraphSlamSummary {
 pub struct GraphSlam {
     mapper: Mapper,
     options: SlamOptions,
-    search: Correlative,
+    searches: loops::Searches,
     graph: PoseGraph,
     nodes: Vec<Node>,
+    /// For every node, its edges: the other node and the covariance of
+    /// `this_from_other`'s coordinates.
+    links: Vec<Vec<(usize, Matrix3<f64>)>>,
     /// For every scan: its node and `node_from_scan`.
     scans: Vec<(usize, Pose2)>,
     /// Keyframe scans and their line maps (for the maps), by node.
@@ -129,6 +128,8 @@ pub struct GraphSlam {
     since_covariance: Matrix3<f64>,
     path: f64,
     pending: bool,
+    /// A loop corrected the estimate by much: optimise now.
+    urgent: bool,
     last_optimised: usize,
     summary: GraphSlamSummary,
 }
@@ -180,16 +181,18 @@ impl GraphSlam {
         options.validate()?;
         Ok(GraphSlam {
             mapper: Mapper::new(matcher, options.mapper)?,
-            search: Correlative::build(options.loops.correlative),
+            searches: loops::Searches::new(&options.loops),
             options,
             graph: PoseGraph::new(),
             nodes: Vec::new(),
+            links: Vec::new(),
             scans: Vec::new(),
             kept: Vec::new(),
             since: Pose2::identity(),
             since_covariance: Matrix3::zeros(),
             path: 0.0,
             pending: false,
+            urgent: false,
             last_optimised: 0,
             summary: GraphSlamSummary::default(),
         })
@@ -265,7 +268,9 @@ impl GraphSlam {
             let t0 = Instant::now();
             out.loops = self.close_loops(k);
             self.summary.loop_seconds += t0.elapsed().as_secs_f64();
-            if k >= self.last_optimised + self.options.loops.optimise_every && self.pending {
+            if self.pending
+                && (self.urgent || k >= self.last_optimised + self.options.loops.optimise_every)
+            {
                 out.optimised = self.optimise().is_ok();
             }
         }
@@ -284,6 +289,7 @@ impl GraphSlam {
             Arc::new(Keyframe::build(scan, lines, &self.options.mapper.keyframe))
         });
         let signature = PlaceSignature::of(keyframe.segments());
+        self.links.push(Vec::new());
         let k = match self.nodes.len() {
             0 => self.graph.add_node(Pose2::identity()),
             n => {
@@ -295,6 +301,7 @@ impl GraphSlam {
                 let _ =
                     self.graph
                         .add_edge(n - 1, k, previous_from_this, info, EdgeKind::Sequential);
+                self.link(n - 1, k, previous_from_this, covariance);
                 k
             }
         };
@@ -303,8 +310,6 @@ impl GraphSlam {
             keyframe,
             signature,
             path: self.path,
-            edge_covariance: covariance,
-            edge_measurement: previous_from_this,
         });
         self.kept.push((scan.clone(), lines.clone()));
         self.scans.push((k, Pose2::identity()));
@@ -312,78 +317,6 @@ impl GraphSlam {
         self.since_covariance = Matrix3::zeros();
         self.summary.keyframes = self.nodes.len();
         k
-    }
-
-    /// The chain's covariance of `j_from_k` (the composed sequential edges).
-    fn path_covariance(&self, j: usize, k: usize) -> Matrix3<f64> {
-        let mut rel = Pose2::identity();
-        let mut cov = Matrix3::zeros();
-        for n in &self.nodes[j + 1..=k] {
-            cov = compose_covariance(&rel, &n.edge_measurement, &cov, &n.edge_covariance);
-            rel = rel * n.edge_measurement;
-        }
-        cov
-    }
-
-    /// Searches and verifies loop closures of node `k`; adds the accepted ones.
-    fn close_loops(&mut self, k: usize) -> Vec<LoopAttempt> {
-        let o = self.options.loops;
-        let here = self.graph.pose(k);
-        let node = &self.nodes[k];
-        let mut candidates: Vec<(usize, f64)> = self.nodes[..k]
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| node.path - n.path >= o.min_separation)
-            .filter(|(j, n)| {
-                let radius =
-                    (o.search_radius + o.drift_per_metre * (node.path - n.path)).min(o.max_radius);
-                let p = self.graph.pose(*j);
-                (p.x() - here.x()).hypot(p.y() - here.y()) <= radius
-            })
-            .map(|(j, n)| (j, node.signature.similarity(&n.signature)))
-            .filter(|&(_, s)| s >= o.min_signature)
-            .collect();
-        candidates.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        let mut picked: Vec<(usize, f64)> = Vec::new();
-        for c in candidates {
-            if picked.len() >= o.max_candidates {
-                break;
-            }
-            let pc = self.nodes[c.0].path;
-            if picked
-                .iter()
-                .all(|p| (self.nodes[p.0].path - pc).abs() >= 2.0)
-            {
-                picked.push(c);
-            }
-        }
-        let mut out = Vec::with_capacity(picked.len());
-        for (j, signature) in picked {
-            let (outcome, fit) = self.verify(j, k);
-            self.summary.loops_tried += 1;
-            let accepted = outcome.is_ok();
-            match outcome {
-                Ok((z, cov)) => {
-                    self.summary.loops_accepted += 1;
-                    self.pending = true;
-                    let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
-                    let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
-                }
-                Err(_) => self.summary.loops_rejected += 1,
-            }
-            out.push(LoopAttempt {
-                reference: j,
-                current: k,
-                signature,
-                outcome: outcome.map(|(z, _)| z),
-                fitness: fit,
-            });
-            if accepted {
-                // One loop per keyframe is enough; the next keyframe tries again.
-                break;
-            }
-        }
-        out
     }
 
     /// A matcher's covariance with the floors added.
@@ -399,73 +332,6 @@ impl GraphSlam {
         } else {
             floor
         }
-    }
-
-    /// Verifies the loop `j → k`: correlative search around the estimate, refined by
-    /// the mapper's matcher; stable, fit both ways, not degenerate, and consistent
-    /// with the chain's uncertainty.
-    fn verify(&self, j: usize, k: usize) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
-        let o = &self.options.loops;
-        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
-        let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
-        let d = self.options.mapper.hypotheses.fitness_distance;
-        let fit_of = |p: &Pose2| fitness(rj, rk, p, d).min(fitness(rk, rj, &p.inverse(), d));
-        // Once the map is consistent the estimate is close: refining it directly is
-        // enough when it fits very well (the correlative search is the fallback).
-        if let Ok(a) = self.mapper.matcher().align(rj, rk, guess) {
-            let fit = fit_of(&a.pose);
-            if fit >= o.accept_fitness
-                && !a.is_degenerate()
-                && let Ok(cov) = self.consistent(j, k, &guess, &a)
-            {
-                return (Ok((a.pose, cov)), fit);
-            }
-        }
-        let Ok(c) = self.search.search(rj, rk, guess) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
-        };
-        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
-        };
-        let (dt, dr) = pose_change(&a.pose, &c.pose);
-        if dt + dr > o.max_disagreement {
-            return (Err(LoopRejection::Unstable), 0.0);
-        }
-        let fit = fit_of(&a.pose);
-        if fit < o.min_fitness {
-            return (Err(LoopRejection::Unfit), fit);
-        }
-        if a.is_degenerate() {
-            return (Err(LoopRejection::Degenerate), fit);
-        }
-        (
-            self.consistent(j, k, &guess, &a).map(|cov| (a.pose, cov)),
-            fit,
-        )
-    }
-
-    /// The loop's covariance when its correction of the estimate `guess` passes the
-    /// χ² gate against the chain's covariance between `j` and `k` plus its own.
-    fn consistent(
-        &self,
-        j: usize,
-        k: usize,
-        guess: &Pose2,
-        a: &crate::Alignment,
-    ) -> Result<Matrix3<f64>, LoopRejection> {
-        // Both covariances are of `j_from_k`'s coordinates, as is the correction.
-        let e = Vector3::new(
-            a.pose.x() - guess.x(),
-            a.pose.y() - guess.y(),
-            glm_fit::wrap_angle(a.pose.theta() - guess.theta()),
-        );
-        let loop_cov = self.floored(&a.covariance);
-        let cov = self.path_covariance(j, k) + loop_cov;
-        let chi2 = information(&cov).map_or(f64::INFINITY, |i| (e.transpose() * i * e)[(0, 0)]);
-        if chi2 > self.options.loops.gate {
-            return Err(LoopRejection::Inconsistent);
-        }
-        Ok(loop_cov)
     }
 
     /// Adds a loop edge from another source (a place recognised by other means):
@@ -488,6 +354,7 @@ impl GraphSlam {
             info,
             EdgeKind::Loop,
         )?;
+        self.link(reference, current, reference_from_current, covariance);
         self.pending = true;
         Ok(k)
     }
@@ -499,6 +366,7 @@ impl GraphSlam {
         self.summary.optimise_seconds += t0.elapsed().as_secs_f64();
         self.summary.optimisations += 1;
         self.pending = false;
+        self.urgent = false;
         self.last_optimised = self.nodes.len().saturating_sub(1);
         self.summary.loops_down_weighted = self
             .graph

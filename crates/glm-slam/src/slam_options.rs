@@ -16,17 +16,28 @@ pub struct LoopOptions {
     /// Path travelled between two keyframes before they may close a loop (metres):
     /// nearer ones are already tied by the chain. Default 6 m.
     pub min_separation: f64,
-    /// Keyframes within this distance of the current one (metres, at the current
-    /// estimate) are candidates. Default 2 m.
+    /// Keyframes whose position may be within this distance of the current one
+    /// are candidates (metres): the distance between the estimates, shortened by
+    /// it, must pass [`LoopOptions::candidate_gate`] against the relative pose's
+    /// covariance. Default 2 m.
     pub search_radius: f64,
-    /// The radius grows by this per metre of path between the two keyframes (the
-    /// chain drifts). Default 0.05.
-    pub drift_per_metre: f64,
-    /// The largest radius (metres). Default 4 m.
-    pub max_radius: f64,
+    /// χ² (2 degrees of freedom) of that shortened distance against the relative
+    /// translation's covariance along the graph's least uncertain path (the chain
+    /// and the accepted loops). Default 9.21 (99 %).
+    pub candidate_gate: f64,
+    /// The verifying search's translation window covers 3σ of the relative pose,
+    /// at least the correlative options' window and at most this (metres); keyframes
+    /// farther than that in 3σ are not candidates. Default 8 m.
+    pub max_window: f64,
     /// Candidates below this place-signature similarity ([`crate::PlaceSignature`])
     /// are skipped. Default 0.5.
     pub min_signature: f64,
+    /// A keyframe with no loop among those candidates tries the earlier keyframe
+    /// whose place signature is the most similar, if at least this, wherever it
+    /// is, by a search over every heading; above 1 disables it. Default 1.01
+    /// (off: at 0.85 it found no loop on aces or csail, whose chains drift beyond
+    /// the windows, and cost intel's ATE 0.34 → 0.39 m).
+    pub place_signature: f64,
     /// Candidates verified per keyframe at most (the most similar places first,
     /// at least 2 m of path apart). Default 2.
     pub max_candidates: usize,
@@ -47,6 +58,9 @@ pub struct LoopOptions {
     /// Optimise the graph after a loop is found, at most once every this many
     /// keyframes (and always at the end). Default 10.
     pub optimise_every: usize,
+    /// … but at once when a loop corrects the estimate by more than this (metres):
+    /// later candidates then start from the corrected poses. Default 0.3 m.
+    pub optimise_correction: f64,
     /// The verifying correlative search; its window is centred on the estimate.
     /// Default: ±2 m, ±45°.
     pub correlative: CorrelativeOptions,
@@ -58,15 +72,17 @@ impl Default for LoopOptions {
             enabled: true,
             min_separation: 6.0,
             search_radius: 2.0,
-            drift_per_metre: 0.05,
-            max_radius: 4.0,
+            candidate_gate: 9.21,
+            max_window: 8.0,
             min_signature: 0.5,
+            place_signature: 1.01,
             max_candidates: 2,
             min_fitness: 0.6,
             accept_fitness: 0.8,
             max_disagreement: 0.15,
             gate: 25.0,
             optimise_every: 10,
+            optimise_correction: 0.3,
             correlative: CorrelativeOptions {
                 window_translation: 2.0,
                 window_rotation: 45f64.to_radians(),
@@ -77,8 +93,9 @@ impl Default for LoopOptions {
 }
 
 impl LoopOptions {
-    /// Checks every field: distances and the gate positive (`drift_per_metre`
-    /// non-negative), `max_radius` at least `search_radius`, fractions in [0, 1],
+    /// Checks every field: distances and the gates positive (`min_separation` and
+    /// `optimise_correction` non-negative), `max_window` at least the correlative
+    /// window, fractions in [0, 1],
     /// at least one candidate and one keyframe between optimisations, and the
     /// correlative options.
     ///
@@ -89,21 +106,23 @@ impl LoopOptions {
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("min_separation", self.min_separation)?;
         positive("search_radius", self.search_radius)?;
-        non_negative("drift_per_metre", self.drift_per_metre)?;
-        positive("max_radius", self.max_radius)?;
-        if self.max_radius < self.search_radius {
+        positive("candidate_gate", self.candidate_gate)?;
+        positive("max_window", self.max_window)?;
+        if self.max_window < self.correlative.window_translation {
             return Err(OptionsError::new(
-                "max_radius",
-                "must be at least search_radius",
+                "max_window",
+                "must be at least correlative.window_translation",
             ));
         }
         unit("min_signature", self.min_signature)?;
+        non_negative("place_signature", self.place_signature)?;
         at_least("max_candidates", self.max_candidates, 1)?;
         unit("min_fitness", self.min_fitness)?;
         non_negative("accept_fitness", self.accept_fitness)?;
         positive("max_disagreement", self.max_disagreement)?;
         positive("gate", self.gate)?;
         at_least("optimise_every", self.optimise_every, 1)?;
+        non_negative("optimise_correction", self.optimise_correction)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))
@@ -135,7 +154,10 @@ pub struct SlamOptions {
     /// σ of translation of a chain step whose alignment was rejected (the prior
     /// was used; metres). Default 0.5 m.
     pub sigma_translation_failed: f64,
-    /// σ of rotation of such a step (radians). Default 10°.
+    /// σ of rotation of such a step (radians). Default 10° (below those steps' RMS
+    /// errors in the CARMEN logs without odometry, 13–46°, but larger values let
+    /// the failed steps absorb the loops' corrections: intel's ATE 0.34 → 0.65 m
+    /// at 20° or 30°).
     pub sigma_rotation_failed: f64,
     /// Loop closure.
     pub loops: LoopOptions,

@@ -1,0 +1,364 @@
+//! Loop-closure candidates and their verification (SPEC §5): the covariance of every
+//! earlier keyframe's pose relative to the current one along the graph's least
+//! uncertain path (Dijkstra projection over the sequential and accepted loop edges,
+//! Bosse et al. 2003), a Mahalanobis gate on their distance, a correlative search
+//! whose window covers the relative pose's 3σ, refinement by the mapper's matcher,
+//! and fitness, degeneracy and χ² gates.
+use super::{GraphSlam, LoopAttempt, LoopRejection, compose_covariance, edge_frame, information};
+use crate::correlative::Correlative;
+use crate::graph::EdgeKind;
+use crate::matcher::pose_change;
+use crate::{Alignment, CorrelativeOptions, LoopOptions, fitness};
+use glm_fit::Pose2;
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use rayon::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Covariance of `z⁻¹`'s coordinates from that of `z`'s (first order).
+pub(crate) fn inverse_covariance(z: &Pose2, cov: &Matrix3<f64>) -> Matrix3<f64> {
+    // z⁻¹ = (−Rᵀt, −θ).
+    let (s, c) = z.theta().sin_cos();
+    let (x, y) = (z.x(), z.y());
+    let j = Matrix3::new(-c, -s, s * x - c * y, s, -c, c * x + s * y, 0.0, 0.0, -1.0);
+    j * cov * j.transpose()
+}
+
+/// The verifying correlative searches, one per window size (translation windows
+/// doubling from the base up to the largest, rotation windows doubling up to π).
+pub(crate) struct Searches {
+    /// `(translation, rotation, search)`, ascending.
+    grid: Vec<(f64, f64, Correlative)>,
+}
+
+impl Searches {
+    pub(crate) fn new(o: &LoopOptions) -> Searches {
+        let base = o.correlative;
+        let mut ts = vec![base.window_translation];
+        while *ts.last().unwrap_or(&f64::INFINITY) * 2.0 < o.max_window {
+            ts.push(ts[ts.len() - 1] * 2.0);
+        }
+        if ts.last().is_some_and(|&t| t < o.max_window) {
+            ts.push(o.max_window);
+        }
+        let mut rs = vec![base.window_rotation.max(1e-3)];
+        while rs[rs.len() - 1] < std::f64::consts::PI {
+            rs.push((rs[rs.len() - 1] * 2.0).min(std::f64::consts::PI));
+        }
+        let mut grid = Vec::new();
+        for &t in &ts {
+            for &r in &rs {
+                let opts = CorrelativeOptions {
+                    window_translation: t,
+                    window_rotation: r,
+                    ..base
+                };
+                grid.push((t, r, Correlative::build(opts)));
+            }
+        }
+        Searches { grid }
+    }
+
+    /// The smallest search covering `translation` and `rotation` (the largest when
+    /// none does).
+    fn covering(&self, translation: f64, rotation: f64) -> &Correlative {
+        self.grid
+            .iter()
+            .find(|(t, r, _)| *t >= translation && *r >= rotation)
+            .or(self.grid.last())
+            .map(|(_, _, c)| c)
+            .expect("at least one search")
+    }
+}
+
+/// Largest eigenvalue of a symmetric 2×2 matrix.
+fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
+    let (a, b, d) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+    0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
+}
+
+impl GraphSlam {
+    /// For every node, the covariance of `node_from_k`'s coordinates along the least
+    /// uncertain path from `k` (`None`: farther than `max_variance` in translation
+    /// variance, or not connected).
+    fn projection(&self, k: usize, max_variance: f64) -> Vec<Option<Matrix3<f64>>> {
+        let n = self.nodes.len();
+        // Covariance of `k_from_node` while searching.
+        let mut cov: Vec<Option<Matrix3<f64>>> = vec![None; n];
+        let mut done = vec![false; n];
+        let mut heap = BinaryHeap::new();
+        cov[k] = Some(Matrix3::zeros());
+        heap.push(Reverse((0u64, k)));
+        let k_from_world = self.graph.pose(k).inverse();
+        while let Some(Reverse((_, a))) = heap.pop() {
+            if done[a] {
+                continue;
+            }
+            done[a] = true;
+            let Some(ca) = cov[a] else { continue };
+            let xa = self.graph.pose(a);
+            let k_from_a = k_from_world * xa;
+            let a_from_world = xa.inverse();
+            for &(b, ref sab) in &self.links[a] {
+                if done[b] {
+                    continue;
+                }
+                let a_from_b = a_from_world * self.graph.pose(b);
+                let cb = compose_covariance(&k_from_a, &a_from_b, &ca, sab);
+                let key = cb[(0, 0)] + cb[(1, 1)];
+                if !(key <= max_variance) {
+                    continue;
+                }
+                if cov[b].is_none_or(|c| key < c[(0, 0)] + c[(1, 1)]) {
+                    cov[b] = Some(cb);
+                    // Non-negative floats order as their bits.
+                    heap.push(Reverse((key.to_bits(), b)));
+                }
+            }
+        }
+        let x = self.graph.poses();
+        (0..n)
+            .map(|j| {
+                cov[j].map(|c| {
+                    let k_from_j = k_from_world * x[j];
+                    inverse_covariance(&k_from_j, &c)
+                })
+            })
+            .collect()
+    }
+
+    /// Searches and verifies loop closures of node `k`; adds the accepted one.
+    pub(super) fn close_loops(&mut self, k: usize) -> Vec<LoopAttempt> {
+        let o = self.options.loops;
+        let here = self.graph.pose(k);
+        let node_path = self.nodes[k].path;
+        let three_sigma_max = o.max_window / 3.0;
+        let projection = self.projection(k, 2.0 * three_sigma_max * three_sigma_max);
+        let mut candidates: Vec<(usize, f64, Matrix3<f64>, f64)> = Vec::new();
+        for (j, n) in self.nodes[..k].iter().enumerate() {
+            if node_path - n.path < o.min_separation {
+                continue;
+            }
+            let Some(c) = projection[j] else { continue };
+            let ct = c.fixed_view::<2, 2>(0, 0).into_owned();
+            if largest_eigenvalue(&ct) > three_sigma_max * three_sigma_max {
+                continue;
+            }
+            let rel = self.graph.pose(j).inverse() * here;
+            let t = Vector2::new(rel.x(), rel.y());
+            let d = t.norm();
+            let mut m2 = 0.0;
+            if d > o.search_radius {
+                let short = t * ((d - o.search_radius) / d);
+                let info = (ct + Matrix2::identity() * 1e-12).try_inverse();
+                m2 = info.map_or(f64::INFINITY, |i| (short.transpose() * i * short)[(0, 0)]);
+                if !(m2 <= o.candidate_gate) {
+                    continue;
+                }
+            }
+            let s = self.nodes[k].signature.similarity(&n.signature);
+            if s >= o.min_signature {
+                candidates.push((j, s, c, m2));
+            }
+        }
+        // Those within the radius at the estimate first, the most similar places
+        // first; then the others, the most likely first.
+        candidates.sort_by(|a, b| {
+            (a.3 > 0.0)
+                .cmp(&(b.3 > 0.0))
+                .then(if a.3 > 0.0 {
+                    a.3.total_cmp(&b.3)
+                } else {
+                    b.1.total_cmp(&a.1)
+                })
+                .then(a.0.cmp(&b.0))
+        });
+        let candidates = candidates.into_iter().map(|(j, s, c, _)| (j, s, c));
+        let mut picked: Vec<(usize, f64, Matrix3<f64>)> = Vec::new();
+        for c in candidates {
+            if picked.len() >= o.max_candidates {
+                break;
+            }
+            let pc = self.nodes[c.0].path;
+            if picked
+                .iter()
+                .all(|p| (self.nodes[p.0].path - pc).abs() >= 2.0)
+            {
+                picked.push(c);
+            }
+        }
+        // Verified in parallel; the most similar place that passes is taken.
+        let mut verified: Vec<_> = picked
+            .par_iter()
+            .map(|(j, _, c)| self.verify(*j, k, c))
+            .collect();
+        // A place recognised by its signature alone, wherever the estimate puts it
+        // (the chain may have drifted beyond any window).
+        if o.place_signature <= 1.0 && !verified.iter().any(|v| v.0.is_ok()) {
+            let place = self.nodes[..k]
+                .iter()
+                .enumerate()
+                .filter(|(j, n)| {
+                    node_path - n.path >= o.min_separation && !picked.iter().any(|p| p.0 == *j)
+                })
+                .map(|(j, n)| (j, self.nodes[k].signature.similarity(&n.signature)))
+                .filter(|&(_, s)| s >= o.place_signature)
+                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+            if let Some((j, s)) = place {
+                verified.push(self.verify_place(j, k));
+                picked.push((j, s, Matrix3::zeros()));
+            }
+        }
+        let mut out = Vec::with_capacity(picked.len());
+        let mut accepted = false;
+        for ((j, signature, _), (outcome, fit)) in picked.into_iter().zip(verified) {
+            if accepted && outcome.is_ok() {
+                // Consistent too, but one loop per keyframe is enough.
+                continue;
+            }
+            self.summary.loops_tried += 1;
+            match outcome {
+                Ok((z, cov)) => {
+                    accepted = true;
+                    self.summary.loops_accepted += 1;
+                    self.pending = true;
+                    let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
+                    let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
+                    self.link(j, k, z, cov);
+                    let guess = self.graph.pose(j).inverse() * here;
+                    let (dt, _) = pose_change(&z, &guess);
+                    if dt > o.optimise_correction {
+                        self.urgent = true;
+                    }
+                }
+                Err(_) => self.summary.loops_rejected += 1,
+            }
+            out.push(LoopAttempt {
+                reference: j,
+                current: k,
+                signature,
+                outcome: outcome.map(|(z, _)| z),
+                fitness: fit,
+            });
+        }
+        out
+    }
+
+    /// Verifies the loop `j → k` whose `j_from_k` has covariance `cov` (before the
+    /// loop): a refinement of the estimate when it fits very well, else a
+    /// correlative search over the estimate's 3σ refined by the mapper's matcher;
+    /// stable, fit both ways, not degenerate, and consistent with `cov`.
+    #[allow(clippy::type_complexity)]
+    fn verify(
+        &self,
+        j: usize,
+        k: usize,
+        cov: &Matrix3<f64>,
+    ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+        let o = &self.options.loops;
+        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
+        let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let fit_of = |p: &Pose2| fitness(rj, rk, p, d).min(fitness(rk, rj, &p.inverse(), d));
+        // Once the map is consistent the estimate is close: refining it directly is
+        // enough when it fits very well (the correlative search is the fallback).
+        if let Ok(a) = self.mapper.matcher().align(rj, rk, guess) {
+            let fit = fit_of(&a.pose);
+            if fit >= o.accept_fitness
+                && !a.is_degenerate()
+                && let Ok(c) = self.consistent(cov, &guess, &a)
+            {
+                return (Ok((a.pose, c)), fit);
+            }
+        }
+        let ct = cov.fixed_view::<2, 2>(0, 0).into_owned();
+        let wt = 3.0 * largest_eigenvalue(&ct).max(0.0).sqrt();
+        let wr = 3.0 * cov[(2, 2)].max(0.0).sqrt();
+        let search = self.searches.covering(wt, wr);
+        let Ok(c) = search.search(rj, rk, guess) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let (dt, dr) = pose_change(&a.pose, &c.pose);
+        if dt + dr > o.max_disagreement {
+            return (Err(LoopRejection::Unstable), 0.0);
+        }
+        let fit = fit_of(&a.pose);
+        if fit < o.min_fitness {
+            return (Err(LoopRejection::Unfit), fit);
+        }
+        if a.is_degenerate() {
+            return (Err(LoopRejection::Degenerate), fit);
+        }
+        (self.consistent(cov, &guess, &a).map(|c| (a.pose, c)), fit)
+    }
+
+    /// Verifies the loop `j → k` of a recognised place: a correlative search over
+    /// every heading, centred on the two sensors coinciding, refined by the mapper's
+    /// matcher; stable, not degenerate, and fit both ways by at least
+    /// [`LoopOptions::accept_fitness`] (no estimate to be consistent with: the
+    /// robust kernel is the safeguard).
+    #[allow(clippy::type_complexity)]
+    fn verify_place(
+        &self,
+        j: usize,
+        k: usize,
+    ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+        let o = &self.options.loops;
+        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let search = self
+            .searches
+            .covering(o.correlative.window_translation, std::f64::consts::PI);
+        let Ok(c) = search.search(rj, rk, Pose2::identity()) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
+            return (Err(LoopRejection::NoMatch), 0.0);
+        };
+        let (dt, dr) = pose_change(&a.pose, &c.pose);
+        if dt + dr > o.max_disagreement {
+            return (Err(LoopRejection::Unstable), 0.0);
+        }
+        let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
+        if fit < o.accept_fitness {
+            return (Err(LoopRejection::Unfit), fit);
+        }
+        if a.is_degenerate() {
+            return (Err(LoopRejection::Degenerate), fit);
+        }
+        (Ok((a.pose, self.floored(&a.covariance))), fit)
+    }
+
+    /// The loop's covariance when its correction of the estimate `guess` passes the
+    /// χ² gate against `cov` (the estimate's) plus its own.
+    fn consistent(
+        &self,
+        cov: &Matrix3<f64>,
+        guess: &Pose2,
+        a: &Alignment,
+    ) -> Result<Matrix3<f64>, LoopRejection> {
+        // Both covariances are of `j_from_k`'s coordinates, as is the correction.
+        let e = Vector3::new(
+            a.pose.x() - guess.x(),
+            a.pose.y() - guess.y(),
+            glm_fit::wrap_angle(a.pose.theta() - guess.theta()),
+        );
+        let loop_cov = self.floored(&a.covariance);
+        let total = cov + loop_cov;
+        let chi2 = information(&total).map_or(f64::INFINITY, |i| (e.transpose() * i * e)[(0, 0)]);
+        if chi2 > self.options.loops.gate {
+            return Err(LoopRejection::Inconsistent);
+        }
+        Ok(loop_cov)
+    }
+
+    /// Records the edge `a_from_b` (covariance `cov`) for the projection, both ways.
+    pub(super) fn link(&mut self, a: usize, b: usize, a_from_b: Pose2, cov: Matrix3<f64>) {
+        let back = inverse_covariance(&a_from_b, &cov);
+        self.links[a].push((b, cov));
+        self.links[b].push((a, back));
+    }
+}
