@@ -51,9 +51,10 @@ pub struct LoopOptions {
     /// The correlative search and its refinement must agree within this (metres;
     /// rotation counted as its arc at 1 m). Default 0.15.
     pub max_disagreement: f64,
-    /// The loop's correction of the current estimate, as a χ² against the chain's
-    /// covariance between the two keyframes plus the loop's, must be below this.
-    /// Default 25.
+    /// The loop's correction of the current estimate, as a χ² against the relative
+    /// pose's covariance (least uncertain path) plus the loop's, must be below
+    /// this. Default 100: the edges' covariances are overconfident (at 25, intel's
+    /// ATE is 0.34 m instead of 0.27; freiburg-079 0.246 m either way).
     pub gate: f64,
     /// Optimise the graph after a loop is found, at most once every this many
     /// keyframes (and always at the end). Default 10.
@@ -80,7 +81,7 @@ impl Default for LoopOptions {
             min_fitness: 0.6,
             accept_fitness: 0.8,
             max_disagreement: 0.15,
-            gate: 25.0,
+            gate: 100.0,
             optimise_every: 10,
             optimise_correction: 0.3,
             correlative: CorrelativeOptions {

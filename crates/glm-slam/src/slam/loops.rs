@@ -106,7 +106,7 @@ impl GraphSlam {
                 let a_from_b = a_from_world * self.graph.pose(b);
                 let cb = compose_covariance(&k_from_a, &a_from_b, &ca, sab);
                 let key = cb[(0, 0)] + cb[(1, 1)];
-                if !(key <= max_variance) {
+                if key.is_nan() || key > max_variance {
                     continue;
                 }
                 if cov[b].is_none_or(|c| key < c[(0, 0)] + c[(1, 1)]) {
@@ -152,7 +152,7 @@ impl GraphSlam {
                 let short = t * ((d - o.search_radius) / d);
                 let info = (ct + Matrix2::identity() * 1e-12).try_inverse();
                 m2 = info.map_or(f64::INFINITY, |i| (short.transpose() * i * short)[(0, 0)]);
-                if !(m2 <= o.candidate_gate) {
+                if m2.is_nan() || m2 > o.candidate_gate {
                     continue;
                 }
             }
@@ -161,18 +161,8 @@ impl GraphSlam {
                 candidates.push((j, s, c, m2));
             }
         }
-        // Those within the radius at the estimate first, the most similar places
-        // first; then the others, the most likely first.
-        candidates.sort_by(|a, b| {
-            (a.3 > 0.0)
-                .cmp(&(b.3 > 0.0))
-                .then(if a.3 > 0.0 {
-                    a.3.total_cmp(&b.3)
-                } else {
-                    b.1.total_cmp(&a.1)
-                })
-                .then(a.0.cmp(&b.0))
-        });
+        // The most similar places first.
+        candidates.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
         let candidates = candidates.into_iter().map(|(j, s, c, _)| (j, s, c));
         let mut picked: Vec<(usize, f64, Matrix3<f64>)> = Vec::new();
         for c in candidates {
