@@ -9,6 +9,7 @@ use glm_io::{
     AtomicFile, FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle,
 };
 use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions};
+use rayon::prelude::*;
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
@@ -83,22 +84,40 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     let mut kept: Vec<(LogScan, LineMap)> = Vec::new();
     let bar = progress(ctx, "mapping");
     let mut steps = Vec::new();
-    for s in reader {
-        let s = s?;
-        let mut rng = glm_fit::scan_rng(args.seed, extractor.name(), s.index);
-        let lines = extractor.extract(&s.scan, &mut rng);
-        let odom = if args.no_odometry { None } else { s.odometry };
-        let step = slam.add(&s.scan, &lines, odom);
-        steps.push((
-            s.index,
-            s.timestamp,
-            step.chain.accepted,
-            step.keyframe.is_some(),
-        ));
-        if mcap_path.is_some() {
-            kept.push((s, lines));
+    // Scans are read in bounded batches whose lines are extracted in parallel (each
+    // scan draws from its own seeded RNG, so the result does not depend on the
+    // batching); registration stays sequential.
+    const BATCH: usize = 64;
+    let mut reader = reader.into_iter();
+    loop {
+        let batch = reader
+            .by_ref()
+            .take(BATCH)
+            .collect::<Result<Vec<LogScan>, _>>()?;
+        if batch.is_empty() {
+            break;
         }
-        bar.inc(1);
+        let maps: Vec<LineMap> = batch
+            .par_iter()
+            .map(|s| {
+                let mut rng = glm_fit::scan_rng(args.seed, extractor.name(), s.index);
+                extractor.extract(&s.scan, &mut rng)
+            })
+            .collect();
+        for (s, lines) in batch.into_iter().zip(maps) {
+            let odom = if args.no_odometry { None } else { s.odometry };
+            let step = slam.add(&s.scan, &lines, odom);
+            steps.push((
+                s.index,
+                s.timestamp,
+                step.chain.accepted,
+                step.keyframe.is_some(),
+            ));
+            if mcap_path.is_some() {
+                kept.push((s, lines));
+            }
+            bar.inc(1);
+        }
     }
     bar.finish_and_clear();
     if steps.is_empty() {
