@@ -2,7 +2,10 @@
 //! thesis §6.2): every keyframe's lines are placed in the world with its optimised
 //! pose, each is associated with the map line it matches (angle, distance and
 //! overlap gates, then the smallest Mahalanobis distance), and matched observations
-//! are combined in information form, `Λ = Σ Σᵢ⁻¹`, `η = Σ Σᵢ⁻¹ zᵢ`, `(α, r) = Λ⁻¹η`.
+//! are combined in information form, `Λ = Σ Σᵢ⁻¹`, `η = Σ Σᵢ⁻¹ zᵢ`, `(α, r) = Λ⁻¹η`,
+//! from the lines' own covariances; the keyframe poses' error, common to the
+//! observations, is added to the fused covariance as the information-weighted mean
+//! of the observations' pose-induced covariances rather than averaged out.
 //! Each map line keeps its extent (the union of its observations' projections) and
 //! its observation count; a line seen by one keyframe only is marked spurious.
 use crate::options::{OptionsError, non_negative, positive};
@@ -27,10 +30,13 @@ pub struct FusedOptions {
     /// Largest gap along the line between the observation and the map line's
     /// extent (metres). Default 0.5 m.
     pub max_gap: f64,
-    /// σ of the keyframe pose's translation added to each observation (metres):
-    /// the optimised poses are not exact. Default 0.01 m.
+    /// σ of the keyframe poses' translation when [`FusedLineMap::add`] is given no
+    /// pose covariance (metres): the optimised poses are not exact, and their
+    /// errors, correlated along the trajectory, do not average out over the
+    /// observations (see [`FusedLineMap::add_with_pose_covariance`]). Default
+    /// 0.01 m.
     pub pose_sigma_translation: f64,
-    /// σ of its rotation (radians). Default 0.2°.
+    /// σ of their rotation (radians). Default 0.2°.
     pub pose_sigma_rotation: f64,
     /// Observations with fewer supporting points are ignored. Default 5.
     pub min_points: usize,
@@ -87,6 +93,10 @@ pub struct FusedLine {
     /// Extent as coordinates along `line`.
     lo: f64,
     hi: f64,
+    /// Information-weighted sum of the observations' pose-induced covariances
+    /// (about `(α − alpha0, r)`), and the weights' sum.
+    pose_sum: Matrix2,
+    pose_weight: f64,
 }
 
 /// The fused global line map (see the module docs).
@@ -127,14 +137,43 @@ impl FusedLineMap {
         })
     }
 
-    /// Fuses the lines of one keyframe placed at `world_from_scan`.
+    /// Fuses the lines of one keyframe placed at `world_from_scan`, its pose's
+    /// covariance from [`FusedOptions::pose_sigma_translation`] and
+    /// [`FusedOptions::pose_sigma_rotation`].
     pub fn add(&mut self, world_from_scan: &Pose2, lines: &LineMap) {
+        self.add_observed(world_from_scan, None, lines);
+    }
+
+    /// Fuses the lines of one keyframe placed at `world_from_scan` whose
+    /// coordinates have covariance `pose_covariance` (e.g.
+    /// [`crate::GraphSlam::pose_covariances`]). The pose's error is common to
+    /// every line of the keyframe and, the keyframes' errors being correlated
+    /// along the trajectory, does not average out: each map line's covariance is
+    /// the fused line noise `Λ⁻¹` plus the information-weighted mean of its
+    /// observations' pose-induced covariances `J_p P J_pᵀ`.
+    pub fn add_with_pose_covariance(
+        &mut self,
+        world_from_scan: &Pose2,
+        pose_covariance: &nalgebra::Matrix3<f64>,
+        lines: &LineMap,
+    ) {
+        self.add_observed(world_from_scan, Some(pose_covariance), lines);
+    }
+
+    fn add_observed(
+        &mut self,
+        world_from_scan: &Pose2,
+        pose_covariance: Option<&nalgebra::Matrix3<f64>>,
+        lines: &LineMap,
+    ) {
+        let pose_covariance = pose_covariance.filter(|p| p.iter().all(|v| v.is_finite()));
         let o = self.options;
-        let (px, py, pt) = (
+        let default_pose = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(
             o.pose_sigma_translation.powi(2),
             o.pose_sigma_translation.powi(2),
             o.pose_sigma_rotation.powi(2),
-        );
+        ));
+        let pose_covariance = pose_covariance.unwrap_or(&default_pose);
         for ml in lines.lines() {
             if ml.n_points() < o.min_points || !ml.line.is_finite() {
                 continue;
@@ -151,25 +190,24 @@ impl FusedLineMap {
             let d = -world_from_scan.x() * s + world_from_scan.y() * c;
             let j = Matrix2::new(1.0, 0.0, d, 1.0);
             let mut cov = j * ml.covariance * j.transpose();
-            cov[(0, 0)] += pt;
-            cov[(0, 1)] += d * pt;
-            cov[(1, 0)] += d * pt;
-            cov[(1, 1)] += c * c * px + s * s * py + d * d * pt;
+            // ∂(α_w, r_w)/∂(x, y, θ) of the pose.
+            let jp = nalgebra::Matrix2x3::new(0.0, 0.0, 1.0, c, s, d);
+            let mut pose_part = jp * pose_covariance * jp.transpose();
             // `line` may be normalised to (α_w ± π, −r_w): the covariance of the
             // flipped parameters has its off-diagonal negated.
             let raw_r = ml.line.r() + world_from_scan.x() * c + world_from_scan.y() * s;
             if (raw_r < 0.0) != (line.r() < 0.0) && raw_r.abs() > 0.0 {
-                cov[(0, 1)] = -cov[(0, 1)];
-                cov[(1, 0)] = -cov[(1, 0)];
+                cov = flip_cov(&cov);
+                pose_part = flip_cov(&pose_part);
             }
             let Some(info) = cov.try_inverse() else {
                 continue;
             };
-            self.fuse(line, seg, info, ml.n_points());
+            self.fuse(line, seg, info, pose_part, ml.n_points());
         }
     }
 
-    fn fuse(&mut self, line: Line, seg: Segment, info: Matrix2, n: usize) {
+    fn fuse(&mut self, line: Line, seg: Segment, info: Matrix2, pose_part: Matrix2, n: usize) {
         let o = self.options;
         let mid = seg.midpoint();
         let mut best: Option<(usize, f64)> = None;
@@ -197,12 +235,20 @@ impl FusedLineMap {
             Some((i, _)) => {
                 let m = &mut self.lines[i];
                 let (za, zr, flip) = aligned(&line, m.alpha0);
-                let info = if flip { flip_cov(&info) } else { info };
+                let (info, pose_part) = if flip {
+                    (flip_cov(&info), flip_cov(&pose_part))
+                } else {
+                    (info, pose_part)
+                };
                 let z = Vector2::new(za - m.alpha0, zr);
                 m.info += info;
                 m.eta += info * z;
+                let w = info.trace();
+                m.pose_sum += pose_part * w;
+                m.pose_weight += w;
                 if let Some(cov) = m.info.try_inverse() {
                     let x = cov * m.eta;
+                    let cov = cov + m.pose_sum / m.pose_weight.max(1e-300);
                     m.line = Line::new(m.alpha0 + x[0], x[1]);
                     m.covariance = if (x[1] < 0.0) == (m.line.r() < 0.0) {
                         cov
@@ -223,7 +269,8 @@ impl FusedLineMap {
                 m.spurious = false;
             }
             None => {
-                let cov = info.try_inverse().unwrap_or(Matrix2::identity());
+                let cov = info.try_inverse().unwrap_or(Matrix2::identity()) + pose_part;
+                let w = info.trace();
                 let (lo, hi) = seg.interval_on(&line);
                 self.lines.push(FusedLine {
                     line,
@@ -237,6 +284,8 @@ impl FusedLineMap {
                     alpha0: line.alpha(),
                     lo,
                     hi,
+                    pose_sum: pose_part * w,
+                    pose_weight: w,
                 });
             }
         }
@@ -268,4 +317,54 @@ fn aligned(line: &Line, alpha: f64) -> (f64, f64, bool) {
 /// The covariance (or information) of the flipped parameters `(α + π, −r)`.
 fn flip_cov(m: &Matrix2) -> Matrix2 {
     Matrix2::new(m[(0, 0)], -m[(0, 1)], -m[(1, 0)], m[(1, 1)])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glm_extract::Scan;
+    use glm_fit::Point2;
+    use nalgebra::Matrix3;
+
+    /// A wall at x = 2 seen from the origin.
+    fn wall() -> LineMap {
+        let pts: Vec<Point2> = (0..40)
+            .map(|i| Point2::new(2.0, -1.0 + 0.05 * i as f64))
+            .collect();
+        let scan = Scan::from_points(&pts).unwrap();
+        let mut lines = LineMap::new();
+        lines.push_fitted(&scan, 0..40, 0.01).unwrap();
+        lines
+    }
+
+    #[test]
+    fn the_pose_error_does_not_average_out() {
+        let lines = wall();
+        let exact = FusedOptions {
+            pose_sigma_translation: 0.0,
+            pose_sigma_rotation: 0.0,
+            ..Default::default()
+        };
+        let p = Matrix3::from_diagonal(&nalgebra::Vector3::new(
+            0.02f64.powi(2),
+            0.03f64.powi(2),
+            0.01f64.powi(2),
+        ));
+        let mut map = FusedLineMap::new(exact).unwrap();
+        for _ in 0..4 {
+            map.add_with_pose_covariance(&Pose2::identity(), &p, &lines);
+        }
+        let l = &map.lines()[0];
+        assert_eq!(l.observations, 4);
+        // The wall's normal is x (α = 0): the pose moves r by δx and α by δθ; the
+        // line noise is divided by four, the pose's is not.
+        let single = lines.lines()[0].covariance;
+        let expected = single / 4.0 + Matrix2::new(p[(2, 2)], 0.0, 0.0, p[(0, 0)]);
+        assert!(
+            (l.covariance - expected).norm() < 1e-9 * expected.norm(),
+            "{} vs {}",
+            l.covariance,
+            expected
+        );
+    }
 }

@@ -78,7 +78,7 @@ fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
 }
 
 impl GraphSlam {
-    /// For every node, the covariance of `node_from_k`'s coordinates along the least
+    /// For every node, the covariance of `k_from_node`'s coordinates along the least
     /// uncertain path from `k` (`None`: farther than `max_variance` in translation
     /// variance, or not connected).
     fn projection(&self, k: usize, max_variance: f64) -> Vec<Option<Matrix3<f64>>> {
@@ -116,15 +116,20 @@ impl GraphSlam {
                 }
             }
         }
-        let x = self.graph.poses();
-        (0..n)
-            .map(|j| {
-                cov[j].map(|c| {
-                    let k_from_j = k_from_world * x[j];
-                    inverse_covariance(&k_from_j, &c)
-                })
-            })
-            .collect()
+        cov
+    }
+
+    /// For every keyframe (node), the covariance of `world_from_node`'s coordinates
+    /// (the first node's frame) along the graph's least uncertain path from the
+    /// first node (`None` when not connected): an upper bound of the marginal
+    /// covariance, and relative to the start, so much larger than the errors left
+    /// after aligning the trajectory (on the simulator benchmark it predicts a
+    /// fused-line σ of 1.4 m where 21 mm is observed).
+    pub fn pose_covariances(&self) -> Vec<Option<Matrix3<f64>>> {
+        if self.nodes.is_empty() {
+            return Vec::new();
+        }
+        self.projection(0, f64::INFINITY)
     }
 
     /// Searches and verifies loop closures of node `k`; adds the accepted one.
@@ -133,7 +138,16 @@ impl GraphSlam {
         let here = self.graph.pose(k);
         let node_path = self.nodes[k].path;
         let three_sigma_max = o.max_window / 3.0;
-        let projection = self.projection(k, 2.0 * three_sigma_max * three_sigma_max);
+        let projection: Vec<Option<Matrix3<f64>>> = self
+            .projection(k, 2.0 * three_sigma_max * three_sigma_max)
+            .into_iter()
+            .enumerate()
+            .map(|(j, c)| {
+                // Of `j_from_k`.
+                let k_from_j = here.inverse() * self.graph.pose(j);
+                c.map(|c| inverse_covariance(&k_from_j, &c))
+            })
+            .collect();
         let mut candidates: Vec<(usize, f64, Matrix3<f64>, f64)> = Vec::new();
         for (j, n) in self.nodes[..k].iter().enumerate() {
             if node_path - n.path < o.min_separation {
