@@ -28,25 +28,37 @@ pub(crate) fn cut_segments(
     }
     tmp.clear();
     split_segments(scan, members, sld, tmp);
-    let (x, y) = (scan.x(), scan.y());
-    let (angles, ranges) = (scan.angles(), scan.ranges());
+    // Slices of one length, so that one check of i, j covers every access.
+    let n = scan.len();
+    let (x, y) = (&scan.x()[..n], &scan.y()[..n]);
+    let (angles, ranges) = (&scan.angles()[..n], &scan.ranges()[..n]);
     let inv_sin_lambda = 1.0 / lambda.sin();
+    let three_sigma = 3.0 * sigma;
     let borges = AbdBorges {
         lambda,
         sigma_r: sigma,
     };
+    // The slope of the cheap lower bound for the last Δφ (regular scans have one).
+    let mut slope = (f64::NAN, 0.0);
     for seg in tmp.drain(..) {
         let mut start = seg.start;
-        for k in seg.start + 1..seg.end {
-            let (i, j) = (members[k - 1], members[k]);
+        for (k, pair) in (seg.start + 1..).zip(members[seg.clone()].windows(2)) {
+            let (i, j) = (pair[0], pair[1]);
+            if i >= n || j >= n {
+                continue;
+            }
             let dphi = (angles[j] - angles[i]).abs();
             if dphi < lambda {
                 let r_min = ranges[i].min(ranges[j]);
                 let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
                 let d2 = dx * dx + dy * dy;
                 // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
-                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
-                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + 3.0 * sigma;
+                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it. Its rounding never
+                // decides a cut: pairs above it take the exact bound.
+                if dphi != slope.0 {
+                    slope = (dphi, dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda);
+                }
+                let low = r_min * slope.1 + three_sigma;
                 if d2 <= low * low {
                     continue;
                 }

@@ -504,7 +504,9 @@ impl Irls {
                     0.0
                 } else {
                     let mid = scratch.len() / 2;
-                    *scratch.select_nth_unstable_by(mid, f64::total_cmp).1
+                    // The residuals are |e| ≥ 0 (sign bit clear), whose bit patterns
+                    // order as `f64::total_cmp` does: the same element, cheaper compares.
+                    *scratch.select_nth_unstable_by_key(mid, |e| e.to_bits()).1
                 };
                 (SPEC_MAD_FACTOR * upper).min(sigma).max(self.min_scale)
             }
