@@ -37,6 +37,13 @@ pub trait PointSet {
     fn as_soa(&self) -> Option<(&[f64], &[f64])> {
         None
     }
+
+    /// The set as two arrays `(x, y)` and the indices `subset` into them (the j-th
+    /// point is `(x[subset[j]], y[subset[j]])`), when it is exactly that (unweighted):
+    /// loops then index without a branch per point. Default `None`.
+    fn as_soa_subset(&self) -> Option<(&[f64], &[f64], &[usize])> {
+        None
+    }
 }
 
 impl PointSet for [Point2] {
@@ -190,6 +197,14 @@ impl PointSet for SoaPoints<'_> {
     #[inline]
     fn weight(&self, j: usize) -> f64 {
         self.weights.map_or(1.0, |w| w[self.index(j)])
+    }
+
+    #[inline]
+    fn as_soa_subset(&self) -> Option<(&[f64], &[f64], &[usize])> {
+        match (self.subset, self.weights) {
+            (Some(s), None) => Some((self.x, self.y, s)),
+            _ => None,
+        }
     }
 
     #[inline]

@@ -38,12 +38,10 @@ pub(crate) fn cut_segments(
         lambda,
         sigma_r: sigma,
     };
-    // The slope of the cheap lower bound for the last Δφ (regular scans have one).
-    let mut slope = (f64::NAN, 0.0);
     for seg in tmp.drain(..) {
         let mut start = seg.start;
-        for (k, pair) in (seg.start + 1..).zip(members[seg.clone()].windows(2)) {
-            let (i, j) = (pair[0], pair[1]);
+        for k in seg.start + 1..seg.end {
+            let (i, j) = (members[k - 1], members[k]);
             if i >= n || j >= n {
                 continue;
             }
@@ -53,12 +51,8 @@ pub(crate) fn cut_segments(
                 let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
                 let d2 = dx * dx + dy * dy;
                 // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
-                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it. Its rounding never
-                // decides a cut: pairs above it take the exact bound.
-                if dphi != slope.0 {
-                    slope = (dphi, dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda);
-                }
-                let low = r_min * slope.1 + three_sigma;
+                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
+                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + three_sigma;
                 if d2 <= low * low {
                     continue;
                 }
@@ -217,6 +211,45 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
         v * v
     } else {
         0.0
+    }
+}
+
+/// Appends to `idx`, `w` the positions in `px`, `py` and the Tukey weights
+/// `tukey_unit(line.signed(x, y) · inv_reach)` of the points of positive weight, in
+/// order. Blocks of points are screened without branches first: most points of a
+/// scan are far from any one line.
+pub(crate) fn tukey_row(
+    px: &[f64],
+    py: &[f64],
+    line: &NormalLine,
+    inv_reach: f64,
+    idx: &mut Vec<u32>,
+    w: &mut Vec<f64>,
+) {
+    const BLOCK: usize = 8;
+    let n = px.len().min(py.len());
+    let (px, py) = (&px[..n], &py[..n]);
+    let mut push = |i: usize, u: f64| {
+        let weight = tukey_unit(u);
+        if weight > 0.0 {
+            idx.push(i as u32);
+            w.push(weight);
+        }
+    };
+    let blocks = px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK));
+    for (b, (bx, by)) in blocks.enumerate() {
+        let mut u = [0.0; BLOCK];
+        for q in 0..BLOCK {
+            u[q] = line.signed(bx[q], by[q]) * inv_reach;
+        }
+        if u.iter().fold(false, |near, &v| near | (v * v < 1.0)) {
+            for (q, &v) in u.iter().enumerate() {
+                push(b * BLOCK + q, v);
+            }
+        }
+    }
+    for i in n - n % BLOCK..n {
+        push(i, line.signed(px[i], py[i]) * inv_reach);
     }
 }
 

@@ -59,10 +59,9 @@ where
     let mut acc = [[0.0f64; L]; 6];
     let mut acc2 = [[0.0f64; L]; 6];
     let mut count = 0usize;
-    unrolled::<L>(set.len(), |j, k| {
-        let (x, y) = set.xy(j);
+    let mut add = |x: f64, y: f64, a: f64, k: usize| {
         let e = (x * c + y * s - r) * inv;
-        let w = set.weight(j) * wf(e);
+        let w = a * wf(e);
         let (u, v) = (x - sx, y - sy);
         let t = [1.0, u, v, u * u, v * v, u * v];
         for q in 0..6 {
@@ -74,7 +73,19 @@ where
             }
         }
         count += (w > 0.0) as usize;
-    });
+    };
+    match set.as_soa_subset() {
+        // One lane, in the set's order, weight 1: the same sums as the generic loop.
+        Some((xs, ys, subset)) if L == 1 => {
+            for &i in subset {
+                add(xs[i], ys[i], 1.0, 0);
+            }
+        }
+        _ => unrolled::<L>(set.len(), |j, k| {
+            let (x, y) = set.xy(j);
+            add(x, y, set.weight(j), k);
+        }),
+    }
     let mut w = [0.0; 6];
     let mut w2 = [0.0; 6];
     for q in 0..6 {

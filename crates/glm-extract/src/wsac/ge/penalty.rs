@@ -4,7 +4,7 @@
 use super::{GeScratch, WsacGe};
 use crate::Scan;
 use crate::post::dist;
-use crate::wsac::segments::{cut_segments, piece_ends, tukey_unit};
+use crate::wsac::segments::{cut_segments, piece_ends, tukey_row};
 use glm_fit::NormalLine;
 
 impl WsacGe {
@@ -14,16 +14,7 @@ impl WsacGe {
         let inv_reach = 1.0 / (o.common.tukey_k * o.common.sigma);
         sc.q_idx.clear();
         sc.q_w.clear();
-        for (i, (&x, &y)) in sc.px.iter().zip(&sc.py).enumerate() {
-            let u = hyp.signed(x, y) * inv_reach;
-            if u * u < 1.0 {
-                let w = tukey_unit(u);
-                if w > 0.0 {
-                    sc.q_idx.push(i as u32);
-                    sc.q_w.push(w);
-                }
-            }
-        }
+        tukey_row(&sc.px, &sc.py, hyp, inv_reach, &mut sc.q_idx, &mut sc.q_w);
         if !o.penalty || sc.q_idx.is_empty() {
             return;
         }
