@@ -41,6 +41,14 @@ pub trait PointSet {
     /// The set as two arrays `(x, y)` and the indices `subset` into them (the j-th
     /// point is `(x[subset[j]], y[subset[j]])`), when it is exactly that (unweighted):
     /// loops then index without a branch per point. Default `None`.
+    ///
+    /// ```
+    /// use glm_fit::{PointSet, SoaPoints};
+    /// let (x, y) = ([0.0, 1.0, 2.0], [5.0, 6.0, 7.0]);
+    /// let set = SoaPoints::new(&x, &y).unwrap().with_subset(&[2, 0]).unwrap();
+    /// assert_eq!(set.as_soa_subset(), Some((&x[..], &y[..], &[2usize, 0][..])));
+    /// assert_eq!(SoaPoints::new(&x, &y).unwrap().as_soa_subset(), None);
+    /// ```
     fn as_soa_subset(&self) -> Option<(&[f64], &[f64], &[usize])> {
         None
     }

@@ -257,3 +257,31 @@ pub(crate) fn tukey_row(
 pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64) -> bool {
     cov[(0, 0)].sqrt() <= max_alpha_std && cov[(1, 1)].sqrt() <= max_r_std
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tukey_row_equals_the_point_by_point_row() {
+        // 8-point blocks and a remainder; points on, near and far from the line.
+        let px: Vec<f64> = (0..37).map(|i| 0.1 * i as f64).collect();
+        let py: Vec<f64> = (0..37)
+            .map(|i| 1.0 + 0.013 * ((i * 7) % 11) as f64)
+            .collect();
+        let line = NormalLine::of(&glm_fit::Line::new(1.5, 1.02));
+        let inv_reach = 1.0 / (4.685 * 0.01);
+        let (mut idx, mut w) = (Vec::new(), Vec::new());
+        tukey_row(&px, &py, &line, inv_reach, &mut idx, &mut w);
+        let mut want = (Vec::new(), Vec::new());
+        for i in 0..px.len() {
+            let weight = tukey_unit(line.signed(px[i], py[i]) * inv_reach);
+            if weight > 0.0 {
+                want.0.push(i as u32);
+                want.1.push(weight);
+            }
+        }
+        assert!(!want.0.is_empty() && want.0.len() < px.len());
+        assert_eq!((idx, w), want);
+    }
+}
