@@ -28,9 +28,12 @@ pub(crate) fn cut_segments(
     }
     tmp.clear();
     split_segments(scan, members, sld, tmp);
-    let (x, y) = (scan.x(), scan.y());
-    let (angles, ranges) = (scan.angles(), scan.ranges());
+    // Slices of one length, so that one check of i, j covers every access.
+    let n = scan.len();
+    let (x, y) = (&scan.x()[..n], &scan.y()[..n]);
+    let (angles, ranges) = (&scan.angles()[..n], &scan.ranges()[..n]);
     let inv_sin_lambda = 1.0 / lambda.sin();
+    let three_sigma = 3.0 * sigma;
     let borges = AbdBorges {
         lambda,
         sigma_r: sigma,
@@ -39,6 +42,9 @@ pub(crate) fn cut_segments(
         let mut start = seg.start;
         for k in seg.start + 1..seg.end {
             let (i, j) = (members[k - 1], members[k]);
+            if i >= n || j >= n {
+                continue;
+            }
             let dphi = (angles[j] - angles[i]).abs();
             if dphi < lambda {
                 let r_min = ranges[i].min(ranges[j]);
@@ -46,7 +52,7 @@ pub(crate) fn cut_segments(
                 let d2 = dx * dx + dy * dy;
                 // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
                 // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
-                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + 3.0 * sigma;
+                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + three_sigma;
                 if d2 <= low * low {
                     continue;
                 }
@@ -208,7 +214,74 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
     }
 }
 
+/// Appends to `idx`, `w` the positions in `px`, `py` and the Tukey weights
+/// `tukey_unit(line.signed(x, y) · inv_reach)` of the points of positive weight, in
+/// order. Blocks of points are screened without branches first: most points of a
+/// scan are far from any one line.
+pub(crate) fn tukey_row(
+    px: &[f64],
+    py: &[f64],
+    line: &NormalLine,
+    inv_reach: f64,
+    idx: &mut Vec<u32>,
+    w: &mut Vec<f64>,
+) {
+    const BLOCK: usize = 8;
+    let n = px.len().min(py.len());
+    let (px, py) = (&px[..n], &py[..n]);
+    let mut push = |i: usize, u: f64| {
+        let weight = tukey_unit(u);
+        if weight > 0.0 {
+            idx.push(i as u32);
+            w.push(weight);
+        }
+    };
+    let blocks = px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK));
+    for (b, (bx, by)) in blocks.enumerate() {
+        let mut u = [0.0; BLOCK];
+        for q in 0..BLOCK {
+            u[q] = line.signed(bx[q], by[q]) * inv_reach;
+        }
+        if u.iter().fold(false, |near, &v| near | (v * v < 1.0)) {
+            for (q, &v) in u.iter().enumerate() {
+                push(b * BLOCK + q, v);
+            }
+        }
+    }
+    for i in n - n % BLOCK..n {
+        push(i, line.signed(px[i], py[i]) * inv_reach);
+    }
+}
+
 /// Whether a line's standard deviations are within the reporting limits.
 pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64) -> bool {
     cov[(0, 0)].sqrt() <= max_alpha_std && cov[(1, 1)].sqrt() <= max_r_std
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tukey_row_equals_the_point_by_point_row() {
+        // 8-point blocks and a remainder; points on, near and far from the line.
+        let px: Vec<f64> = (0..37).map(|i| 0.1 * i as f64).collect();
+        let py: Vec<f64> = (0..37)
+            .map(|i| 1.0 + 0.013 * ((i * 7) % 11) as f64)
+            .collect();
+        let line = NormalLine::of(&glm_fit::Line::new(1.5, 1.02));
+        let inv_reach = 1.0 / (4.685 * 0.01);
+        let (mut idx, mut w) = (Vec::new(), Vec::new());
+        tukey_row(&px, &py, &line, inv_reach, &mut idx, &mut w);
+        let mut want = (Vec::new(), Vec::new());
+        for i in 0..px.len() {
+            let weight = tukey_unit(line.signed(px[i], py[i]) * inv_reach);
+            if weight > 0.0 {
+                want.0.push(i as u32);
+                want.1.push(weight);
+            }
+        }
+        assert!(!want.0.is_empty() && want.0.len() < px.len());
+        assert_eq!((idx, w), want);
+    }
 }
