@@ -272,6 +272,7 @@ impl RefineOptions {
     /// assert_eq!(o.validate().unwrap_err().field(), "tolerance");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
-        non_negative(self.tolerance, "tolerance")
+        non_negative(self.tolerance, "tolerance")?;
+        positive(self.sensor_sigma, "sensor_sigma")
     }
 }

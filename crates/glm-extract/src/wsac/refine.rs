@@ -43,6 +43,20 @@ pub struct RefineOptions {
     pub tolerance: f64,
     /// Residual scale. Default [`RefineScale::Robust`].
     pub scale: RefineScale,
+    /// The sensor's range noise σ_r (metres) that the refined line's (α, r) covariance
+    /// is computed for, and so what the precision gates (`max_alpha_std`, `max_r_std`)
+    /// compare against. Default 0.02 m, the benchmark laser's σ_r (SPEC §3, table 5.2).
+    ///
+    /// It is kept apart from the Tukey scale σ of the weights: σ is a weight width
+    /// that may be tuned below the noise (a tighter band), and a covariance computed
+    /// for that σ would claim a precision the readings do not have, letting the gates
+    /// pass lines that a σ at the sensor's noise rejects.
+    #[serde(default = "default_sensor_sigma")]
+    pub sensor_sigma: f64,
+}
+
+fn default_sensor_sigma() -> f64 {
+    0.02
 }
 
 impl Default for RefineOptions {
@@ -51,6 +65,7 @@ impl Default for RefineOptions {
             max_iterations: 10,
             tolerance: 1e-7,
             scale: RefineScale::Robust,
+            sensor_sigma: default_sensor_sigma(),
         }
     }
 }
@@ -61,7 +76,8 @@ const ROBUST_SCALE_ITERATIONS: usize = 3;
 /// Smallest robust scale, metres.
 const SCALE_FLOOR: f64 = 1e-6;
 
-/// A refined line and its (α, r) covariance for noise `sigma`.
+/// A refined line and its (α, r) covariance for the sensor noise
+/// [`RefineOptions::sensor_sigma`].
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Refined {
     pub line: Line,
@@ -69,7 +85,8 @@ pub(crate) struct Refined {
 }
 
 /// glm-fit's IRLS ([`Irls::refine_points`]) with Tukey weights `w_T(e / scale, k)` on
-/// the readings `idx` of the SoA points `x`, `y`, starting from `start`. `None` when
+/// the readings `idx` of the SoA points `x`, `y`, starting from `start`; the covariance
+/// is for the noise `options.sensor_sigma`. `None` when
 /// fewer than two points keep a positive weight (or they coincide).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn refine_tukey(
@@ -100,7 +117,7 @@ pub(crate) fn refine_tukey(
     let out = irls.refine_points(&points, start, resid).ok()?;
     Some(Refined {
         line: out.line,
-        covariance: out.covariance_unit() * (sigma * sigma),
+        covariance: out.covariance_unit() * (options.sensor_sigma * options.sensor_sigma),
     })
 }
 
