@@ -66,7 +66,7 @@ pub use seeds::{
 pub use sim::{dataset_from_simulation, scan_from_sim, walls_of};
 pub use tuning::{
     EVALUATIONS_PER_SEED, GRID_POINTS, Knobs, Objective, PARAMETERS_PER_METHOD, TUNED_JSON,
-    TUNING_SEEDS, TuneError, TunedFile, TunedMethod, TunedParameter, better, knobs, tune_method,
-    tuned_extractor,
+    TUNING_SEEDS, TuneError, TunedFile, TunedMethod, TunedParameter, better, beyond_edge, knobs,
+    tune_method, tuned_extractor,
 };
 pub use visibility::{BeamTruth, VisibilityOptions, beam_hit_point, seen_parts, visible_walls};

@@ -7,7 +7,11 @@
 //! [`EVALUATIONS_PER_SEED`] evaluations on each tuning seed ([`TUNING_SEEDS`], never a
 //! reported seed). An evaluation runs the method over the benchmark trajectory
 //! simulated with that seed; the objective is the mean F1 over the tuning seeds
-//! rounded to 3 decimals, then the smaller mean |Δr| ([`better`]).
+//! rounded to 3 decimals, then the smaller mean |Δr| ([`better`]). A parameter whose
+//! optimum lies on its grid's edge has that grid extended once, one step further
+//! ([`beyond_edge`]), and the new points of the extended grid are evaluated too: the
+//! same rule for every method, so a method whose optimum is at an edge gets up to 9
+//! more evaluations per seed.
 //!
 //! The main parameters, per method:
 //! - LT, LT + Clus., IEPF, RLF: the line distance threshold `t` and the neighbour gap
@@ -200,20 +204,8 @@ impl Knobs {
 
     /// Every grid point, in row-major order (the first parameter slowest).
     pub fn grid(&self) -> Vec<Vec<f64>> {
-        let mut out = vec![Vec::new()];
-        for (_, _, g) in &self.parameters {
-            out = out
-                .into_iter()
-                .flat_map(|p| {
-                    g.iter().map(move |v| {
-                        let mut q = p.clone();
-                        q.push(*v);
-                        q
-                    })
-                })
-                .collect();
-        }
-        out
+        let grids: Vec<Vec<f64>> = self.parameters.iter().map(|p| p.2.clone()).collect();
+        product(&grids)
     }
 
     /// The defaults, in knob order.
@@ -532,13 +524,48 @@ pub fn tune_method(
     let defaults = knobs.defaults();
     let mut at_default = None;
     let mut best: Option<(Vec<f64>, Objective)> = None;
+    let mut consider =
+        |values: Vec<f64>, o: Objective, best: &mut Option<(Vec<f64>, Objective)>| {
+            if values == defaults {
+                at_default = Some(o);
+            }
+            if best.as_ref().is_none_or(|(_, b)| better(&o, b)) {
+                *best = Some((values, o));
+            }
+        };
     for values in knobs.grid() {
         let o = eval(&values)?;
-        if values == defaults {
-            at_default = Some(o);
+        consider(values, o, &mut best);
+    }
+    // A grid whose optimum lies on its edge is extended once in that direction: every
+    // new point of the extended grid is evaluated (values the options reject are
+    // skipped).
+    let mut grids: Vec<Vec<f64>> = knobs.parameters.iter().map(|p| p.2.clone()).collect();
+    if let Some((chosen, _)) = &best {
+        let chosen = chosen.clone();
+        let mut extended = false;
+        for (g, &c) in grids.iter_mut().zip(&chosen) {
+            if let Some(v) = beyond_edge(g, c) {
+                if c == g[0] {
+                    g.insert(0, v);
+                } else {
+                    g.push(v);
+                }
+                extended = true;
+            }
         }
-        if best.as_ref().is_none_or(|(_, b)| better(&o, b)) {
-            best = Some((values, o));
+        if extended {
+            let base = knobs.grid();
+            for values in product(&grids) {
+                if base.contains(&values) {
+                    continue;
+                }
+                match eval(&values) {
+                    Ok(o) => consider(values, o, &mut best),
+                    Err(TuneError::Options { .. }) => continue,
+                    Err(e) => return Err(e),
+                }
+            }
         }
     }
     let (chosen, o) = best.ok_or_else(|| TuneError::NoKnobs(knobs.method.to_string()))?;
@@ -552,10 +579,11 @@ pub fn tune_method(
             .parameters
             .iter()
             .zip(&chosen)
-            .map(|((name, default, grid), &c)| TunedParameter {
+            .zip(grids)
+            .map(|(((name, default, _), &c), grid)| TunedParameter {
                 name: name.to_string(),
                 default: *default,
-                grid: grid.clone(),
+                grid,
                 chosen: c,
             })
             .collect(),
@@ -563,4 +591,49 @@ pub fn tune_method(
         f1_chosen: o.f1,
         mean_abs_dr_mm_chosen: o.mean_abs_dr_mm,
     })
+}
+
+/// The value one step beyond `grid`'s edge when `chosen` is its first or last value
+/// (the step between the edge and its neighbour, rounded to 1e-6), if positive;
+/// `None` when `chosen` is interior.
+///
+/// ```
+/// use glm_eval::beyond_edge;
+/// assert_eq!(beyond_edge(&[25.0, 50.0, 75.0, 100.0], 100.0), Some(125.0));
+/// assert_eq!(beyond_edge(&[0.01, 0.015, 0.02, 0.025], 0.01), Some(0.005));
+/// assert_eq!(beyond_edge(&[0.01, 0.015, 0.02, 0.025], 0.02), None);
+/// assert_eq!(beyond_edge(&[0.1, 0.2, 0.3, 0.4], 0.1), None); // not positive
+/// ```
+pub fn beyond_edge(grid: &[f64], chosen: f64) -> Option<f64> {
+    let n = grid.len();
+    if n < 2 {
+        return None;
+    }
+    let v = if chosen == grid[n - 1] {
+        2.0 * grid[n - 1] - grid[n - 2]
+    } else if chosen == grid[0] {
+        2.0 * grid[0] - grid[1]
+    } else {
+        return None;
+    };
+    let v = (v * 1e6).round() / 1e6;
+    (v > 0.0).then_some(v)
+}
+
+/// Every point of the product of `grids`, row-major (the first slowest).
+fn product(grids: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let mut out = vec![Vec::new()];
+    for g in grids {
+        out = out
+            .into_iter()
+            .flat_map(|p| {
+                g.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push(*v);
+                    q
+                })
+            })
+            .collect();
+    }
+    out
 }

@@ -96,7 +96,10 @@ pub fn run(args: &TuneArgs) -> Result<String> {
     file.protocol = "each method's two main parameters swept over the full grid (4 × 4 \
                      values, the defaults among them) on the tuning seeds of the benchmark \
                      trajectory; the values with the best mean F1 (3 decimals), then the \
-                     smallest mean abs Δr, are chosen."
+                     smallest mean abs Δr, are chosen. A grid whose optimum lies on its \
+                     edge is extended once in that direction by one step (the step to the \
+                     edge's neighbour; only positive values the options accept) and the \
+                     new points are evaluated too; the grid column lists the grid swept."
         .into();
     for k in selected {
         bar.set_message(k.method);
