@@ -170,4 +170,32 @@ mod tests {
             .is_none()
         );
     }
+
+    #[test]
+    fn covariance_is_for_the_sensor_noise_not_the_tukey_scale() {
+        // 40 points on x = 2 with a ±1 cm zigzag: every weight stays near 1 for both σ.
+        let y: Vec<f64> = (0..40).map(|i| -0.4 + 0.02 * i as f64).collect();
+        let x: Vec<f64> = (0..40).map(|i| 2.0 + 0.01 * (i % 2) as f64).collect();
+        let idx: Vec<usize> = (0..40).collect();
+        let start = Line::new(0.0, 2.0);
+        let o = RefineOptions {
+            scale: RefineScale::Sensor,
+            ..Default::default()
+        };
+        let std_r = |sigma: f64, o: &RefineOptions| {
+            let r = refine_tukey(&x, &y, &idx, start, sigma, 4.685, o, &mut Vec::new()).unwrap();
+            r.covariance[(1, 1)].sqrt()
+        };
+        let (tight, wide) = (std_r(0.01, &o), std_r(0.03, &o));
+        // A tighter Tukey scale does not make the line look more precise.
+        assert!((tight / wide - 1.0).abs() < 0.05, "{tight} vs {wide}");
+        // sqrt(1/n) · σ_r for a line through n equally weighted points.
+        let expected = 0.02 / (40f64).sqrt();
+        assert!((wide / expected - 1.0).abs() < 0.05, "{wide} vs {expected}");
+        let doubled = RefineOptions {
+            sensor_sigma: 0.04,
+            ..o
+        };
+        assert!((std_r(0.03, &doubled) / wide - 2.0).abs() < 1e-9);
+    }
 }
