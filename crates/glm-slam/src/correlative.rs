@@ -58,10 +58,15 @@ struct Scratch {
     levels: Vec<Vec<u8>>,
     /// Row-pass temporary of the pyramid.
     tmp: Vec<u8>,
+    /// The pyramid with a zero margin on every side wide enough for every shift of
+    /// the window: scoring needs no bounds test per point.
+    padded: Vec<Vec<u8>>,
     /// The current points within range, sensor frame.
     pts: Vec<[f64; 2]>,
-    /// Per rotation, the cells of the rotated, guess-translated current points.
-    cells: Vec<[i32; 2]>,
+    /// Per rotation, the padded-raster indices of the cells of the rotated,
+    /// guess-translated current points (a zero cell for points that stay off the
+    /// raster at every shift).
+    cells: Vec<u32>,
     /// Top-level candidates.
     top: Vec<Candidate>,
     /// Open nodes of the branch and bound.
@@ -138,6 +143,20 @@ struct Raster {
     oy: f64,
     w: usize,
     h: usize,
+    /// Zero margin of the padded levels on every side (cells).
+    margin: usize,
+}
+
+impl Raster {
+    /// Row length of the padded levels.
+    fn stride(&self) -> usize {
+        self.w + 2 * self.margin
+    }
+
+    /// Index offset in the padded levels of a shift by (dx, dy) cells.
+    fn offset(&self, dx: i32, dy: i32) -> isize {
+        dy as isize * self.stride() as isize + dx as isize
+    }
 }
 
 impl Correlative {
@@ -201,8 +220,15 @@ impl Correlative {
         let no_match = MatchError::NoMatch {
             min_score: o.min_score,
         };
+        // Shifts stay within ±(wmax + covariance_steps) cells: the padded levels'
+        // margin of twice that (+1) keeps every shifted index in bounds.
+        let wmax = (o.window_translation / res).ceil() as i32;
+        let reach = wmax as i64 + o.covariance_steps as i64;
+        let margin = (2 * reach + 1) as usize;
         // No reference point within range: nothing can score.
-        let raster = self.rasterise(reference, s).ok_or(no_match.clone())?;
+        let raster = self
+            .rasterise(reference, s, margin)
+            .ok_or(no_match.clone())?;
         // Current points within range.
         let r2 = o.max_range * o.max_range;
         s.pts.clear();
@@ -234,18 +260,30 @@ impl Correlative {
         s.cells.clear();
         s.cells.reserve(nk * n);
         let inv_res = 1.0 / res;
+        let (w, h, m, stride) = (
+            raster.w as i64,
+            raster.h as i64,
+            margin as i64,
+            raster.stride() as i64,
+        );
+        // Off the raster at every shift: scores 0, like the zero cell at (reach, reach)
+        // of the margin, whose shifts all stay in the margin.
+        let zero = (reach * stride + reach) as u32;
         for k in -kmax..=kmax {
             let (sn, cs) = (initial.theta() + k as f64 * step).sin_cos();
             for &[x, y] in &s.pts {
                 let qx = cs * x - sn * y + initial.x();
                 let qy = sn * x + cs * y + initial.y();
-                s.cells.push([
-                    floor_i32((qx - raster.ox) * inv_res),
-                    floor_i32((qy - raster.oy) * inv_res),
-                ]);
+                let i = floor_i32((qx - raster.ox) * inv_res) as i64;
+                let j = floor_i32((qy - raster.oy) * inv_res) as i64;
+                let on = i >= -reach && i < w + reach && j >= -reach && j < h + reach;
+                s.cells.push(if on {
+                    ((j + m) * stride + i + m) as u32
+                } else {
+                    zero
+                });
             }
         }
-        let wmax = (o.window_translation / res).ceil() as i32;
         let top_level = o.depth - 1;
         let block = 1i32 << top_level;
         s.top.clear();
@@ -254,7 +292,11 @@ impl Correlative {
             while dx <= wmax {
                 let mut dy = -wmax;
                 while dy <= wmax {
-                    let score = score(&s.levels[top_level], &raster, cells_of(s, k, n), dx, dy);
+                    let score = score(
+                        &s.padded[top_level],
+                        cells_of(s, k, n),
+                        raster.offset(dx, dy),
+                    );
                     s.top.push(Candidate { k, dx, dy, score });
                     dy += block;
                 }
@@ -287,7 +329,7 @@ impl Correlative {
                     if dx > wmax || dy > wmax {
                         continue;
                     }
-                    let sc = score(&s.levels[h - 1], &raster, cells, dx, dy);
+                    let sc = score(&s.padded[h - 1], cells, raster.offset(dx, dy));
                     if sc >= min {
                         let kid = Candidate {
                             k: c.k,
@@ -342,11 +384,9 @@ impl Correlative {
             for dx in -c..=c {
                 for dy in -c..=c {
                     let v = score(
-                        &s.levels[0],
-                        raster,
+                        &s.padded[0],
                         cells_of(s, k, n),
-                        best.dx + dx,
-                        best.dy + dy,
+                        raster.offset(best.dx + dx, best.dy + dy),
                     ) as f64
                         / 255.0;
                     // N · (mean − best mean) = sum − best sum.
@@ -367,8 +407,9 @@ impl Correlative {
     }
 
     /// The likelihood field of the reference points within range and its max-pooled
-    /// pyramid; `None` without such points.
-    fn rasterise(&self, reference: &Keyframe, s: &mut Scratch) -> Option<Raster> {
+    /// pyramid, copied into `s.padded` with `margin` zero cells on every side; `None`
+    /// without such points.
+    fn rasterise(&self, reference: &Keyframe, s: &mut Scratch, margin: usize) -> Option<Raster> {
         let o = &self.options;
         let res = o.resolution;
         let r2 = o.max_range * o.max_range;
@@ -394,7 +435,13 @@ impl Correlative {
         let oy = y0 - pad as f64 * res;
         let w = ((x1 - x0) / res).ceil() as usize + (pad + radius + 2) as usize;
         let h = ((y1 - y0) / res).ceil() as usize + (pad + radius + 2) as usize;
-        let raster = Raster { ox, oy, w, h };
+        let raster = Raster {
+            ox,
+            oy,
+            w,
+            h,
+            margin,
+        };
         s.levels.resize_with(o.depth, Vec::new);
         let base = &mut s.levels[0];
         base.clear();
@@ -462,6 +509,16 @@ impl Correlative {
                 }
             }
         }
+        let stride = raster.stride();
+        s.padded.resize_with(o.depth, Vec::new);
+        for (dst, src) in s.padded.iter_mut().zip(&s.levels) {
+            dst.clear();
+            dst.resize(stride * (h + 2 * margin), 0);
+            for (j, row) in src.chunks_exact(w).enumerate() {
+                let at = (j + margin) * stride + margin;
+                dst[at..at + w].copy_from_slice(row);
+            }
+        }
         Some(raster)
     }
 }
@@ -473,22 +530,17 @@ fn floor_i32(v: f64) -> i32 {
     t - ((t as f64) > v) as i32
 }
 
-fn cells_of(s: &Scratch, k: i32, n: usize) -> &[[i32; 2]] {
+fn cells_of(s: &Scratch, k: i32, n: usize) -> &[u32] {
     &s.cells[k as usize * n..(k as usize + 1) * n]
 }
 
-/// Σ of `grid` at the cells shifted by (dx, dy); 0 outside.
+/// Σ of the padded `grid` at the cells shifted by `offset` ([`Raster::offset`]).
 #[inline]
-fn score(grid: &[u8], r: &Raster, cells: &[[i32; 2]], dx: i32, dy: i32) -> u32 {
-    let (w, h) = (r.w as u32, r.h as u32);
-    let mut sum = 0u32;
-    for &[i, j] in cells {
-        let (x, y) = ((i + dx) as u32, (j + dy) as u32);
-        if x < w && y < h {
-            sum += grid[(y * w + x) as usize] as u32;
-        }
-    }
-    sum
+fn score(grid: &[u8], cells: &[u32], offset: isize) -> u32 {
+    cells
+        .iter()
+        .map(|&c| grid[(c as isize + offset) as usize] as u32)
+        .sum()
 }
 
 impl ScanMatcher for Correlative {
