@@ -68,11 +68,17 @@ impl Default for CorrelativeOptions {
 impl CorrelativeOptions {
     /// Checks every field: windows non-negative (rotation at most π), `resolution`,
     /// `sigma` (at most 10 × `resolution`) and `max_range` positive, `depth` in 1..=12, `angular_step`
-    /// non-negative, `min_score` in [0, 1], and the local options.
+    /// non-negative, `min_score` in [0, 1], the translation window at most 1000 and
+    /// `max_range` at most 4000 cells of `resolution` (bounded raster memory), and the
+    /// local options.
     ///
     /// ```
     /// let o = glm_slam::CorrelativeOptions { resolution: 0.0, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "resolution");
+    /// let wide = glm_slam::CorrelativeOptions { window_translation: 60.0, ..Default::default() };
+    /// assert_eq!(wide.validate().unwrap_err().field, "window_translation");
+    /// let far = glm_slam::CorrelativeOptions { max_range: 250.0, ..Default::default() };
+    /// assert_eq!(far.validate().unwrap_err().field, "max_range");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("window_translation", self.window_translation)?;
@@ -96,12 +102,27 @@ impl CorrelativeOptions {
         non_negative("angular_step", self.angular_step)?;
         unit("min_score", self.min_score)?;
         non_negative("point_spacing", self.point_spacing)?;
-        if self.window_translation / self.resolution > 1e5 {
+        // The search rasters span the reference's extent plus a zero margin of twice
+        // the window on every side: these two bounds keep them within a few hundred MB.
+        if self.window_translation / self.resolution > MAX_WINDOW_CELLS {
             return Err(OptionsError::new(
                 "window_translation",
-                "is more than 10⁵ cells of `resolution`",
+                "is more than 1000 cells of `resolution`",
+            ));
+        }
+        if self.max_range / self.resolution > MAX_RANGE_CELLS {
+            return Err(OptionsError::new(
+                "max_range",
+                "is more than 4000 cells of `resolution`",
             ));
         }
         self.local.validate().map_err(|e| e.within("local"))
     }
 }
+
+/// Largest translation window, in cells of `resolution`, that
+/// [`CorrelativeOptions::validate`] accepts.
+const MAX_WINDOW_CELLS: f64 = 1000.0;
+/// Largest `max_range`, in cells of `resolution`, that [`CorrelativeOptions::validate`]
+/// accepts.
+const MAX_RANGE_CELLS: f64 = 4000.0;
