@@ -60,6 +60,14 @@ pub fn build_extractor(method: &str, overrides: &Overrides) -> Result<Box<dyn Ex
             WsacGe::new(set(WsacGeOptions::default(), &o, method)?),
             None,
         )?,
+        ("wsac/thesis", None) => boxed(
+            Wsac::named(method, set(WsacOptions::thesis(), &o, method)?),
+            None,
+        )?,
+        ("wsac-ge/thesis", None) => boxed(
+            WsacGe::named(method, set(WsacGeOptions::thesis(), &o, method)?),
+            None,
+        )?,
         (name @ ("wsac-ge/window" | "wsac-ge/no-penalty" | "wsac-ge/no-similar"), None) => {
             let preset = match name {
                 "wsac-ge/window" => WsacGe::window_ablation(),
@@ -111,6 +119,8 @@ pub fn default_options(method: &str) -> Result<Value, String> {
         "ransac" => tree(serde_json::to_value(RansacOptions::default()))?,
         "wsac" if !clus => tree(serde_json::to_value(WsacOptions::default()))?,
         "wsac-ge" if !clus => tree(serde_json::to_value(WsacGeOptions::default()))?,
+        "wsac/thesis" => tree(serde_json::to_value(WsacOptions::thesis()))?,
+        "wsac-ge/thesis" => tree(serde_json::to_value(WsacGeOptions::thesis()))?,
         "wsac-ge/window" => tree(serde_json::to_value(WsacGe::window_ablation().options()))?,
         "wsac-ge/no-penalty" => tree(serde_json::to_value(
             WsacGe::no_penalty_ablation().options(),
