@@ -207,14 +207,9 @@ impl GraphSlam {
             o.sigma_translation_failed.powi(2),
             o.sigma_rotation_failed.powi(2),
         ));
-        let floor = Matrix3::from_diagonal(&Vector3::new(
-            o.sigma_translation_floor.powi(2),
-            o.sigma_translation_floor.powi(2),
-            o.sigma_rotation_floor.powi(2),
-        ));
         match &step.alignment {
             Some(Ok(a)) if step.accepted && a.covariance.iter().all(|v| v.is_finite()) => {
-                let c = (a.covariance + a.covariance.transpose()) * 0.5 + floor;
+                let c = self.floored(&a.covariance);
                 // Bounded by the failed step's (the unconstrained direction of a
                 // degenerate alignment came from the prior).
                 if c[(0, 0)] + c[(1, 1)] > failed[(0, 0)] + failed[(1, 1)]

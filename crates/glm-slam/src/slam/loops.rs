@@ -279,24 +279,46 @@ impl GraphSlam {
         let wt = 3.0 * largest_eigenvalue(&ct).max(0.0).sqrt();
         let wr = 3.0 * cov[(2, 2)].max(0.0).sqrt();
         let search = self.searches.covering(wt, wr);
-        let Ok(c) = search.search(rj, rk, guess) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
+        match self.search_and_refine(search, j, k, guess, o.min_fitness) {
+            Ok((a, fit)) => (self.consistent(cov, &guess, &a).map(|c| (a.pose, c)), fit),
+            Err((e, fit)) => (Err(e), fit),
+        }
+    }
+
+    /// A correlative `search` for `j_from_k` around `centre`, refined by the mapper's
+    /// matcher: refused when the two disagree by more than
+    /// [`LoopOptions::max_disagreement`], when the smaller of the two fitness shares is
+    /// below `min_fit`, or when the alignment is degenerate. Returns the alignment and
+    /// its fitness (the rejection and the fitness reached, 0 before it is computed).
+    fn search_and_refine(
+        &self,
+        search: &Correlative,
+        j: usize,
+        k: usize,
+        centre: Pose2,
+        min_fit: f64,
+    ) -> Result<(Alignment, f64), (LoopRejection, f64)> {
+        let o = &self.options.loops;
+        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let Ok(c) = search.search(rj, rk, centre) else {
+            return Err((LoopRejection::NoMatch, 0.0));
         };
         let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
+            return Err((LoopRejection::NoMatch, 0.0));
         };
         let (dt, dr) = pose_change(&a.pose, &c.pose);
         if dt + dr > o.max_disagreement {
-            return (Err(LoopRejection::Unstable), 0.0);
+            return Err((LoopRejection::Unstable, 0.0));
         }
-        let fit = fit_of(&a.pose);
-        if fit < o.min_fitness {
-            return (Err(LoopRejection::Unfit), fit);
+        let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
+        if fit < min_fit {
+            return Err((LoopRejection::Unfit, fit));
         }
         if a.is_degenerate() {
-            return (Err(LoopRejection::Degenerate), fit);
+            return Err((LoopRejection::Degenerate, fit));
         }
-        (self.consistent(cov, &guess, &a).map(|c| (a.pose, c)), fit)
+        Ok((a, fit))
     }
 
     /// Verifies the loop `j → k` of a recognised place: a correlative search over
@@ -311,29 +333,13 @@ impl GraphSlam {
         k: usize,
     ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
         let o = &self.options.loops;
-        let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
-        let d = self.options.mapper.hypotheses.fitness_distance;
         let search = self
             .searches
             .covering(o.correlative.window_translation, std::f64::consts::PI);
-        let Ok(c) = search.search(rj, rk, Pose2::identity()) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
-        };
-        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
-        };
-        let (dt, dr) = pose_change(&a.pose, &c.pose);
-        if dt + dr > o.max_disagreement {
-            return (Err(LoopRejection::Unstable), 0.0);
+        match self.search_and_refine(search, j, k, Pose2::identity(), o.accept_fitness) {
+            Ok((a, fit)) => (Ok((a.pose, self.floored(&a.covariance))), fit),
+            Err((e, fit)) => (Err(e), fit),
         }
-        let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
-        if fit < o.accept_fitness {
-            return (Err(LoopRejection::Unfit), fit);
-        }
-        if a.is_degenerate() {
-            return (Err(LoopRejection::Degenerate), fit);
-        }
-        (Ok((a.pose, self.floored(&a.covariance))), fit)
     }
 
     /// The loop's covariance when its correction of the estimate `guess` passes the

@@ -9,10 +9,9 @@ use super::{Ctx, ReadArgs, progress};
 use anyhow::bail;
 use clap::Args;
 use glm_fit::Point2;
-use glm_io::{AtomicFile, FoxgloveMcapWriter, SvgFigure, SvgStyle};
+use glm_io::{FoxgloveMcapWriter, SvgFigure, SvgStyle};
 use glm_slam::{Mapper, MapperOptions, MotionModel};
 use serde::Serialize;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of `glm map`.
@@ -107,12 +106,8 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         ..MapperOptions::default()
     };
     let mut mapper = Mapper::new(matcher, opts)?;
-    let is_mcap = |p: &PathBuf| {
-        p.extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
-    };
     let mut mcap = match &args.out {
-        Some(p) if is_mcap(p) => Some(FoxgloveMcapWriter::create(p)?),
+        Some(p) if super::is_mcap(p) => Some(FoxgloveMcapWriter::create(p)?),
         _ => None,
     };
     let bar = progress(ctx, "mapping");
@@ -176,10 +171,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
             global_lines: mapper.lines().len(),
             poses,
         };
-        let mut f = AtomicFile::create(path)?;
-        let text = serde_json::to_string_pretty(&doc)?;
-        f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
-        f.commit()?;
+        super::write_json_atomic(path, &doc)?;
     }
     if !ctx.quiet {
         let n = mapper.trajectory().len();

@@ -5,14 +5,10 @@ use super::map::MapArgs;
 use super::{Ctx, progress};
 use anyhow::{Context, bail};
 use glm_extract::LineMap;
-use glm_io::{
-    AtomicFile, FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle,
-};
+use glm_io::{FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle};
 use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(Serialize)]
@@ -75,11 +71,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     grid_opts.validate().context("--grid-resolution")?;
     let reader = glm_io::open_log(&args.file, &args.read.options()?)?;
     let mut slam = GraphSlam::new(matcher, SlamOptions::default())?;
-    let is_mcap = |p: &PathBuf| {
-        p.extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
-    };
-    let mcap_path = args.out.as_ref().filter(|p| is_mcap(p));
+    let mcap_path = args.out.as_ref().filter(|p| super::is_mcap(p));
     // The MCAP gets the optimised poses, known only at the end.
     let mut kept: Vec<(LogScan, LineMap)> = Vec::new();
     let bar = progress(ctx, "mapping");
@@ -204,10 +196,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
             global_lines: fused.lines().len(),
             poses,
         };
-        let mut f = AtomicFile::create(path)?;
-        let text = serde_json::to_string_pretty(&out)?;
-        f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
-        f.commit()?;
+        super::write_json_atomic(path, &out)?;
     }
     if !ctx.quiet {
         let spurious = fused.lines().iter().filter(|l| l.spurious).count();

@@ -148,6 +148,23 @@ pub fn progress_of(ctx: &Ctx, what: &str, total: Option<u64>) -> ProgressBar {
     bar
 }
 
+/// Whether `path` names an MCAP file (by its extension, any case).
+pub fn is_mcap(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+}
+
+/// Writes `value` as pretty JSON to `path` atomically (a temporary file renamed at the
+/// end, so a failure leaves any earlier file whole).
+pub fn write_json_atomic(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut f = glm_io::AtomicFile::create(path)?;
+    let text = serde_json::to_string_pretty(value)?;
+    f.write_all(text.as_bytes()).map_err(|e| f.error(e))?;
+    f.commit()?;
+    Ok(())
+}
+
 /// Refuses an output path that writing would destroy: one of the `inputs` (the same
 /// file, also through a hard or symbolic link; a file inside an input bag directory),
 /// a symbolic link, or anything but a regular file (a directory unless `dir_ok`, a
