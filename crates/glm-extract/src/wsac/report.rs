@@ -12,6 +12,7 @@
 //! gate on what is reported: its points, the length between the projections of its
 //! end points, and the precision of its fit. Pieces whose ends lie within the band of
 //! the line they came from share that line's [`line_id`](crate::MapLine::line_id).
+use super::WsacCommon;
 use super::refine::{RefineOptions, Refined, refine_tukey};
 use super::segments::{flag_steps, piece_ends, precise};
 use crate::{LineMap, Scan, SldOptions};
@@ -39,6 +40,25 @@ pub(crate) struct Gates {
 }
 
 impl Gates {
+    /// The gates of `common` with the extractor's own association `band` and point
+    /// minimum (raised to `common.min_segment_points` and 2).
+    pub(crate) fn of(common: &WsacCommon, band: f64, min_points: usize) -> Gates {
+        let c = common;
+        Gates {
+            band,
+            min_points: min_points.max(c.min_segment_points).max(2),
+            min_length: c.min_segment_length,
+            step_window: c.step_window,
+            step_sigmas: c.step_sigmas,
+            sigma: c.sigma,
+            tukey_k: c.tukey_k,
+            max_alpha_std: c.max_alpha_std,
+            max_r_std: c.max_r_std,
+            refine: c.refine,
+            own_piece_fits: c.own_piece_fits,
+        }
+    }
+
     /// The public form, for checking a map ([`crate::ReportGates`]).
     pub(crate) fn public(&self) -> crate::ReportGates {
         crate::ReportGates {

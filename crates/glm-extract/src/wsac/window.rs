@@ -357,20 +357,7 @@ impl Wsac {
     /// The gates of the reporting stage.
     fn report_gates(&self) -> Gates {
         let o = &self.options;
-        let c = &o.common;
-        Gates {
-            band: o.band,
-            min_points: c.min_segment_points.max(2),
-            min_length: c.min_segment_length,
-            step_window: c.step_window,
-            step_sigmas: c.step_sigmas,
-            sigma: c.sigma,
-            tukey_k: c.tukey_k,
-            max_alpha_std: c.max_alpha_std,
-            max_r_std: c.max_r_std,
-            refine: c.refine,
-            own_piece_fits: c.own_piece_fits,
-        }
+        Gates::of(&o.common, o.band, 0)
     }
 
     fn run(&self, scan: &Scan, rng: &mut GlmRng, out: &mut LineMap, sc: &mut WsacScratch) {

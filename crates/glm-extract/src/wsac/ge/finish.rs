@@ -217,20 +217,7 @@ impl WsacGe {
     /// The gates of the reporting stage.
     pub(super) fn report_gates(&self) -> Gates {
         let o = &self.options;
-        let c = &o.common;
-        Gates {
-            band: o.regather_band,
-            min_points: o.min_points.max(c.min_segment_points).max(2),
-            min_length: c.min_segment_length,
-            step_window: c.step_window,
-            step_sigmas: c.step_sigmas,
-            sigma: c.sigma,
-            tukey_k: c.tukey_k,
-            max_alpha_std: c.max_alpha_std,
-            max_r_std: c.max_r_std,
-            refine: c.refine,
-            own_piece_fits: c.own_piece_fits,
-        }
+        Gates::of(&o.common, o.regather_band, o.min_points)
     }
 
     /// Cuts `sc.bucket` (the points of line `j`, scan order) into `sc.segs`: SLD
