@@ -74,7 +74,7 @@ pub use estimators::consensus::{
     ConsensusCost, ConsensusOutcome, Evaluation, LINE_SAMPLE_SIZE, NearbyPairs, Refinement,
     SampleConsensus, SampleSelector, Trials, UniformPairs, adaptive_trial_count,
 };
-pub use estimators::hough::{Hough, HoughAccumulator, HoughVote};
+pub use estimators::hough::{Hough, HoughAccumulator, HoughVote, MAX_HOUGH_CELLS};
 pub use estimators::irls::{Irls, IrlsOutcome, IrlsStart, MAD_TO_SIGMA, Scale};
 pub use estimators::loss::{CAUCHY_K, HUBER_K, RobustLoss, TUKEY_K, tukey_weight};
 pub use estimators::lqs::{Lms, Lqs, LqsCost, LqsState};

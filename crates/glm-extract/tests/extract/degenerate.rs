@@ -112,3 +112,29 @@ fn reversed_scan_gives_the_same_lines() {
         }
     }
 }
+
+#[test]
+fn fine_hough_over_a_far_scan_stays_bounded() {
+    use glm_extract::{Extractor, HoughExtractor, HoughOptions};
+    // 0.001° × 0.1 mm over a wall 2 m ahead and a reading 5 km away would need
+    // 10¹⁴ cells; the accumulator covers a shorter extent instead.
+    let mut ranges: Vec<f64> = (0..361)
+        .map(|i| 2.0 / (-90.0 + 0.5 * i as f64).to_radians().cos())
+        .map(|r| if r > 40.0 { 40.0 } else { r })
+        .collect();
+    ranges[3] = 5000.0;
+    let g = ScanGeometry {
+        range_max: 1e4,
+        ..ScanGeometry::sick_lms()
+    };
+    let scan = Scan::new(g, ranges).unwrap();
+    let ht = HoughExtractor::new(HoughOptions {
+        alpha_resolution: 0.001f64.to_radians(),
+        r_resolution: 1e-4,
+        max_peaks: 3,
+        ..Default::default()
+    })
+    .unwrap();
+    let map = ht.extract(&scan, &mut rng_from_seed(1));
+    valid_map("ht", &scan, &map);
+}

@@ -275,6 +275,11 @@ pub struct HoughAccumulator<V = u16> {
     acc: Vec<V>,
 }
 
+/// The most cells an accumulator holds (16 MiB of `u16` votes). A turn at 1° over
+/// 0.02 m cells reaches it only beyond 466 km; far finer resolutions shorten the
+/// r extent instead of growing memory without bound.
+pub const MAX_HOUGH_CELLS: usize = 1 << 23;
+
 /// Steps per turn for `alpha_resolution` (rounded, 4 to 100 000).
 fn alpha_steps(alpha_resolution: f64) -> usize {
     ((TAU / alpha_resolution).round() as usize).clamp(4, 100_000)
@@ -284,7 +289,17 @@ impl<V: HoughVote> HoughAccumulator<V> {
     /// Empties the accumulator for angular resolution `alpha_resolution` (rad, in
     /// (0, 2π], rounded to a whole number of steps per turn, 4 to 100 000) and
     /// `r_resolution` (m, > 0), for points at most `r_max` (m, ≥ 0) from the origin
-    /// (0, 0).
+    /// (0, 0). The accumulator holds at most [`MAX_HOUGH_CELLS`] cells: when the
+    /// extent needs more, r is covered up to `MAX_HOUGH_CELLS / steps` cells and
+    /// farther points do not vote in the cells beyond.
+    ///
+    /// ```
+    /// let mut acc = glm_fit::HoughAccumulator::<u16>::default();
+    /// acc.reset(1e-4, 1e-6, 1e9).unwrap();
+    /// assert!(acc.cells() <= glm_fit::MAX_HOUGH_CELLS);
+    /// acc.vote(1e8, 0.0); // votes only for its lines passing within the extent
+    /// assert_eq!(acc.peak().1, 1);
+    /// ```
     pub fn reset(
         &mut self,
         alpha_resolution: f64,
@@ -345,10 +360,16 @@ impl<V: HoughVote> HoughAccumulator<V> {
         self.r_resolution = r_resolution;
         self.inv_dr = 1.0 / r_resolution;
         self.origin = origin;
-        self.n_r = ((r_max * self.inv_dr) as usize + 2).min(1 << 20);
+        let cap = (MAX_HOUGH_CELLS / n_alpha).max(2);
+        self.n_r = ((r_max * self.inv_dr).min(cap as f64) as usize + 2).min(cap);
         self.acc.clear();
         self.acc.resize(n_alpha * self.n_r, V::default());
         Ok(())
+    }
+
+    /// The number of cells held since the last reset (at most [`MAX_HOUGH_CELLS`]).
+    pub fn cells(&self) -> usize {
+        self.acc.len()
     }
 
     /// The number of cells [`HoughAccumulator::reset`] would allocate for these
@@ -369,9 +390,10 @@ impl<V: HoughVote> HoughAccumulator<V> {
         let (x, y) = (x - self.origin.0, y - self.origin.1);
         for (k, &(c, s)) in self.cos_sin.iter().enumerate() {
             let r = (x * c + y * s) * inv_dr;
-            if r > -0.5 {
-                let b = ((r + 0.5) as usize).min(n_r - 1);
-                let cell = &mut self.acc[k * n_r + b];
+            // Within the extent `reset` sized, b < n_r always; beyond a capped
+            // extent the point does not vote.
+            if r > -0.5 && r + 0.5 < n_r as f64 {
+                let cell = &mut self.acc[k * n_r + (r + 0.5) as usize];
                 *cell = if add { cell.plus(w) } else { cell.minus(w) };
             }
         }
