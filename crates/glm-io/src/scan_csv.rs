@@ -195,9 +195,17 @@ pub struct CsvReader {
     counter: ScanCounter,
 }
 
+/// A field without one pair of enclosing double quotes: in a file read without
+/// quoting (its first line has none), a later `"1.5"` is still the number 1.5.
+fn unquoted(s: &str) -> &str {
+    s.strip_prefix('"')
+        .and_then(|t| t.strip_suffix('"'))
+        .map_or(s, str::trim)
+}
+
 fn field(rec: &csv::StringRecord, col: Option<usize>, what: &str) -> Result<Option<f64>, String> {
     let Some(c) = col else { return Ok(None) };
-    let s = rec.get(c).unwrap_or("").trim();
+    let s = unquoted(rec.get(c).unwrap_or("").trim());
     if s.is_empty() {
         return Ok(Some(f64::NAN));
     }
@@ -222,7 +230,8 @@ impl CsvReader {
             .find(|d| first_line.contains(d))
             .unwrap_or(b',');
         // Quoted fields may span lines, past the line cap: honour quotes only in a file
-        // whose first line uses them (a quoted header).
+        // whose first line uses them (a quoted header). Elsewhere a quoted number
+        // still reads (`unquoted`); a quoted field holding a delimiter does not.
         let quoting = first_line.contains(&b'"');
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)

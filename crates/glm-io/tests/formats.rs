@@ -320,6 +320,12 @@ fn csv_variants() {
     let e = read_all(&p).unwrap_err();
     assert_eq!(e.location(), Location::Line(3));
     let p = d.file("nocols.csv", b"foo,bar\n1,2\n");
+    assert!(read_all(&p).is_err()); // Quotes on later rows only: the numbers still read, the line cap still holds.
+    let p = d.file("q.csv", b"angle,range\n0,\"1.5\"\n\"0.1\",1\n");
+    let s = &read_all(&p).unwrap()[0];
+    assert_eq!(s.scan.range(0), 1.5);
+    assert!((s.scan.angle(1) - 0.1).abs() < 1e-12);
+    let p = d.file("q2.csv", b"angle,range\n0,\"1\n0.1,1\n");
     assert!(read_all(&p).is_err());
 }
 
