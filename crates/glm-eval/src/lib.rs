@@ -30,7 +30,8 @@
 //!
 //! # Real logs
 //! - [`real`]: repeatability, explained readings and residuals of extractors on real
-//!   logs, the rows of `results.json` under `"real"`.
+//!   logs, the rows of `results.json` under `"real"`; [`real_causes`]: why segments
+//!   do not repeat.
 //!
 //! # Scan matching
 //! - [`slam`]: the mapper chain of glm-slam against reference poses (SPEC §5), the
@@ -43,6 +44,7 @@
 mod error;
 pub mod figures;
 pub mod real;
+pub mod real_causes;
 pub mod report;
 mod results;
 mod run;

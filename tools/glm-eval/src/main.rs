@@ -14,6 +14,7 @@ use std::time::Instant;
 
 mod names;
 mod real;
+mod repeat;
 mod sensor;
 mod slam;
 mod slam_global;
@@ -75,6 +76,10 @@ enum Command {
     /// The protocol that picks WSAC/WSAC-GE's default sensor model on tuning data of
     /// the simulator and the public logs; writes sensor.md and sensor.json.
     Sensor(sensor::SensorArgs),
+    /// Why WSAC's and WSAC-GE's segments do not repeat on real logs (causes per
+    /// unrepeated segment), and a sweep of their reporting gates; writes repeat.md
+    /// and repeat.json.
+    Repeat(repeat::RepeatArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -148,6 +153,17 @@ fn main() {
             if let Err(e) = real::run(&a) {
                 eprintln!("glm-eval: error: {e:#}");
                 std::process::exit(2);
+            }
+            return;
+        }
+        Some(Command::Repeat(a)) => {
+            init_logs(false);
+            match repeat::run(&a) {
+                Ok(md) => println!("{md}"),
+                Err(e) => {
+                    eprintln!("glm-eval: error: {e:#}");
+                    std::process::exit(2);
+                }
             }
             return;
         }

@@ -16,6 +16,7 @@
 mod bits;
 mod ge;
 mod options;
+mod polish;
 mod refine;
 mod report;
 mod segments;

@@ -97,6 +97,15 @@ pub struct WsacCommon {
     /// scan.
     #[serde(default)]
     pub sensor: SensorModel,
+    /// Beyond the thesis: after reporting, every segment takes the free valid
+    /// readings that follow its ends in scan order while they lie within the
+    /// association band and SLD joins them, and the entries of its `line_id` are
+    /// refitted together, kept only when every point stays within the band and
+    /// passes the step test (docs/algorithms.md, "Growing reported segments").
+    /// Default false: on the logs' tuning pairs it changes repeatability by −0.01
+    /// to +0.002 (`glm-eval repeat`).
+    #[serde(default)]
+    pub grow_ends: bool,
 }
 
 impl Default for WsacCommon {
@@ -118,6 +127,7 @@ impl Default for WsacCommon {
             split_segments: true,
             own_piece_fits: false,
             sensor: SensorModel::Fixed,
+            grow_ends: false,
         }
     }
 }

@@ -13,6 +13,7 @@
 //! end points, and the precision of its fit. Pieces whose ends lie within the band of
 //! the line they came from share that line's [`line_id`](crate::MapLine::line_id).
 use super::WsacCommon;
+use super::polish::{GrowScratch, grow_ends};
 use super::refine::{RefineOptions, Refined, refine_tukey};
 use super::segments::{flag_steps, piece_ends, precise};
 use crate::{LineMap, Scan, SldOptions};
@@ -37,6 +38,8 @@ pub(crate) struct Gates {
     pub max_r_std: f64,
     pub refine: RefineOptions,
     pub own_piece_fits: bool,
+    pub grow_ends: bool,
+    pub sld: SldOptions,
 }
 
 impl Gates {
@@ -56,6 +59,8 @@ impl Gates {
             max_r_std: c.max_r_std,
             refine: c.refine,
             own_piece_fits: c.own_piece_fits,
+            grow_ends: c.grow_ends,
+            sld: c.sld,
         }
     }
 
@@ -80,6 +85,16 @@ pub(crate) struct ReportScratch {
     resid: Vec<f64>,
     one: Vec<Range<usize>>,
     pieces: Vec<Vec<usize>>,
+    grow: GrowScratch,
+}
+
+/// The end of reporting, once every line of the scan is in `out`: grows the
+/// segments over the free in-band readings next to their ends when
+/// `g.grow_ends` ([`grow_ends`]).
+pub(crate) fn finish_report(scan: &Scan, out: &mut LineMap, g: &Gates, rs: &mut ReportScratch) {
+    if g.grow_ends {
+        grow_ends(scan, out, g, &g.sld, &mut rs.grow);
+    }
 }
 
 /// Reports the pieces `segs` of `members` (scan order) of the refined line `fit`:

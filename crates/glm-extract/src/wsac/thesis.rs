@@ -25,6 +25,7 @@ fn literal(base: WsacCommon) -> WsacCommon {
         split_segments: false,
         own_piece_fits: false,
         sensor: super::SensorModel::Fixed,
+        grow_ends: false,
         ..base
     }
 }

@@ -1,6 +1,6 @@
 //! WSAC, window sample consensus (SPEC §2.5, thesis §4.1, algorithms 9–10).
 use super::refine::refine_tukey;
-use super::report::{Gates, ReportScratch, report_line};
+use super::report::{Gates, ReportScratch, finish_report, report_line};
 use super::segments::{
     aligned, cut_see_through, cut_segments, flag_steps, piece_ends, precise, tukey_unit,
 };
@@ -412,9 +412,17 @@ impl Extractor for Wsac {
         });
         let this = resolved.as_ref().unwrap_or(self);
         out.clear();
+        let gates = this.report_gates();
         WSAC_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut sc) => this.run(scan, rng, out, &mut sc),
-            Err(_) => this.run(scan, rng, out, &mut WsacScratch::default()),
+            Ok(mut sc) => {
+                this.run(scan, rng, out, &mut sc);
+                finish_report(scan, out, &gates, &mut sc.report);
+            }
+            Err(_) => {
+                let mut sc = WsacScratch::default();
+                this.run(scan, rng, out, &mut sc);
+                finish_report(scan, out, &gates, &mut sc.report);
+            }
         });
         out.finish(scan);
     }

@@ -19,7 +19,7 @@ pub use options::WsacGeOptions;
 
 use super::bits::BitSet;
 use super::refine::Refined;
-use super::report::ReportScratch;
+use super::report::{ReportScratch, finish_report};
 use crate::OptionsError;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::NormalLine;
@@ -268,9 +268,17 @@ impl WsacGe {
         observer: Option<&mut dyn FnMut(&GeTestRecord)>,
     ) {
         out.clear();
+        let gates = self.report_gates();
         GE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut sc) => self.run(scan, rng, out, &mut sc, observer),
-            Err(_) => self.run(scan, rng, out, &mut GeScratch::default(), observer),
+            Ok(mut sc) => {
+                self.run(scan, rng, out, &mut sc, observer);
+                finish_report(scan, out, &gates, &mut sc.report);
+            }
+            Err(_) => {
+                let mut sc = GeScratch::default();
+                self.run(scan, rng, out, &mut sc, observer);
+                finish_report(scan, out, &gates, &mut sc.report);
+            }
         });
         out.finish(scan);
     }
