@@ -104,6 +104,9 @@ pub struct CauseCounts {
     pub pairs: usize,
     /// Pairs whose correction exceeds 1° or 5 cm.
     pub large_corrections: usize,
+    /// [`Cause::NotExtracted`] segments by the number of free earlier readings
+    /// within their extent: < 5, 5–9, ≥ 10.
+    pub not_extracted_free: [usize; 3],
 }
 
 impl CauseCounts {
@@ -128,6 +131,9 @@ impl CauseCounts {
         self.correction_sum.1 += o.correction_sum.1;
         self.pairs += o.pairs;
         self.large_corrections += o.large_corrections;
+        for b in 0..3 {
+            self.not_extracted_free[b] += o.not_extracted_free[b];
+        }
     }
 }
 
@@ -295,7 +301,11 @@ pub fn classify_pair(
             out.repeated_corrected += 1;
             Cause::PoseError
         } else {
-            cause_of(s, &ec, &pts, valid, &owner, em, o, near)
+            let (cause, free) = cause_of(s, &ec, &pts, valid, &owner, em, o, near);
+            if cause == Cause::NotExtracted {
+                out.not_extracted_free[(free >= 5) as usize + (free >= 10) as usize] += 1;
+            }
+            cause
         };
         let k = Cause::ALL.iter().position(|&c| c == cause).unwrap_or(0);
         out.by_length[k][b] += 1;
@@ -313,7 +323,7 @@ fn cause_of(
     em: &LineMap,
     o: &RepeatOptions,
     near: f64,
-) -> Cause {
+) -> (Cause, usize) {
     let l = Line::through_points(s.start(), s.end()).unwrap_or(*s.line());
     let (t0, t1) = {
         let (a, b) = (l.coordinate(&s.start()), l.coordinate(&s.end()));
@@ -336,7 +346,7 @@ fn cause_of(
         })
         .count();
     if covered < 3 {
-        return Cause::NotVisible;
+        return (Cause::NotVisible, 0);
     }
     let mut votes: Vec<(usize, usize)> = Vec::new();
     let mut free = 0;
@@ -358,12 +368,12 @@ fn cause_of(
     let best = votes.iter().max_by_key(|v| (v.1, usize::MAX - v.0));
     let cand = match best {
         Some(&(c, n)) if n >= 3 => c,
-        _ if on_lines > free => return Cause::Scattered,
-        _ => return Cause::NotExtracted,
+        _ if on_lines > free => return (Cause::Scattered, free),
+        _ => return (Cause::NotExtracted, free),
     };
     let e = &ec[cand];
     if e.length() < o.min_length {
-        return Cause::ShortThere;
+        return (Cause::ShortThere, free);
     }
     // Its points off the later segment's line (anywhere along it): a corner or
     // another surface joined to this one.
@@ -373,17 +383,18 @@ fn cause_of(
         .filter(|&&i| valid.binary_search(&i).is_ok_and(|k| l.distance(&pts[k]) <= near))
         .count();
     if 2 * on_line < em.lines()[cand].n_points() {
-        return Cause::Merged;
+        return (Cause::Merged, free);
     }
     let le = Line::through_points(e.start(), e.end()).unwrap_or(*e.line());
     let dalpha = wrap_angle(2.0 * (le.alpha() - l.alpha())).abs() / 2.0;
-    if dalpha > o.max_dalpha {
+    let cause = if dalpha > o.max_dalpha {
         Cause::Alpha
     } else if l.distance(&e.midpoint()) > o.max_distance {
         Cause::Offset
     } else {
         Cause::Overlap
-    }
+    };
+    (cause, free)
 }
 
 #[cfg(test)]

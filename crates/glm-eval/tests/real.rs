@@ -181,6 +181,19 @@ fn every_extractor_keeps_the_map_invariants() {
         "wsac-ge (range-scaled)".into(),
         Box::new(glm_extract::WsacGe::new(g).unwrap()),
     ));
+    // And both growing their segments over free in-band readings.
+    let mut w = glm_extract::WsacOptions::default();
+    w.common.grow_ends = true;
+    all.push((
+        "wsac (grow ends)".into(),
+        Box::new(glm_extract::Wsac::new(w).unwrap()),
+    ));
+    let mut g = glm_extract::WsacGeOptions::default();
+    g.common.grow_ends = true;
+    all.push((
+        "wsac-ge (grow ends)".into(),
+        Box::new(glm_extract::WsacGe::new(g).unwrap()),
+    ));
     for (name, ex) in &all {
         let name = name.as_str();
         for (log, k, scan) in &scans {

@@ -133,9 +133,9 @@ impl GateSet {
 
 fn grid() -> Vec<GateSet> {
     let mut v = vec![GateSet::DEFAULT];
-    for min_length in [None, Some(0.2), Some(0.3), Some(0.45), Some(0.6)] {
+    for min_length in [None, Some(0.2), Some(0.3), Some(0.45), Some(0.6), Some(1.0)] {
         for min_points in [None, Some(8), Some(12)] {
-            for max_alpha_std_deg in [None, Some(2.0), Some(1.0)] {
+            for max_alpha_std_deg in [None, Some(2.0), Some(1.0), Some(0.5)] {
                 let g = GateSet {
                     min_length,
                     min_points,
@@ -346,6 +346,7 @@ fn causes_table(
     headers.extend(Cause::ALL.iter().map(|c| format!("{} [%]", c.label())));
     headers.push("mean correction [mrad / mm]".into());
     headers.push("pairs corrected > 1° or 5 cm [%]".into());
+    headers.push("not extracted: free readings < 5 / 5–9 / ≥ 10".into());
     let rows = counted
         .iter()
         .map(|(l, m, c)| {
@@ -365,6 +366,8 @@ fn causes_table(
                 1e3 * c.correction_sum.1 / c.pairs.max(1) as f64
             ));
             r.push(pct(c.large_corrections, c.pairs));
+            let f = c.not_extracted_free;
+            r.push(format!("{} / {} / {}", f[0], f[1], f[2]));
             r
         })
         .collect();

@@ -240,3 +240,42 @@ fn try_group(scan: &Scan, g: &Gates, sc: &mut GrowScratch, k: usize, id: usize) 
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::WsacCommon;
+    use glm_fit::Point2;
+
+    /// A wall y = 1 of 40 readings, a reading 10 cm in front after it, then more
+    /// wall; a line on readings 10..30 grows to 0..40 and no farther.
+    #[test]
+    fn segments_grow_over_free_in_band_readings_only() {
+        let mut pts: Vec<Point2> = (0..40)
+            .map(|i| {
+                let e = if i % 2 == 0 { 0.005 } else { -0.005 };
+                Point2::new(-1.0 + 0.05 * i as f64, 1.0 + e)
+            })
+            .collect();
+        pts.push(Point2::new(1.0, 0.9));
+        pts.extend((0..5).map(|i| Point2::new(1.05 + 0.05 * i as f64, 1.0)));
+        let scan = Scan::from_points(&pts).unwrap();
+        let mut map = LineMap::new();
+        map.push_fitted(&scan, 10..30, 0.02).unwrap();
+        let c = WsacCommon::default();
+        let g = Gates::of(&c, 0.06, 5);
+        let mut sc = GrowScratch::default();
+        grow_ends(&scan, &mut map, &g, &c.sld, &mut sc);
+        assert_eq!(map.support(0), (0..40).collect::<Vec<_>>().as_slice());
+        let seg = map.lines()[0].segment;
+        assert!((seg.start().x + 1.0).abs() < 1e-3 && (seg.end().x - 0.95).abs() < 1e-3);
+        assert!((map.lines()[0].line.r() - 1.0).abs() < 1e-3);
+        // Readings of another line are not taken: a second line on 0..5 stops it.
+        let mut map = LineMap::new();
+        map.push_fitted(&scan, 10..30, 0.02).unwrap();
+        map.push_fitted(&scan, 0..5, 0.02).unwrap();
+        grow_ends(&scan, &mut map, &g, &c.sld, &mut sc);
+        assert_eq!(map.support(0), (5..40).collect::<Vec<_>>().as_slice());
+        assert_eq!(map.support(1), &[0, 1, 2, 3, 4]);
+    }
+}
