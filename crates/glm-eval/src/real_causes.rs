@@ -380,7 +380,11 @@ fn cause_of(
     let on_line = em
         .support(cand)
         .iter()
-        .filter(|&&i| valid.binary_search(&i).is_ok_and(|k| l.distance(&pts[k]) <= near))
+        .filter(|&&i| {
+            valid
+                .binary_search(&i)
+                .is_ok_and(|k| l.distance(&pts[k]) <= near)
+        })
         .count();
     if 2 * on_line < em.lines()[cand].n_points() {
         return (Cause::Merged, free);

@@ -356,7 +356,10 @@ fn causes_table(
                 exs[*m].0.to_string(),
                 c.counted.to_string(),
                 format!("{:.3}", c.repeated as f64 / c.counted.max(1) as f64),
-                format!("{:.3}", c.repeated_corrected as f64 / c.counted.max(1) as f64),
+                format!(
+                    "{:.3}",
+                    c.repeated_corrected as f64 / c.counted.max(1) as f64
+                ),
                 un.to_string(),
             ];
             r.extend(Cause::ALL.iter().map(|&k| pct(c.of(k), un)));
@@ -451,7 +454,7 @@ fn sweep_markdown(rows: &[SweepRow]) -> String {
             .map(|a| {
                 !body
                     .iter()
-                    .any(|b| b.0 > a.0 && b.1 > a.1 || (b.0 >= a.0 && b.1 > a.1) || (b.0 > a.0 && b.1 >= a.1))
+                    .any(|b| (b.0 >= a.0 && b.1 > a.1) || (b.0 > a.0 && b.1 >= a.1))
             })
             .collect();
         let rows_out = body

@@ -129,7 +129,8 @@ pub(crate) fn grow_ends(
     }
     for k in 0..n {
         let l = &out.lines()[k];
-        sc.entries.push((l.line, l.covariance, l.segment, l.line_id));
+        sc.entries
+            .push((l.line, l.covariance, l.segment, l.line_id));
         sc.supports[k].clear();
         sc.supports[k].extend_from_slice(out.support(k));
         for &i in out.support(k) {
