@@ -275,7 +275,7 @@ pub fn classify_pair(
     let corr = pose_correction(&pts_ref, &lw);
     // The correction's size: its angle, and how far it moves the earlier sensor.
     let origin = Point2::new(ep.x(), ep.y());
-    let shift = (&corr * &origin - origin).norm();
+    let shift = (corr * origin - origin).norm();
     out.correction_sum = (corr.theta().abs(), shift);
     out.large_corrections = (corr.theta().abs() > 1f64.to_radians() || shift > 0.05) as usize;
     let ec: Vec<Segment> = ew.iter().map(|s| s.transformed(&corr)).collect();
