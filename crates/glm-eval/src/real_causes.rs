@@ -432,11 +432,17 @@ mod tests {
         em.push_fitted(&es, 0..30, 0.02).unwrap();
         let c = classify_pair((&es, &em, &id), (&ls, &lm, &id), &o, 0.03);
         assert_eq!((c.repeated, c.of(Cause::NotVisible)), (1, 1));
-        // Only a 20 cm piece of it: extracted, too short there.
+        // Only a 20 cm piece of it, tilted 5.7° by its noise: too short there.
+        let tilted: Vec<Point2> = wall
+            .iter()
+            .enumerate()
+            .map(|(k, p)| Point2::new(p.x, p.y + if k < 5 { 0.005 * k as f64 } else { 0.0 }))
+            .collect();
+        let es = scan_of(&tilted);
         let mut em = LineMap::new();
         em.push_fitted(&es, 0..5, 0.02).unwrap();
         let c = classify_pair((&es, &em, &id), (&ls, &lm, &id), &o, 0.03);
-        assert_eq!(c.of(Cause::ShortThere), 1);
+        assert_eq!((c.repeated, c.of(Cause::ShortThere)), (0, 1));
     }
 
     /// The earlier scan's pose is 8 cm off: the wall repeats only after correction.
