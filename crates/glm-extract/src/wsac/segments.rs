@@ -1,7 +1,8 @@
 //! The segment work WSAC and WSAC-GE share (SPEC §2.3, §2.5–2.6): cutting a line's
 //! points into segments (SLD plus the incidence bound and the see-through cut), the
 //! ends of a piece on 360° scans, the step test and the alignment test.
-use crate::{AbdBorges, Scan, SldOptions, split_segments};
+use crate::sld::joined;
+use crate::{AbdBorges, Scan, SldOptions};
 use glm_fit::NormalLine;
 use std::ops::Range;
 
@@ -11,7 +12,6 @@ use std::ops::Range;
 /// cuts members at most k_d beams apart, so a line crossing a near object and a far
 /// wall in adjacent beams would otherwise make one segment. `lambda ≤ 0` disables the
 /// bound.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn cut_segments(
     scan: &Scan,
     members: &[usize],
@@ -19,51 +19,129 @@ pub(crate) fn cut_segments(
     lambda: f64,
     sigma: f64,
     segs: &mut Vec<Range<usize>>,
-    tmp: &mut Vec<Range<usize>>,
 ) {
+    let rule = CutRule::new(scan, sld, lambda, sigma);
+    cut_by(members.len(), segs, |k| {
+        rule.breaks(members[k - 1], members[k])
+    });
+}
+
+/// Appends to `segs` (cleared) the ranges of `0..m` between the positions `k` where
+/// `breaks(k)` says members k − 1 and k are apart.
+#[inline(always)]
+fn cut_by(m: usize, segs: &mut Vec<Range<usize>>, mut breaks: impl FnMut(usize) -> bool) {
     segs.clear();
-    if lambda <= 0.0 {
-        split_segments(scan, members, sld, segs);
+    if m == 0 {
         return;
     }
-    tmp.clear();
-    split_segments(scan, members, sld, tmp);
-    // Slices of one length, so that one check of i, j covers every access.
-    let n = scan.len();
-    let (x, y) = (&scan.x()[..n], &scan.y()[..n]);
-    let (angles, ranges) = (&scan.angles()[..n], &scan.ranges()[..n]);
-    let inv_sin_lambda = 1.0 / lambda.sin();
-    let three_sigma = 3.0 * sigma;
-    let borges = AbdBorges {
-        lambda,
-        sigma_r: sigma,
-    };
-    for seg in tmp.drain(..) {
-        let mut start = seg.start;
-        for k in seg.start + 1..seg.end {
-            let (i, j) = (members[k - 1], members[k]);
-            if i >= n || j >= n {
-                continue;
-            }
-            let dphi = (angles[j] - angles[i]).abs();
-            if dphi < lambda {
-                let r_min = ranges[i].min(ranges[j]);
-                let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
-                let d2 = dx * dx + dy * dy;
-                // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
-                // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
-                let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * inv_sin_lambda + three_sigma;
-                if d2 <= low * low {
-                    continue;
-                }
-                let bound = borges.d_max(r_min, dphi);
-                if d2 > bound * bound {
-                    segs.push(start..k);
-                    start = k;
-                }
-            }
+    let mut start = 0;
+    for k in 1..m {
+        if breaks(k) {
+            segs.push(start..k);
+            start = k;
         }
-        segs.push(start..seg.end);
+    }
+    segs.push(start..m);
+}
+
+/// The rule of [`cut_segments`] between two readings of a scan: an SLD breakpoint,
+/// or (with λ > 0) farther apart than Borges & Aldon's bound. The cut of a member
+/// list is the union of both rules' cuts, so one test per consecutive pair gives it.
+pub(crate) struct CutRule<'a> {
+    scan: &'a Scan,
+    sld: SldOptions,
+    lambda: f64,
+    inv_sin_lambda: f64,
+    three_sigma: f64,
+    borges: AbdBorges,
+}
+
+impl<'a> CutRule<'a> {
+    pub(crate) fn new(scan: &'a Scan, sld: &SldOptions, lambda: f64, sigma: f64) -> Self {
+        CutRule {
+            scan,
+            sld: *sld,
+            lambda,
+            inv_sin_lambda: 1.0 / lambda.sin(),
+            three_sigma: 3.0 * sigma,
+            borges: AbdBorges {
+                lambda,
+                sigma_r: sigma,
+            },
+        }
+    }
+
+    /// Whether readings `i < j` (consecutive members of a line) are in different
+    /// segments.
+    #[inline]
+    pub(crate) fn breaks(&self, i: usize, j: usize) -> bool {
+        if !joined(self.scan, i, j, j.saturating_sub(i + 1), &self.sld) {
+            return true;
+        }
+        let lambda = self.lambda;
+        if lambda <= 0.0 {
+            return false;
+        }
+        let scan = self.scan;
+        let n = scan.len();
+        if i >= n || j >= n {
+            return false;
+        }
+        let (x, y) = (scan.x(), scan.y());
+        let (angles, ranges) = (scan.angles(), scan.ranges());
+        let dphi = (angles[j] - angles[i]).abs();
+        if dphi >= lambda {
+            return false;
+        }
+        let r_min = ranges[i].min(ranges[j]);
+        let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
+        let d2 = dx * dx + dy * dy;
+        // Cheap lower bound of the bound first (sin(λ − Δφ) ≤ sin λ,
+        // sin Δφ ≥ Δφ (1 − Δφ²/6)): most pairs pass it.
+        let low = r_min * dphi * (1.0 - dphi * dphi / 6.0) * self.inv_sin_lambda + self.three_sigma;
+        if d2 <= low * low {
+            return false;
+        }
+        let bound = self.borges.d_max(r_min, dphi);
+        d2 > bound * bound
+    }
+}
+
+/// [`CutRule::breaks`] between each pair of consecutive valid readings of a scan,
+/// computed once per scan: the members of a line are mostly runs of consecutive
+/// valid readings, so cutting them needs only a look-up per pair.
+#[derive(Debug, Default)]
+pub(crate) struct AdjacentBreaks {
+    // brk[p]: readings valid[p] and valid[p + 1] are apart.
+    brk: Vec<bool>,
+}
+
+impl AdjacentBreaks {
+    /// The breaks between consecutive entries of `valid` (reading indices, increasing).
+    pub(crate) fn compute(&mut self, rule: &CutRule<'_>, valid: &[usize]) {
+        self.brk.clear();
+        self.brk
+            .extend(valid.windows(2).map(|w| rule.breaks(w[0], w[1])));
+    }
+
+    /// [`cut_segments`] of the members `valid[p]` for p in `positions` (increasing
+    /// positions in `valid`, the slice [`AdjacentBreaks::compute`] was given): the
+    /// same segments, adjacent positions looked up.
+    pub(crate) fn cut(
+        &self,
+        rule: &CutRule<'_>,
+        valid: &[usize],
+        positions: &[u32],
+        segs: &mut Vec<Range<usize>>,
+    ) {
+        cut_by(positions.len(), segs, |k| {
+            let (a, b) = (positions[k - 1] as usize, positions[k] as usize);
+            if b == a + 1 {
+                self.brk[a]
+            } else {
+                rule.breaks(valid[a], valid[b])
+            }
+        });
     }
 }
 

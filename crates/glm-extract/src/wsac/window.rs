@@ -170,7 +170,6 @@ impl Wsac {
             o.common.min_grazing_angle,
             o.common.sigma,
             segs,
-            tmp,
         );
         cut_see_through(scan, members, h, o.common.see_through_margin, segs, tmp);
         kept.clear();

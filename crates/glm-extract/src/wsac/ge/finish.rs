@@ -231,7 +231,6 @@ impl WsacGe {
             c.min_grazing_angle,
             c.sigma,
             &mut sc.segs,
-            &mut sc.tmp,
         );
         cut_see_through(
             scan,

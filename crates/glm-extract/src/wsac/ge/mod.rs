@@ -20,6 +20,7 @@ pub use options::WsacGeOptions;
 use super::bits::BitSet;
 use super::refine::Refined;
 use super::report::ReportScratch;
+use super::segments::{AdjacentBreaks, CutRule};
 use crate::OptionsError;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::NormalLine;
@@ -118,6 +119,8 @@ struct GeScratch {
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
     tmp: Vec<Range<usize>>,
+    // The segment cut between consecutive valid points (per scan).
+    breaks: AdjacentBreaks,
     // Final association: the slot of each valid point's line.
     assign: Vec<u32>,
     bucket: Vec<usize>,
@@ -139,7 +142,7 @@ thread_local! {
 }
 
 impl GeScratch {
-    fn reset(&mut self, scan: &Scan, t_c: f64) {
+    fn reset(&mut self, scan: &Scan, options: &WsacGeOptions) {
         self.px.clear();
         self.py.clear();
         self.sidx.clear();
@@ -149,7 +152,10 @@ impl GeScratch {
             self.py.push(scan.y()[i]);
             self.sidx.push(i);
         }
-        self.score.reset(self.sidx.len(), t_c);
+        self.score.reset(self.sidx.len(), options.t_c);
+        let c = &options.common;
+        let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
+        self.breaks.compute(&rule, &self.sidx);
     }
 }
 

@@ -4,7 +4,7 @@
 use super::{GeScratch, WsacGe};
 use crate::Scan;
 use crate::post::dist;
-use crate::wsac::segments::{cut_segments, piece_ends, tukey_row};
+use crate::wsac::segments::{CutRule, piece_ends, tukey_row};
 use glm_fit::NormalLine;
 
 impl WsacGe {
@@ -21,15 +21,9 @@ impl WsacGe {
         sc.members.clear();
         sc.members
             .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
-        cut_segments(
-            scan,
-            &sc.members,
-            &o.common.sld,
-            o.common.min_grazing_angle,
-            o.common.sigma,
-            &mut sc.segs,
-            &mut sc.tmp,
-        );
+        let c = &o.common;
+        let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
+        sc.breaks.cut(&rule, &sc.sidx, &sc.q_idx, &mut sc.segs);
         for seg in &sc.segs {
             let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
             let (a, b) = (

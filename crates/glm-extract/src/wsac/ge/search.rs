@@ -15,7 +15,7 @@ impl WsacGe {
         mut observer: Option<&mut dyn FnMut(&GeTestRecord)>,
     ) {
         let o = &self.options;
-        sc.reset(scan, o.t_c);
+        sc.reset(scan, o);
         let n = sc.px.len();
         if n < 2 {
             return;
