@@ -292,21 +292,69 @@ pub(crate) fn tukey_unit(u: f64) -> f64 {
     }
 }
 
+/// Points per block of [`tukey_row`] and [`Blocks`].
+pub(crate) const BLOCK: usize = 8;
+
+/// A disc around each block of [`BLOCK`] consecutive points of a point set (the
+/// remainder has none), computed once per scan: a line farther from a block's
+/// centre than its radius plus the reach of a test cannot be within that reach of
+/// any of its points, so the block is skipped without looking at them.
+#[derive(Debug, Default)]
+pub(crate) struct Blocks {
+    // Centre x, y and radius of each block, the radius widened by far more than the
+    // rounding of any distance computed to its points.
+    discs: Vec<[f64; 3]>,
+}
+
+impl Blocks {
+    /// The discs of the blocks of `px`, `py`.
+    pub(crate) fn compute(&mut self, px: &[f64], py: &[f64]) {
+        self.discs.clear();
+        for (bx, by) in px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK)) {
+            let cx = bx.iter().sum::<f64>() / BLOCK as f64;
+            let cy = by.iter().sum::<f64>() / BLOCK as f64;
+            let mut r2: f64 = 0.0;
+            for (&x, &y) in bx.iter().zip(by) {
+                r2 = r2.max((x - cx) * (x - cx) + (y - cy) * (y - cy));
+            }
+            let slack = 1e-9 * (1.0 + cx.abs() + cy.abs());
+            self.discs.push([cx, cy, r2.sqrt() * (1.0 + 1e-9) + slack]);
+        }
+    }
+
+    /// Whether every point of block `b` is certainly farther than `reach` from
+    /// `line` (false when `b` has no disc): the distances computed to them exceed
+    /// `reach` too, by a margin of 10⁻⁹ relative to the coordinates, far beyond
+    /// their rounding.
+    #[inline(always)]
+    pub(crate) fn far(&self, b: usize, line: &NormalLine, reach: f64) -> bool {
+        match self.discs.get(b) {
+            Some(&[cx, cy, radius]) => {
+                let margin = (reach + radius) * (1.0 + 1e-9) + 1e-9 * (1.0 + line.r().abs());
+                line.signed(cx, cy).abs() > margin
+            }
+            None => false,
+        }
+    }
+}
+
 /// Appends to `idx`, `w` the positions in `px`, `py` and the Tukey weights
 /// `tukey_unit(line.signed(x, y) · inv_reach)` of the points of positive weight, in
-/// order. Blocks of points are screened without branches first: most points of a
-/// scan are far from any one line.
+/// order. Blocks of points are screened first: `blocks` (those of `px`, `py`, or
+/// empty) skips the blocks far from the line, the others are tested without
+/// branches before their points are: most points of a scan are far from any one line.
 pub(crate) fn tukey_row(
     px: &[f64],
     py: &[f64],
+    blocks: &Blocks,
     line: &NormalLine,
     inv_reach: f64,
     idx: &mut Vec<u32>,
     w: &mut Vec<f64>,
 ) {
-    const BLOCK: usize = 8;
     let n = px.len().min(py.len());
     let (px, py) = (&px[..n], &py[..n]);
+    let reach = 1.0 / inv_reach;
     let mut push = |i: usize, u: f64| {
         let weight = tukey_unit(u);
         if weight > 0.0 {
@@ -314,8 +362,11 @@ pub(crate) fn tukey_row(
             w.push(weight);
         }
     };
-    let blocks = px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK));
-    for (b, (bx, by)) in blocks.enumerate() {
+    let chunks = px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK));
+    for (b, (bx, by)) in chunks.enumerate() {
+        if blocks.far(b, line, reach) {
+            continue;
+        }
         let mut u = [0.0; BLOCK];
         for q in 0..BLOCK {
             u[q] = line.signed(bx[q], by[q]) * inv_reach;
@@ -350,7 +401,15 @@ mod tests {
         let line = NormalLine::of(&glm_fit::Line::new(1.5, 1.02));
         let inv_reach = 1.0 / (4.685 * 0.01);
         let (mut idx, mut w) = (Vec::new(), Vec::new());
-        tukey_row(&px, &py, &line, inv_reach, &mut idx, &mut w);
+        tukey_row(
+            &px,
+            &py,
+            &Blocks::default(),
+            &line,
+            inv_reach,
+            &mut idx,
+            &mut w,
+        );
         let mut want = (Vec::new(), Vec::new());
         for i in 0..px.len() {
             let weight = tukey_unit(line.signed(px[i], py[i]) * inv_reach);

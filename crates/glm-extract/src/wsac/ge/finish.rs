@@ -6,7 +6,9 @@ use super::{GeScratch, WsacGe};
 use crate::post::dist;
 use crate::wsac::refine::refine_tukey;
 use crate::wsac::report::{Gates, report_line};
-use crate::wsac::segments::{cut_see_through, cut_segments, flag_steps, piece_ends, precise};
+use crate::wsac::segments::{
+    BLOCK, cut_see_through, cut_segments, flag_steps, piece_ends, precise,
+};
 use crate::{LineMap, Scan};
 use glm_fit::Line;
 use glm_fit::NormalLine;
@@ -62,10 +64,21 @@ impl WsacGe {
             }
             if pass > 0 {
                 // Re-associate every valid point to the nearest refined line.
+                // Per block of points, only the lines that can be within the band of
+                // one of them are compared (in the same order: the same nearest line).
                 let mut moved = false;
                 for i in 0..n {
+                    if i % BLOCK == 0 {
+                        sc.near.clear();
+                        let b = i / BLOCK;
+                        sc.near.extend(
+                            sc.fitted
+                                .iter()
+                                .filter(|&j| !sc.blocks.far(b, &sc.fit_h[j], o.regather_band)),
+                        );
+                    }
                     let mut best = (NONE, o.regather_band);
-                    for j in sc.fitted.iter() {
+                    for &j in &sc.near {
                         let e = sc.fit_h[j].signed(sc.px[i], sc.py[i]).abs();
                         if e < best.1 {
                             best = (j as u32, e);

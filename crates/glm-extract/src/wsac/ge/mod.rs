@@ -20,7 +20,7 @@ pub use options::WsacGeOptions;
 use super::bits::BitSet;
 use super::refine::Refined;
 use super::report::ReportScratch;
-use super::segments::{AdjacentBreaks, CutRule};
+use super::segments::{AdjacentBreaks, Blocks, CutRule};
 use crate::OptionsError;
 use crate::{Extractor, LineMap, Scan};
 use glm_fit::NormalLine;
@@ -119,10 +119,14 @@ struct GeScratch {
     members: Vec<usize>,
     segs: Vec<Range<usize>>,
     tmp: Vec<Range<usize>>,
-    // The segment cut between consecutive valid points (per scan).
+    // The segment cut between consecutive valid points and the discs of their
+    // blocks (per scan).
     breaks: AdjacentBreaks,
+    blocks: Blocks,
     // Final association: the slot of each valid point's line.
     assign: Vec<u32>,
+    // The lines that may be within the band of a block's points.
+    near: Vec<usize>,
     bucket: Vec<usize>,
     kept: Vec<usize>,
     flags: Vec<usize>,
@@ -156,6 +160,7 @@ impl GeScratch {
         let c = &options.common;
         let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
         self.breaks.compute(&rule, &self.sidx);
+        self.blocks.compute(&self.px, &self.py);
     }
 }
 

@@ -14,7 +14,15 @@ impl WsacGe {
         let inv_reach = 1.0 / (o.common.tukey_k * o.common.sigma);
         sc.q_idx.clear();
         sc.q_w.clear();
-        tukey_row(&sc.px, &sc.py, hyp, inv_reach, &mut sc.q_idx, &mut sc.q_w);
+        tukey_row(
+            &sc.px,
+            &sc.py,
+            &sc.blocks,
+            hyp,
+            inv_reach,
+            &mut sc.q_idx,
+            &mut sc.q_w,
+        );
         if !o.penalty || sc.q_idx.is_empty() {
             return;
         }
