@@ -32,6 +32,7 @@ impl WsacGe {
         let c = &o.common;
         let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
         sc.breaks.cut(&rule, &sc.sidx, &sc.q_idx, &mut sc.segs);
+        let mut scaled = false;
         for seg in &sc.segs {
             let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
             let (a, b) = (
@@ -54,6 +55,11 @@ impl WsacGe {
             for w in &mut sc.q_w[seg.clone()] {
                 *w *= factor;
             }
+            scaled = true;
+        }
+        if !scaled {
+            // Every weight is as tukey_row left it, positive.
+            return;
         }
         // Keep the row sparse: drop the zeroed points.
         let mut k = 0;
