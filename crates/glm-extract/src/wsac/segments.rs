@@ -114,6 +114,8 @@ impl<'a> CutRule<'a> {
 pub(crate) struct AdjacentBreaks {
     // brk[p]: readings valid[p] and valid[p + 1] are apart.
     brk: Vec<bool>,
+    // pos[i]: the position of reading i in `valid` (u32::MAX for invalid readings).
+    pos: Vec<u32>,
 }
 
 impl AdjacentBreaks {
@@ -122,6 +124,30 @@ impl AdjacentBreaks {
         self.brk.clear();
         self.brk
             .extend(valid.windows(2).map(|w| rule.breaks(w[0], w[1])));
+        self.pos.clear();
+        self.pos.resize(rule.scan.len(), u32::MAX);
+        for (p, &i) in valid.iter().enumerate() {
+            self.pos[i] = p as u32;
+        }
+    }
+
+    /// [`cut_segments`] of `members` (valid readings of the scan, increasing): the
+    /// same segments, consecutive valid readings looked up.
+    pub(crate) fn cut_members(
+        &self,
+        rule: &CutRule<'_>,
+        members: &[usize],
+        segs: &mut Vec<Range<usize>>,
+    ) {
+        cut_by(members.len(), segs, |k| {
+            let (i, j) = (members[k - 1], members[k]);
+            let a = self.pos[i];
+            if self.pos[j] == a.wrapping_add(1) {
+                self.brk[a as usize]
+            } else {
+                rule.breaks(i, j)
+            }
+        });
     }
 
     /// [`cut_segments`] of the members `valid[p]` for p in `positions` (increasing

@@ -6,9 +6,7 @@ use super::{GeScratch, WsacGe};
 use crate::post::dist;
 use crate::wsac::refine::refine_tukey;
 use crate::wsac::report::{Gates, report_line};
-use crate::wsac::segments::{
-    BLOCK, cut_see_through, cut_segments, flag_steps, piece_ends, precise,
-};
+use crate::wsac::segments::{BLOCK, CutRule, cut_see_through, flag_steps, piece_ends, precise};
 use crate::{LineMap, Scan};
 use glm_fit::Line;
 use glm_fit::NormalLine;
@@ -237,14 +235,8 @@ impl WsacGe {
     /// with the incidence bound, then the see-through cut against the refined line.
     fn cut_bucket(&self, scan: &Scan, sc: &mut GeScratch, j: usize) {
         let c = &self.options.common;
-        cut_segments(
-            scan,
-            &sc.bucket,
-            &c.sld,
-            c.min_grazing_angle,
-            c.sigma,
-            &mut sc.segs,
-        );
+        let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
+        sc.breaks.cut_members(&rule, &sc.bucket, &mut sc.segs);
         cut_see_through(
             scan,
             &sc.bucket,
