@@ -416,6 +416,87 @@ pub(crate) fn precise(cov: &glm_fit::Matrix2, max_alpha_std: f64, max_r_std: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ScanGeometry;
+
+    /// A 1°-step scan of a room with jumps, no-returns and a near object.
+    fn rough_scan() -> Scan {
+        let ranges: Vec<f64> = (0..181)
+            .map(|i| match i {
+                _ if i % 23 == 7 => 100.0,
+                40..=52 => 0.8 + 0.001 * i as f64,
+                _ => 3.0 + 0.5 * ((i / 30) as f64) + 0.004 * ((i * 13) % 7) as f64,
+            })
+            .collect();
+        let g = ScanGeometry {
+            angle_min: -std::f64::consts::FRAC_PI_2,
+            angle_increment: 1f64.to_radians(),
+            range_min: 0.0,
+            range_max: 30.0,
+        };
+        Scan::new(g, ranges).unwrap()
+    }
+
+    #[test]
+    fn break_table_cuts_as_the_pair_rule() {
+        let scan = rough_scan();
+        let valid = scan.valid_indices().to_vec();
+        let sld = SldOptions::default();
+        for lambda in [10f64.to_radians(), 0.0] {
+            let rule = CutRule::new(&scan, &sld, lambda, 0.01);
+            let mut table = AdjacentBreaks::default();
+            table.compute(&rule, &valid);
+            let (mut want, mut by_pos, mut by_members) = (Vec::new(), Vec::new(), Vec::new());
+            let mut cuts = 0;
+            // Subsets of the valid readings: runs, gaps of one to a few readings.
+            for step in 1..6 {
+                let positions: Vec<u32> = (0..valid.len() as u32)
+                    .filter(|p| p % (step + 4) < 4 || step == 1)
+                    .collect();
+                let members: Vec<usize> = positions.iter().map(|&p| valid[p as usize]).collect();
+                cut_segments(&scan, &members, &sld, lambda, 0.01, &mut want);
+                table.cut(&rule, &valid, &positions, &mut by_pos);
+                table.cut_members(&rule, &members, &mut by_members);
+                cuts += want.len() - 1;
+                assert_eq!(by_pos, want);
+                assert_eq!(by_members, want);
+            }
+            assert!(cuts > 0, "the subsets are cut somewhere");
+        }
+    }
+
+    #[test]
+    fn screened_tukey_row_equals_the_unscreened_row() {
+        let scan = rough_scan();
+        let valid = scan.valid_indices();
+        let px: Vec<f64> = valid.iter().map(|&i| scan.x()[i]).collect();
+        let py: Vec<f64> = valid.iter().map(|&i| scan.y()[i]).collect();
+        let mut blocks = Blocks::default();
+        blocks.compute(&px, &py);
+        let inv_reach = 1.0 / (4.685 * 0.02);
+        let (mut a, mut b) = ((Vec::new(), Vec::new()), (Vec::new(), Vec::new()));
+        let mut skipped = 0;
+        for k in 0..px.len() - 3 {
+            let Some(line) = NormalLine::through(px[k], py[k], px[k + 3], py[k + 3]) else {
+                continue;
+            };
+            (a.0.clear(), a.1.clear(), b.0.clear(), b.1.clear());
+            tukey_row(&px, &py, &blocks, &line, inv_reach, &mut a.0, &mut a.1);
+            tukey_row(
+                &px,
+                &py,
+                &Blocks::default(),
+                &line,
+                inv_reach,
+                &mut b.0,
+                &mut b.1,
+            );
+            assert_eq!(a, b);
+            skipped += (0..px.len() / BLOCK)
+                .filter(|&q| blocks.far(q, &line, 1.0 / inv_reach))
+                .count();
+        }
+        assert!(skipped > 0, "some blocks are screened out");
+    }
 
     #[test]
     fn tukey_row_equals_the_point_by_point_row() {
