@@ -479,7 +479,10 @@ mod tests {
             let Some(line) = NormalLine::through(px[k], py[k], px[k + 3], py[k + 3]) else {
                 continue;
             };
-            (a.0.clear(), a.1.clear(), b.0.clear(), b.1.clear());
+            a.0.clear();
+            a.1.clear();
+            b.0.clear();
+            b.1.clear();
             tukey_row(&px, &py, &blocks, &line, inv_reach, &mut a.0, &mut a.1);
             tukey_row(
                 &px,
