@@ -4,7 +4,7 @@
 use super::{GeScratch, WsacGe};
 use crate::Scan;
 use crate::post::dist;
-use crate::wsac::segments::{cut_segments, piece_ends, tukey_row};
+use crate::wsac::segments::{CutRule, piece_ends, tukey_row};
 use glm_fit::NormalLine;
 
 impl WsacGe {
@@ -14,22 +14,25 @@ impl WsacGe {
         let inv_reach = 1.0 / (o.common.tukey_k * o.common.sigma);
         sc.q_idx.clear();
         sc.q_w.clear();
-        tukey_row(&sc.px, &sc.py, hyp, inv_reach, &mut sc.q_idx, &mut sc.q_w);
+        tukey_row(
+            &sc.px,
+            &sc.py,
+            &sc.blocks,
+            hyp,
+            inv_reach,
+            &mut sc.q_idx,
+            &mut sc.q_w,
+        );
         if !o.penalty || sc.q_idx.is_empty() {
             return;
         }
         sc.members.clear();
         sc.members
             .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
-        cut_segments(
-            scan,
-            &sc.members,
-            &o.common.sld,
-            o.common.min_grazing_angle,
-            o.common.sigma,
-            &mut sc.segs,
-            &mut sc.tmp,
-        );
+        let c = &o.common;
+        let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
+        sc.breaks.cut(&rule, &sc.sidx, &sc.q_idx, &mut sc.segs);
+        let mut scaled = false;
         for seg in &sc.segs {
             let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
             let (a, b) = (
@@ -52,6 +55,11 @@ impl WsacGe {
             for w in &mut sc.q_w[seg.clone()] {
                 *w *= factor;
             }
+            scaled = true;
+        }
+        if !scaled {
+            // Every weight is as tukey_row left it, positive.
+            return;
         }
         // Keep the row sparse: drop the zeroed points.
         let mut k = 0;
