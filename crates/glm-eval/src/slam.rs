@@ -33,20 +33,27 @@ pub struct SlamRow {
     /// Scans registered.
     pub scans: usize,
     /// Mean RPE translation over the successful pairs, metres.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_trans_mean_m: f64,
     /// Standard deviation of the same, metres.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_trans_std_m: f64,
     /// Mean RPE rotation over the successful pairs, degrees.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_rot_mean_deg: f64,
     /// Standard deviation of the same, degrees.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_rot_std_deg: f64,
     /// Mean RPE translation over all pairs, metres.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_all_trans_mean_m: f64,
     /// Mean RPE rotation over all pairs, degrees.
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpe_all_rot_mean_deg: f64,
     /// ATE after the best rigid alignment, metres (simulated data only).
     pub ate_m: Option<f64>,
     /// Mean time per alignment, ms.
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean_ms: f64,
     /// Largest time of one alignment, ms.
     pub max_ms: f64,
@@ -87,6 +94,31 @@ pub struct SlamSummary {
     pub median_first_ms: f64,
     /// Mean number of hypotheses refined per pair.
     pub mean_hypotheses: f64,
+    /// Success over the tuning pairs ([`tuning_pair`]), the only pairs the Mapper's
+    /// defaults were chosen on (0 in rows written before it).
+    #[serde(default)]
+    pub success_tune: f64,
+    /// Success over the reporting pairs (the others).
+    #[serde(default)]
+    pub success_report: f64,
+}
+
+/// Pairs per block of the tuning split ([`tuning_pair`]).
+pub const SPLIT_BLOCK: usize = 25;
+
+/// Whether pair `index` (its current scan) is a tuning pair: the pairs fall into
+/// blocks of [`SPLIT_BLOCK`] consecutive pairs, even blocks tune and odd blocks
+/// report. Blocks rather than alternate pairs because neighbouring pairs share the
+/// scene and the robot's motion (an even/odd split would tune on near copies of
+/// the reported pairs); blocks rather than halves so that both sides cover every
+/// part of a log.
+///
+/// ```
+/// use glm_eval::slam::tuning_pair;
+/// assert!(tuning_pair(1) && tuning_pair(24) && !tuning_pair(25) && tuning_pair(50));
+/// ```
+pub fn tuning_pair(index: usize) -> bool {
+    (index / SPLIT_BLOCK).is_multiple_of(2)
 }
 
 /// One consecutive pair of a run: the estimated and reference relative poses, the
@@ -120,11 +152,21 @@ pub struct SlamPair {
     /// [`glm_slam::surface_fitness`] of the reference relative pose: above `fitness` when
     /// the fitness preferred the reference to the chosen alignment.
     pub reference_fitness: f64,
+    /// The matcher refined from the reference relative pose: its fitness and its
+    /// distance from the reference (metres). A fitness above `fitness` means the
+    /// decision missed a better alignment near the truth (no hypothesis reached it).
+    pub reference_refined: [f64; 2],
+    /// The pair matched the other way (the previous scan onto the current one, from
+    /// the inverse estimate): its disagreement with the estimate (metres, degrees),
+    /// its fitness and the fitness of the inverse reference pose that way. Both ways
+    /// agreeing and fitting better than the reference is evidence against the
+    /// reference pose.
+    pub reverse: [f64; 4],
 }
 
 impl SlamPair {
     /// The CSV header of [`SlamPair::csv`] (after `dataset,matcher,`).
-    pub const CSV_HEADER: &'static str = "index,est_x,est_y,est_theta,ref_x,ref_y,ref_theta,error_m,error_deg,success,accepted,hypothesis,tried,fitness,degenerate,ms,ref_fitness";
+    pub const CSV_HEADER: &'static str = "index,est_x,est_y,est_theta,ref_x,ref_y,ref_theta,error_m,error_deg,success,accepted,hypothesis,tried,fitness,degenerate,ms,ref_fitness,ref_refined_fitness,ref_refined_m,rev_m,rev_deg,rev_fitness,rev_ref_fitness";
 
     /// The pair as one CSV line (no newline), columns of [`SlamPair::CSV_HEADER`].
     ///
@@ -132,14 +174,14 @@ impl SlamPair {
     /// let p = glm_eval::slam::SlamPair { index: 1, estimated: [0.0; 3], reference: [0.0; 3],
     ///     error_m: 0.0, error_deg: 0.0, success: true, accepted: true,
     ///     hypothesis: "identity".into(), tried: 1, fitness: 1.0, degenerate: false, ms: 0.5,
-    ///     reference_fitness: 1.0 };
+    ///     reference_fitness: 1.0, reference_refined: [1.0, 0.0], reverse: [0.0, 0.0, 1.0, 1.0] };
     /// assert!(p.csv().starts_with("1,0.000000,"));
     /// ```
     pub fn csv(&self) -> String {
         let [ex, ey, et] = self.estimated;
         let [rx, ry, rt] = self.reference;
         format!(
-            "{},{ex:.6},{ey:.6},{et:.6},{rx:.6},{ry:.6},{rt:.6},{:.6},{:.4},{},{},{},{},{:.4},{},{:.3},{:.4}",
+            "{},{ex:.6},{ey:.6},{et:.6},{rx:.6},{ry:.6},{rt:.6},{:.6},{:.4},{},{},{},{},{:.4},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4}",
             self.index,
             self.error_m,
             self.error_deg,
@@ -150,7 +192,13 @@ impl SlamPair {
             self.fitness,
             self.degenerate,
             self.ms,
-            self.reference_fitness
+            self.reference_fitness,
+            self.reference_refined[0],
+            self.reference_refined[1],
+            self.reverse[0],
+            self.reverse[1],
+            self.reverse[2],
+            self.reverse[3]
         )
     }
 }
@@ -302,6 +350,16 @@ pub fn run_matcher(
         errors.push(e);
     }
     let keyframes: Vec<Keyframe> = d.scans.iter().map(|(s, l)| Keyframe::new(s, l)).collect();
+    let check = matcher(matcher_name)?;
+    let share = |r: &Keyframe, c: &Keyframe, p: &Pose2| {
+        surface_fitness(
+            r,
+            c,
+            p,
+            opts.hypotheses.fitness_distance,
+            opts.hypotheses.fitness_radius,
+        )
+    };
     let fd = opts.hypotheses.fitness_distance;
     let fr = opts.hypotheses.fitness_radius;
     let pairs: Vec<SlamPair> = steps
@@ -311,6 +369,26 @@ pub fn run_matcher(
             let i = st.index;
             let est = relative(&traj[i - 1], &traj[i]);
             let tru = relative(&d.truth[i - 1], &d.truth[i]);
+            let (r, c) = (&keyframes[i - 1], &keyframes[i]);
+            let reference_refined = match check.align(r, c, tru) {
+                Ok(a) => [
+                    share(r, c, &a.pose),
+                    PoseError::between(&a.pose, &tru).translation,
+                ],
+                Err(_) => [f64::NAN; 2],
+            };
+            let reverse = match check.align(c, r, est.inverse()) {
+                Ok(a) => {
+                    let e = PoseError::between(&a.pose.inverse(), &est);
+                    [
+                        e.translation,
+                        e.rotation.to_degrees(),
+                        share(c, r, &a.pose),
+                        share(c, r, &tru.inverse()),
+                    ]
+                }
+                Err(_) => [f64::NAN; 4],
+            };
             SlamPair {
                 index: i,
                 estimated: [est.x(), est.y(), est.theta()],
@@ -325,6 +403,8 @@ pub fn run_matcher(
                 degenerate: st.weak_direction.is_some(),
                 ms: st.align_seconds * 1e3,
                 reference_fitness: surface_fitness(&keyframes[i - 1], &keyframes[i], &tru, fd, fr),
+                reference_refined,
+                reverse,
             }
         })
         .collect();
@@ -395,6 +475,15 @@ fn summarise(pairs: &[SlamPair]) -> SlamSummary {
     );
     s.mean_hypotheses =
         pairs.iter().map(|p| p.tried as f64).sum::<f64>() / pairs.len().max(1) as f64;
+    let rate = |tune: bool| {
+        let side: Vec<&SlamPair> = pairs
+            .iter()
+            .filter(|p| tuning_pair(p.index) == tune)
+            .collect();
+        side.iter().filter(|p| p.success).count() as f64 / side.len().max(1) as f64
+    };
+    s.success_tune = rate(true);
+    s.success_report = rate(false);
     s
 }
 

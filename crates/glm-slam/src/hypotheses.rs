@@ -103,6 +103,21 @@ pub struct HypothesisOptions {
     /// and take a degenerate alignment's translation along its weak direction from
     /// the remembered speed in that case. Default true.
     pub cruise: bool,
+    /// Also try the [`Hypothesis::Cruise`] guess when the moving prior's translation
+    /// differs from the remembered speed by more than this (metres): a prior that
+    /// drifted short along a corridor (where each alignment's along-corridor value
+    /// is the prior's) is not repeated for ever. `f64::INFINITY`: only after a
+    /// stationary or absent prior. Default 0.2 m.
+    pub cruise_deviation: f64,
+    /// When the cruise guess is tried because the prior drifted from the
+    /// remembered speed, the prior term measures the distance from the cruise guess
+    /// alone (the remembered speed is the robust prior); false: from the nearer of
+    /// the two. Default false.
+    pub cruise_prior: bool,
+    /// A degenerate alignment takes its translation along the weak direction from
+    /// the remembered speed whenever the robot has one (else only when the cruise
+    /// guess was tried). Default false.
+    pub weak_from_speed: bool,
     /// When the refined correlative pose is not fit enough to stop, the search's
     /// own (unrefined) pose competes too. Default true.
     pub unrefined_correlative: bool,
@@ -127,6 +142,9 @@ impl Default for HypothesisOptions {
             prior_patience: 0,
             still_translation: 0.1,
             cruise: true,
+            cruise_deviation: 0.2,
+            cruise_prior: false,
+            weak_from_speed: false,
             unrefined_correlative: true,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
@@ -156,6 +174,7 @@ impl HypothesisOptions {
         positive("max_translation", self.max_translation)?;
         positive("max_rotation", self.max_rotation)?;
         non_negative("still_translation", self.still_translation)?;
+        non_negative("cruise_deviation", self.cruise_deviation)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
@@ -296,6 +315,7 @@ pub(crate) fn decide(
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
     cruise: Option<Pose2>,
+    drifted: bool,
     o: &HypothesisOptions,
 ) -> Decision {
     let score = |p: &Pose2| {
@@ -312,6 +332,7 @@ pub(crate) fn decide(
         };
         let penalty = match (prior, cruise) {
             (Some((Hypothesis::Odometry, q)), _) => term(&q, o.odometry_weight),
+            (Some(_), Some(c)) if drifted && o.cruise_prior => term(&c, o.prior_weight),
             (Some((_, q)), Some(c)) => term(&q, o.prior_weight).min(term(&c, o.prior_weight)),
             (Some((_, q)), None) => term(&q, o.prior_weight),
             (None, Some(c)) => term(&c, o.prior_weight),

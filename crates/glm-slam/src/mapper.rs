@@ -254,8 +254,17 @@ impl Mapper {
                 h != Hypothesis::Odometry && p.x().hypot(p.y()) < ho.still_translation
             });
             let speed = self.speed();
-            let cruise = match (speed, ho.cruise && still) {
-                (Some(v), true) => Some(forward(v, guess.theta())),
+            // A moving prior far from the remembered speed (drifted along a
+            // corridor, or one wrong step) is also checked against that speed.
+            let drifted = |v: f64| {
+                prior.is_some_and(|(h, p)| {
+                    h != Hypothesis::Odometry
+                        && (p.x().hypot(p.y()).copysign(p.x()) - v).abs() > ho.cruise_deviation
+                })
+            };
+            let drift = speed.is_some_and(|v| !still && drifted(v));
+            let cruise = match speed {
+                Some(v) if ho.cruise && (still || drift) => Some(forward(v, guess.theta())),
                 _ => None,
             };
             let t0 = Instant::now();
@@ -266,6 +275,7 @@ impl Mapper {
                 &kf,
                 prior,
                 cruise,
+                drift,
                 ho,
             );
             step.align_seconds = t0.elapsed().as_secs_f64();
@@ -296,9 +306,10 @@ impl Mapper {
                     // Along the unconstrained direction the matcher's value is
                     // arbitrary: the prior's (the remembered speed's when the
                     // prior is stationary or gone), else the correlative search's.
-                    let along = match cruise {
-                        Some(_) => speed.map(|v| forward(v, p.theta())),
-                        None => prior.map(|q| q.1),
+                    let from_speed = cruise.is_some() || ho.weak_from_speed;
+                    let along = match speed {
+                        Some(v) if from_speed => Some(forward(v, p.theta())),
+                        _ => prior.map(|q| q.1),
                     }
                     .or(d.correlative);
                     if let (Some(u), Some(g), true) = (
