@@ -74,6 +74,10 @@
 //! | sim ring corridor (held out) | 81.7 % | 13.9 % | 7.3 mm, 0.053° | 46 | 11 |
 //! | sim office, 0.8 m steps (held out) | 83.3 % | 70.8 % | 5.0 mm, 0.067° | 93 | 1 |
 //!
+//! With `cruise_deviation` (chosen on the tuning pairs, docs/algorithms.md) `glm`
+//! succeeds on intel 95.7 %, aces 90.7 %, csail 94.8 %, freiburg-079 98.2 %, sim
+//! ring 84.3 %, sim office 83.3 % (RPE 2.64, 3.34, 2.61, 2.35 cm; runs 3, 10, 2, 2).
+//!
 //! Over the extractor's seeds 1–5 (`--extractor-seed N`), `glm` succeeds on aces in
 //! 88.8–90.2 %, intel 95.3–95.9 %, csail 95.1–95.8 %, freiburg-079 98.1–98.2 %.
 //!
