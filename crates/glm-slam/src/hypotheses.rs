@@ -163,6 +163,8 @@ impl HypothesisOptions {
     /// ```
     /// let o = glm_slam::HypothesisOptions { min_fitness: 2.0, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// let inf = glm_slam::HypothesisOptions { cruise_deviation: f64::INFINITY, ..Default::default() };
+    /// assert!(inf.validate().is_ok());
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("accept_fitness", self.accept_fitness)?;
@@ -174,7 +176,13 @@ impl HypothesisOptions {
         positive("max_translation", self.max_translation)?;
         positive("max_rotation", self.max_rotation)?;
         non_negative("still_translation", self.still_translation)?;
-        non_negative("cruise_deviation", self.cruise_deviation)?;
+        // +∞ is allowed: the cruise guess only after a stationary or absent prior.
+        if self.cruise_deviation.is_nan() || self.cruise_deviation < 0.0 {
+            return Err(OptionsError::new(
+                "cruise_deviation",
+                "must be non-negative (+inf allowed)",
+            ));
+        }
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
