@@ -322,10 +322,14 @@ pub(crate) fn decide(
     reference: &Keyframe,
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
-    cruise: Option<Pose2>,
-    drifted: bool,
+    cruise: Option<(Pose2, bool)>,
     o: &HypothesisOptions,
 ) -> Decision {
+    // The cruise guess, and whether it is tried because the prior drifted.
+    let (cruise, drifted) = match cruise {
+        Some((c, d)) => (Some(c), d),
+        None => (None, false),
+    };
     let score = |p: &Pose2| {
         let share = if o.fitness_radius > 0.0 {
             surface_fitness(reference, current, p, o.fitness_distance, o.fitness_radius)

@@ -274,8 +274,7 @@ impl Mapper {
                 prev,
                 &kf,
                 prior,
-                cruise,
-                drift,
+                cruise.map(|c| (c, drift)),
                 ho,
             );
             step.align_seconds = t0.elapsed().as_secs_f64();
