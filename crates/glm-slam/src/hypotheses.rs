@@ -103,6 +103,21 @@ pub struct HypothesisOptions {
     /// and take a degenerate alignment's translation along its weak direction from
     /// the remembered speed in that case. Default true.
     pub cruise: bool,
+    /// Also try the [`Hypothesis::Cruise`] guess when the moving prior's translation
+    /// differs from the remembered speed by more than this (metres): a prior that
+    /// drifted short along a corridor (where each alignment's along-corridor value
+    /// is the prior's) is not repeated for ever. `f64::INFINITY`: only after a
+    /// stationary or absent prior. Default 0.2 m.
+    pub cruise_deviation: f64,
+    /// When the cruise guess is tried because the prior drifted from the
+    /// remembered speed, the prior term measures the distance from the cruise guess
+    /// alone (the remembered speed is the robust prior); false: from the nearer of
+    /// the two. Default false.
+    pub cruise_prior: bool,
+    /// A degenerate alignment takes its translation along the weak direction from
+    /// the remembered speed whenever the robot has one (else only when the cruise
+    /// guess was tried). Default false.
+    pub weak_from_speed: bool,
     /// When the refined correlative pose is not fit enough to stop, the search's
     /// own (unrefined) pose competes too. Default true.
     pub unrefined_correlative: bool,
@@ -127,6 +142,9 @@ impl Default for HypothesisOptions {
             prior_patience: 0,
             still_translation: 0.1,
             cruise: true,
+            cruise_deviation: 0.2,
+            cruise_prior: false,
+            weak_from_speed: false,
             unrefined_correlative: true,
             correlative: CorrelativeOptions::default(),
             lines: LineInitOptions {
@@ -145,6 +163,8 @@ impl HypothesisOptions {
     /// ```
     /// let o = glm_slam::HypothesisOptions { min_fitness: 2.0, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// let inf = glm_slam::HypothesisOptions { cruise_deviation: f64::INFINITY, ..Default::default() };
+    /// assert!(inf.validate().is_ok());
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("accept_fitness", self.accept_fitness)?;
@@ -156,6 +176,13 @@ impl HypothesisOptions {
         positive("max_translation", self.max_translation)?;
         positive("max_rotation", self.max_rotation)?;
         non_negative("still_translation", self.still_translation)?;
+        // +∞ is allowed: the cruise guess only after a stationary or absent prior.
+        if self.cruise_deviation.is_nan() || self.cruise_deviation < 0.0 {
+            return Err(OptionsError::new(
+                "cruise_deviation",
+                "must be non-negative (+inf allowed)",
+            ));
+        }
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
@@ -295,9 +322,14 @@ pub(crate) fn decide(
     reference: &Keyframe,
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
-    cruise: Option<Pose2>,
+    cruise: Option<(Pose2, bool)>,
     o: &HypothesisOptions,
 ) -> Decision {
+    // The cruise guess, and whether it is tried because the prior drifted.
+    let (cruise, drifted) = match cruise {
+        Some((c, d)) => (Some(c), d),
+        None => (None, false),
+    };
     let score = |p: &Pose2| {
         let share = if o.fitness_radius > 0.0 {
             surface_fitness(reference, current, p, o.fitness_distance, o.fitness_radius)
@@ -312,6 +344,7 @@ pub(crate) fn decide(
         };
         let penalty = match (prior, cruise) {
             (Some((Hypothesis::Odometry, q)), _) => term(&q, o.odometry_weight),
+            (Some(_), Some(c)) if drifted && o.cruise_prior => term(&c, o.prior_weight),
             (Some((_, q)), Some(c)) => term(&q, o.prior_weight).min(term(&c, o.prior_weight)),
             (Some((_, q)), None) => term(&q, o.prior_weight),
             (None, Some(c)) => term(&c, o.prior_weight),
