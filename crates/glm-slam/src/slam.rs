@@ -90,6 +90,11 @@ pub struct GraphSlamSummary {
     pub loop_seconds: f64,
     /// Wall time of the optimisations, seconds.
     pub optimise_seconds: f64,
+    /// Bridges of failed chain steps verified ([`crate::LoopOptions::bridge_keyframes`];
+    /// counted among the loops too).
+    pub bridges_tried: usize,
+    /// Of which accepted.
+    pub bridges_accepted: usize,
 }
 
 /// Pose-graph SLAM: the registration chain, loop closure and a sparse optimiser.
@@ -130,6 +135,12 @@ pub struct GraphSlam {
     pending: bool,
     /// A loop corrected the estimate by much: optimise now.
     urgent: bool,
+    /// The loops accepted: `(j, k, j_from_k)`.
+    accepted_loops: Vec<(usize, usize, Pose2)>,
+    /// A rejected chain step since the last keyframe.
+    failed_since: bool,
+    /// The last node whose sequential edge holds a rejected step, until bridged.
+    gap: Option<usize>,
     last_optimised: usize,
     summary: GraphSlamSummary,
 }
@@ -193,12 +204,16 @@ impl GraphSlam {
             path: 0.0,
             pending: false,
             urgent: false,
+            accepted_loops: Vec::new(),
+            failed_since: false,
+            gap: None,
             last_optimised: 0,
             summary: GraphSlamSummary::default(),
         })
     }
 
-    /// The covariance of a chain step: the matcher's with the floors, or the failed
+    /// The covariance of a chain step: the matcher's with the floors, widened by the
+    /// missing fitness and along a degenerate step's weak direction; or the failed
     /// step's.
     fn step_covariance(&self, step: &MapperStep) -> Matrix3<f64> {
         let o = &self.options;
@@ -212,13 +227,29 @@ impl GraphSlam {
                 let c = self.floored(&a.covariance);
                 // Bounded by the failed step's (the unconstrained direction of a
                 // degenerate alignment came from the prior).
-                if c[(0, 0)] + c[(1, 1)] > failed[(0, 0)] + failed[(1, 1)]
+                let mut c = if c[(0, 0)] + c[(1, 1)] > failed[(0, 0)] + failed[(1, 1)]
                     || c[(2, 2)] > failed[(2, 2)]
                 {
                     failed
                 } else {
                     c
+                };
+                // `σ̂² H⁻¹` measures the noise at the chosen minimum, not the chance
+                // that it is the wrong one: points off the reference's surface are.
+                let miss = (1.0 - step.fitness).clamp(0.0, 1.0);
+                let (st, sr) = (
+                    miss * o.sigma_translation_unfit,
+                    miss * o.sigma_rotation_unfit,
+                );
+                c += Matrix3::from_diagonal(&Vector3::new(st * st, st * st, sr * sr));
+                if let Some(u) = step.weak_direction {
+                    let w = o.sigma_weak_direction.powi(2);
+                    c[(0, 0)] += w * u.x * u.x;
+                    c[(0, 1)] += w * u.x * u.y;
+                    c[(1, 0)] += w * u.x * u.y;
+                    c[(1, 1)] += w * u.y * u.y;
                 }
+                c
             }
             _ => failed,
         }
@@ -244,6 +275,7 @@ impl GraphSlam {
         }
         let motion = traj[index - 1].inverse() * traj[index];
         let cov = self.step_covariance(&out.chain);
+        self.failed_since |= !out.chain.accepted;
         self.since_covariance =
             compose_covariance(&self.since, &motion, &self.since_covariance, &cov);
         self.since = self.since * motion;
@@ -261,7 +293,11 @@ impl GraphSlam {
         out.keyframe = Some(k);
         if self.options.loops.enabled {
             let t0 = Instant::now();
-            out.loops = self.close_loops(k);
+            out.loops = self.bridge(k);
+            if self.urgent {
+                out.optimised = self.optimise().is_ok();
+            }
+            out.loops.extend(self.close_loops(k));
             self.summary.loop_seconds += t0.elapsed().as_secs_f64();
             if self.pending
                 && (self.urgent || k >= self.last_optimised + self.options.loops.optimise_every)
@@ -300,6 +336,9 @@ impl GraphSlam {
                 k
             }
         };
+        if std::mem::take(&mut self.failed_since) {
+            self.gap = Some(k);
+        }
         self.nodes.push(Node {
             scan_index: index,
             keyframe,

@@ -62,6 +62,21 @@ pub struct LoopOptions {
     /// … but at once when a loop corrects the estimate by more than this (metres):
     /// later candidates then start from the corrected poses. Default 0.3 m.
     pub optimise_correction: f64,
+    /// A loop is refused when an accepted loop between nodes within this many of
+    /// both its ends gives another relative pose ([`LoopOptions::pair_tolerance`]);
+    /// 0 disables. Default 5.
+    pub pair_window: usize,
+    /// Tolerance of that check: metres (rotation as its arc at 1 m) between the two
+    /// loops' `j_from_k`, growing by a quarter per node of chain between them.
+    /// Default 0.3.
+    pub pair_tolerance: f64,
+    /// A keyframe at most this many after a chain step was rejected (the sequential
+    /// edge is only the prior) is verified like a loop against the nodes before the
+    /// gap, until one bridges it; 0 disables. Default 5.
+    pub bridge_keyframes: usize,
+    /// Nodes before the gap tried as references of a bridge (nearest first).
+    /// Default 2.
+    pub bridge_references: usize,
     /// The verifying correlative search; its window is centred on the estimate.
     /// Default: ±2 m, ±45°.
     pub correlative: CorrelativeOptions,
@@ -84,6 +99,10 @@ impl Default for LoopOptions {
             gate: 100.0,
             optimise_every: 10,
             optimise_correction: 0.3,
+            pair_window: 5,
+            pair_tolerance: 0.3,
+            bridge_keyframes: 5,
+            bridge_references: 2,
             correlative: CorrelativeOptions {
                 window_translation: 2.0,
                 window_rotation: 45f64.to_radians(),
@@ -124,6 +143,7 @@ impl LoopOptions {
         positive("gate", self.gate)?;
         at_least("optimise_every", self.optimise_every, 1)?;
         non_negative("optimise_correction", self.optimise_correction)?;
+        positive("pair_tolerance", self.pair_tolerance)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))
@@ -160,6 +180,17 @@ pub struct SlamOptions {
     /// the failed steps absorb the loops' corrections: intel's ATE 0.34 → 0.65 m
     /// at 20° or 30°).
     pub sigma_rotation_failed: f64,
+    /// σ of translation added along the unconstrained direction of a degenerate
+    /// step (metres): the matcher's covariance is small there, but the translation
+    /// along it is the prior's (a corridor). Default 0.5 m.
+    pub sigma_weak_direction: f64,
+    /// σ of translation added to a step per unit of missing fitness (metres): a
+    /// step with fitness `f` ([`crate::MapperStep::fitness`]) gets
+    /// `(1 − f) · sigma_translation_unfit` more, so that a step half of whose
+    /// points miss the reference yields to the loops. Default 0.5 m.
+    pub sigma_translation_unfit: f64,
+    /// The same for rotation (radians). Default 5°.
+    pub sigma_rotation_unfit: f64,
     /// Loop closure.
     pub loops: LoopOptions,
     /// The solver.
@@ -179,6 +210,9 @@ impl Default for SlamOptions {
             sigma_rotation_floor: 0.3f64.to_radians(),
             sigma_translation_failed: 0.5,
             sigma_rotation_failed: 10f64.to_radians(),
+            sigma_weak_direction: 0.5,
+            sigma_translation_unfit: 0.5,
+            sigma_rotation_unfit: 5f64.to_radians(),
             loops: LoopOptions::default(),
             graph: GraphOptions::default(),
         }
@@ -201,6 +235,9 @@ impl SlamOptions {
         positive("sigma_rotation_floor", self.sigma_rotation_floor)?;
         positive("sigma_translation_failed", self.sigma_translation_failed)?;
         positive("sigma_rotation_failed", self.sigma_rotation_failed)?;
+        non_negative("sigma_weak_direction", self.sigma_weak_direction)?;
+        non_negative("sigma_translation_unfit", self.sigma_translation_unfit)?;
+        non_negative("sigma_rotation_unfit", self.sigma_rotation_unfit)?;
         self.loops.validate().map_err(|e| e.within("loops"))?;
         self.graph.validate().map_err(|e| e.within("graph"))
     }

@@ -221,19 +221,17 @@ impl GraphSlam {
                 continue;
             }
             self.summary.loops_tried += 1;
+            let outcome = outcome.and_then(|(z, cov)| {
+                if self.contradicts_neighbours(j, k, &z) {
+                    Err(LoopRejection::Inconsistent)
+                } else {
+                    Ok((z, cov))
+                }
+            });
             match outcome {
                 Ok((z, cov)) => {
                     accepted = true;
-                    self.summary.loops_accepted += 1;
-                    self.pending = true;
-                    let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
-                    let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
-                    self.link(j, k, z, cov);
-                    let guess = self.graph.pose(j).inverse() * here;
-                    let (dt, _) = pose_change(&z, &guess);
-                    if dt > o.optimise_correction {
-                        self.urgent = true;
-                    }
+                    self.accept_loop(j, k, z, cov);
                 }
                 Err(_) => self.summary.loops_rejected += 1,
             }
@@ -244,6 +242,98 @@ impl GraphSlam {
                 outcome: outcome.map(|(z, _)| z),
                 fitness: fit,
             });
+        }
+        out
+    }
+
+    /// Whether the loop `j_from_k = z` disagrees with an accepted loop between
+    /// nodes near both ends (within [`LoopOptions::pair_window`] nodes of each):
+    /// through the short chains at either end, the two must give the same
+    /// `j_from_k` within [`LoopOptions::pair_tolerance`] (metres, plus that per
+    /// node of chain; rotation as its arc at 1 m). A periodic corridor aliases one
+    /// match, rarely two neighbouring ones by the same shift.
+    fn contradicts_neighbours(&self, j: usize, k: usize, z: &Pose2) -> bool {
+        let o = &self.options.loops;
+        self.accepted_loops.iter().any(|&(j2, k2, z2)| {
+            let (dj, dk) = (j.abs_diff(j2), k.abs_diff(k2));
+            if dj > o.pair_window || dk > o.pair_window || (dj == 0 && dk == 0) {
+                return false;
+            }
+            // The chain's own short stretches (the graph's may already be bent by
+            // one of the two).
+            let chain = |a: usize, b: usize| {
+                let t = self.mapper.trajectory();
+                t[self.nodes[a].scan_index].inverse() * t[self.nodes[b].scan_index]
+            };
+            let (j_from_j2, k2_from_k) = (chain(j, j2), chain(k2, k));
+            let predicted = j_from_j2 * z2 * k2_from_k;
+            let (dt, dr) = pose_change(z, &predicted);
+            dt + dr > o.pair_tolerance * (1.0 + 0.25 * (dj + dk) as f64)
+        })
+    }
+
+    /// Adds the verified loop `j_from_k = z` (covariance `cov`) to the graph.
+    fn accept_loop(&mut self, j: usize, k: usize, z: Pose2, cov: Matrix3<f64>) {
+        self.summary.loops_accepted += 1;
+        self.pending = true;
+        let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
+        let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
+        self.link(j, k, z, cov);
+        self.accepted_loops.push((j, k, z));
+        let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
+        let (dt, _) = pose_change(&z, &guess);
+        if dt > self.options.loops.optimise_correction {
+            self.urgent = true;
+        }
+    }
+
+    /// Bridges a failed chain step: while node `k` is at most
+    /// [`LoopOptions::bridge_keyframes`] after the last node whose sequential edge
+    /// holds a rejected step, and that gap is not bridged yet, `k` is verified like a
+    /// loop against the [`LoopOptions::bridge_references`] nodes before the gap (the
+    /// window covering the failed step's σ); the first accepted one bridges it.
+    pub(super) fn bridge(&mut self, k: usize) -> Vec<LoopAttempt> {
+        let o = self.options.loops;
+        let Some(f) = self.gap else {
+            return Vec::new();
+        };
+        if k >= f + o.bridge_keyframes {
+            self.gap = None;
+            return Vec::new();
+        }
+        let three_sigma_max = o.max_window / 3.0;
+        let projection = self.projection(k, 2.0 * three_sigma_max * three_sigma_max);
+        let here = self.graph.pose(k);
+        let picked: Vec<(usize, Matrix3<f64>)> = (f.saturating_sub(o.bridge_references)..f)
+            .rev()
+            .filter_map(|j| {
+                let k_from_j = here.inverse() * self.graph.pose(j);
+                projection[j].map(|c| (j, inverse_covariance(&k_from_j, &c)))
+            })
+            .collect();
+        let verified: Vec<_> = picked
+            .par_iter()
+            .map(|(j, c)| self.verify(*j, k, c))
+            .collect();
+        let mut out = Vec::new();
+        for ((j, _), (outcome, fit)) in picked.into_iter().zip(verified) {
+            self.summary.bridges_tried += 1;
+            if let Ok((z, cov)) = outcome {
+                self.summary.bridges_accepted += 1;
+                self.accept_loop(j, k, z, cov);
+                self.gap = None;
+            }
+            let signature = self.nodes[k].signature.similarity(&self.nodes[j].signature);
+            out.push(LoopAttempt {
+                reference: j,
+                current: k,
+                signature,
+                outcome: outcome.map(|(z, _)| z),
+                fitness: fit,
+            });
+            if self.gap.is_none() {
+                break;
+            }
         }
         out
     }
