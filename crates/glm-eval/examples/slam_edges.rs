@@ -57,6 +57,12 @@ fn main() {
     if let Some(v) = env("PAIRT") {
         opts.loops.pair_tolerance = v;
     }
+    if let Some(v) = env("CONFIRM") {
+        opts.loops.confirm_correction = v;
+    }
+    if let Some(v) = env("CONFIRM_FIT") {
+        opts.loops.confirm_fitness = v;
+    }
     if let Some(v) = env("GATE") {
         opts.loops.gate = v;
     }

@@ -28,8 +28,12 @@ pub enum LoopRejection {
     Unfit,
     /// The refined alignment is degenerate (a corridor).
     Degenerate,
-    /// The correction is implausible given the chain's uncertainty.
+    /// The correction is implausible given the chain's uncertainty, or the loop
+    /// contradicts an accepted neighbouring one.
     Inconsistent,
+    /// The loop corrects the estimate by much and no neighbouring loop agrees
+    /// (yet: it is held, and enters when one does).
+    Unconfirmed,
 }
 
 /// A verified loop-closure candidate.
@@ -137,6 +141,8 @@ pub struct GraphSlam {
     urgent: bool,
     /// The loops accepted: `(j, k, j_from_k)`.
     accepted_loops: Vec<(usize, usize, Pose2)>,
+    /// Verified loops waiting for a neighbouring one to agree: `(j, k, j_from_k, Σ)`.
+    held: Vec<(usize, usize, Pose2, Matrix3<f64>)>,
     /// A rejected chain step since the last keyframe.
     failed_since: bool,
     /// The last node whose sequential edge holds a rejected step, until bridged.
@@ -205,6 +211,7 @@ impl GraphSlam {
             pending: false,
             urgent: false,
             accepted_loops: Vec::new(),
+            held: Vec::new(),
             failed_since: false,
             gap: None,
             last_optimised: 0,

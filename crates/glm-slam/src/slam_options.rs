@@ -27,7 +27,8 @@ pub struct LoopOptions {
     pub candidate_gate: f64,
     /// The verifying search's translation window covers 3σ of the relative pose,
     /// at least the correlative options' window and at most this (metres); keyframes
-    /// farther than that in 3σ are not candidates. Default 8 m.
+    /// farther than that in 3σ are not candidates. Default 16 m (after a failed
+    /// chain step the relative pose's 3σ exceeds 8 m on intel).
     pub max_window: f64,
     /// Candidates below this place-signature similarity ([`crate::PlaceSignature`])
     /// are skipped. Default 0.5.
@@ -70,6 +71,13 @@ pub struct LoopOptions {
     /// loops' `j_from_k`, growing by a quarter per node of chain between them.
     /// Default 0.3.
     pub pair_tolerance: f64,
+    /// A loop correcting the estimate by more than this (metres, rotation as its arc
+    /// at 1 m) is held until a loop between nodes near both its ends agrees
+    /// ([`LoopOptions::pair_window`]); then both enter. Default 1.
+    pub confirm_correction: f64,
+    /// Fitness (both ways) a neighbouring pair needs to confirm such a loop: the
+    /// two keyframes are farther apart than the loop's own. Default 0.4.
+    pub confirm_fitness: f64,
     /// A keyframe at most this many after a chain step was rejected (the sequential
     /// edge is only the prior) is verified like a loop against the nodes before the
     /// gap, until one bridges it; 0 disables. Default 5.
@@ -89,7 +97,7 @@ impl Default for LoopOptions {
             min_separation: 6.0,
             search_radius: 2.0,
             candidate_gate: 9.21,
-            max_window: 8.0,
+            max_window: 16.0,
             min_signature: 0.5,
             place_signature: 1.01,
             max_candidates: 2,
@@ -101,6 +109,8 @@ impl Default for LoopOptions {
             optimise_correction: 0.3,
             pair_window: 5,
             pair_tolerance: 0.3,
+            confirm_correction: 1.0,
+            confirm_fitness: 0.4,
             bridge_keyframes: 5,
             bridge_references: 2,
             correlative: CorrelativeOptions {
@@ -144,6 +154,8 @@ impl LoopOptions {
         at_least("optimise_every", self.optimise_every, 1)?;
         non_negative("optimise_correction", self.optimise_correction)?;
         positive("pair_tolerance", self.pair_tolerance)?;
+        non_negative("confirm_correction", self.confirm_correction)?;
+        unit("confirm_fitness", self.confirm_fitness)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))

@@ -135,6 +135,7 @@ impl GraphSlam {
     /// Searches and verifies loop closures of node `k`; adds the accepted one.
     pub(super) fn close_loops(&mut self, k: usize) -> Vec<LoopAttempt> {
         let o = self.options.loops;
+        self.held.retain(|h| h.1 + o.pair_window >= k);
         let here = self.graph.pose(k);
         let node_path = self.nodes[k].path;
         let three_sigma_max = o.max_window / 3.0;
@@ -228,6 +229,33 @@ impl GraphSlam {
                     Ok((z, cov))
                 }
             });
+            // A loop that moves the estimate by much enters once a neighbouring
+            // one agrees (held until then).
+            let outcome = outcome.and_then(|(z, cov)| {
+                let guess = self.graph.pose(j).inverse() * here;
+                let (dt, dr) = pose_change(&z, &guess);
+                if o.pair_window == 0 || dt + dr <= o.confirm_correction {
+                    return Ok((z, cov));
+                }
+                if self.confirmed_by_neighbours(j, k, &z) {
+                    return Ok((z, cov));
+                }
+                let agreeing = self
+                    .held
+                    .iter()
+                    .position(|&(j2, k2, z2, _)| self.agree(j, k, &z, j2, k2, &z2) == Some(true));
+                match agreeing {
+                    Some(i) => {
+                        let (j2, k2, z2, c2) = self.held.swap_remove(i);
+                        self.accept_loop(j2, k2, z2, c2);
+                        Ok((z, cov))
+                    }
+                    None => {
+                        self.held.push((j, k, z, cov));
+                        Err(LoopRejection::Unconfirmed)
+                    }
+                }
+            });
             match outcome {
                 Ok((z, cov)) => {
                     accepted = true;
@@ -253,23 +281,65 @@ impl GraphSlam {
     /// node of chain; rotation as its arc at 1 m). A periodic corridor aliases one
     /// match, rarely two neighbouring ones by the same shift.
     fn contradicts_neighbours(&self, j: usize, k: usize, z: &Pose2) -> bool {
+        self.accepted_loops
+            .iter()
+            .any(|&(j2, k2, z2)| self.agree(j, k, z, j2, k2, &z2) == Some(false))
+    }
+
+    /// Whether the loop `j_from_k = z` also places the current keyframe's
+    /// predecessors: some node within [`LoopOptions::pair_window`] before `k` (and
+    /// more than one keyframe away), put by the chain and the loop against `j` and
+    /// refined by the mapper's matcher, fits both ways by
+    /// [`LoopOptions::confirm_fitness`] and stays within [`LoopOptions::pair_tolerance`].
+    fn confirmed_by_neighbours(&self, j: usize, k: usize, z: &Pose2) -> bool {
         let o = &self.options.loops;
-        self.accepted_loops.iter().any(|&(j2, k2, z2)| {
-            let (dj, dk) = (j.abs_diff(j2), k.abs_diff(k2));
-            if dj > o.pair_window || dk > o.pair_window || (dj == 0 && dk == 0) {
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let t = self.mapper.trajectory();
+        let at = |n: usize| t[self.nodes[n].scan_index];
+        let (reference, current) = (at(j), at(k));
+        let near_j = j.saturating_sub(2)..(j + 3).min(k);
+        let pairs: Vec<(usize, usize)> = (k.saturating_sub(o.pair_window)..k.saturating_sub(1))
+            .rev()
+            .flat_map(|m| near_j.clone().map(move |i| (i, m)))
+            .filter(|&(i, m)| i != m)
+            .collect();
+        pairs.par_iter().any(|&(i, m)| {
+            let (rj, rm) = (&self.nodes[i].keyframe, &self.nodes[m].keyframe);
+            let guess = at(i).inverse() * reference * *z * (current.inverse() * at(m));
+            let Ok(a) = self.mapper.matcher().align(rj, rm, guess) else {
                 return false;
-            }
-            // The chain's own short stretches (the graph's may already be bent by
-            // one of the two).
-            let chain = |a: usize, b: usize| {
-                let t = self.mapper.trajectory();
-                t[self.nodes[a].scan_index].inverse() * t[self.nodes[b].scan_index]
             };
-            let (j_from_j2, k2_from_k) = (chain(j, j2), chain(k2, k));
-            let predicted = j_from_j2 * z2 * k2_from_k;
-            let (dt, dr) = pose_change(z, &predicted);
-            dt + dr > o.pair_tolerance * (1.0 + 0.25 * (dj + dk) as f64)
+            let (dt, dr) = pose_change(&a.pose, &guess);
+            let fit = fitness(rj, rm, &a.pose, d).min(fitness(rm, rj, &a.pose.inverse(), d));
+            dt + dr <= o.pair_tolerance && fit >= o.confirm_fitness
         })
+    }
+
+    /// Whether the loops `j_from_k = z` and `j2_from_k2 = z2` agree, when their ends
+    /// are near ([`LoopOptions::pair_window`]; `None` otherwise).
+    fn agree(
+        &self,
+        j: usize,
+        k: usize,
+        z: &Pose2,
+        j2: usize,
+        k2: usize,
+        z2: &Pose2,
+    ) -> Option<bool> {
+        let o = &self.options.loops;
+        let (dj, dk) = (j.abs_diff(j2), k.abs_diff(k2));
+        if dj > o.pair_window || dk > o.pair_window || (dj == 0 && dk == 0) {
+            return None;
+        }
+        // The chain's own short stretches (the graph's may already be bent by one
+        // of the two).
+        let chain = |a: usize, b: usize| {
+            let t = self.mapper.trajectory();
+            t[self.nodes[a].scan_index].inverse() * t[self.nodes[b].scan_index]
+        };
+        let predicted = chain(j, j2) * *z2 * chain(k2, k);
+        let (dt, dr) = pose_change(z, &predicted);
+        Some(dt + dr <= o.pair_tolerance * (1.0 + 0.25 * (dj + dk) as f64))
     }
 
     /// Adds the verified loop `j_from_k = z` (covariance `cov`) to the graph.
