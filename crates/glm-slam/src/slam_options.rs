@@ -123,15 +123,17 @@ impl Default for LoopOptions {
 }
 
 impl LoopOptions {
-    /// Checks every field: distances and the gates positive (`min_separation` and
-    /// `optimise_correction` non-negative), `max_window` at least the correlative
-    /// window, fractions in [0, 1],
+    /// Checks every field: distances and the gates positive (`min_separation`,
+    /// `optimise_correction` and `confirm_correction` non-negative), `max_window` at
+    /// least the correlative window, fractions in [0, 1],
     /// at least one candidate and one keyframe between optimisations, and the
     /// correlative options.
     ///
     /// ```
     /// let o = glm_slam::LoopOptions { min_fitness: 1.5, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// let o = glm_slam::LoopOptions { pair_tolerance: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "pair_tolerance");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("min_separation", self.min_separation)?;
@@ -232,12 +234,15 @@ impl Default for SlamOptions {
 }
 
 impl SlamOptions {
-    /// Checks every field: keyframe spacing non-negative, σ's positive, and the
+    /// Checks every field: keyframe spacing non-negative, σ's positive (the widening
+    /// σ's non-negative), and the
     /// mapper, loop and graph options.
     ///
     /// ```
     /// let o = glm_slam::SlamOptions { sigma_translation_floor: 0.0, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "sigma_translation_floor");
+    /// let o = glm_slam::SlamOptions { sigma_weak_direction: -1.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "sigma_weak_direction");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         self.mapper.validate().map_err(|e| e.within("mapper"))?;
