@@ -187,7 +187,10 @@ fn main() {
         s.bridges_tried
     );
     let total: f64 = rows.iter().map(|r| r.0).sum();
-    println!("loop s {:.2} optimise s {:.2}", s.loop_seconds, s.optimise_seconds);
+    println!(
+        "loop s {:.2} optimise s {:.2}",
+        s.loop_seconds, s.optimise_seconds
+    );
     println!("sum chi2 truth {total:.0} over {} edges", rows.len());
     rows.sort_by(|a, b| b.0.total_cmp(&a.0));
     println!("chi_truth scan ex ey eth(deg) chi_final hyp fit acc degen iters sx sy sth(deg)");
