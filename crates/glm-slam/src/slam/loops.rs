@@ -247,6 +247,8 @@ impl GraphSlam {
                 match agreeing {
                     Some(i) => {
                         let (j2, k2, z2, c2) = self.held.swap_remove(i);
+                        // Counted as refused when it was held.
+                        self.summary.loops_rejected = self.summary.loops_rejected.saturating_sub(1);
                         self.accept_loop(j2, k2, z2, c2);
                         Ok((z, cov))
                     }
