@@ -27,7 +27,8 @@ pub struct LoopOptions {
     pub candidate_gate: f64,
     /// The verifying search's translation window covers 3σ of the relative pose,
     /// at least the correlative options' window and at most this (metres); keyframes
-    /// farther than that in 3σ are not candidates. Default 8 m.
+    /// farther than that in 3σ are not candidates. Default 16 m (after a failed
+    /// chain step the relative pose's 3σ exceeds 8 m on intel).
     pub max_window: f64,
     /// Candidates below this place-signature similarity ([`crate::PlaceSignature`])
     /// are skipped. Default 0.5.
@@ -62,6 +63,28 @@ pub struct LoopOptions {
     /// … but at once when a loop corrects the estimate by more than this (metres):
     /// later candidates then start from the corrected poses. Default 0.3 m.
     pub optimise_correction: f64,
+    /// A loop is refused when an accepted loop between nodes within this many of
+    /// both its ends gives another relative pose ([`LoopOptions::pair_tolerance`]);
+    /// 0 disables. Default 5.
+    pub pair_window: usize,
+    /// Tolerance of that check: metres (rotation as its arc at 1 m) between the two
+    /// loops' `j_from_k`, growing by a quarter per node of chain between them.
+    /// Default 0.3.
+    pub pair_tolerance: f64,
+    /// A loop correcting the estimate by more than this (metres, rotation as its arc
+    /// at 1 m) is held until a loop between nodes near both its ends agrees
+    /// ([`LoopOptions::pair_window`]); then both enter. Default 1.
+    pub confirm_correction: f64,
+    /// Fitness (both ways) a neighbouring pair needs to confirm such a loop: the
+    /// two keyframes are farther apart than the loop's own. Default 0.4.
+    pub confirm_fitness: f64,
+    /// A keyframe at most this many after a chain step was rejected (the sequential
+    /// edge is only the prior) is verified like a loop against the nodes before the
+    /// gap, until one bridges it; 0 disables. Default 5.
+    pub bridge_keyframes: usize,
+    /// Nodes before the gap tried as references of a bridge (nearest first).
+    /// Default 2.
+    pub bridge_references: usize,
     /// The verifying correlative search; its window is centred on the estimate.
     /// Default: ±2 m, ±45°.
     pub correlative: CorrelativeOptions,
@@ -74,7 +97,7 @@ impl Default for LoopOptions {
             min_separation: 6.0,
             search_radius: 2.0,
             candidate_gate: 9.21,
-            max_window: 8.0,
+            max_window: 16.0,
             min_signature: 0.5,
             place_signature: 1.01,
             max_candidates: 2,
@@ -84,6 +107,12 @@ impl Default for LoopOptions {
             gate: 100.0,
             optimise_every: 10,
             optimise_correction: 0.3,
+            pair_window: 5,
+            pair_tolerance: 0.3,
+            confirm_correction: 1.0,
+            confirm_fitness: 0.4,
+            bridge_keyframes: 5,
+            bridge_references: 2,
             correlative: CorrelativeOptions {
                 window_translation: 2.0,
                 window_rotation: 45f64.to_radians(),
@@ -94,15 +123,17 @@ impl Default for LoopOptions {
 }
 
 impl LoopOptions {
-    /// Checks every field: distances and the gates positive (`min_separation` and
-    /// `optimise_correction` non-negative), `max_window` at least the correlative
-    /// window, fractions in [0, 1],
+    /// Checks every field: distances and the gates positive (`min_separation`,
+    /// `optimise_correction` and `confirm_correction` non-negative), `max_window` at
+    /// least the correlative window, fractions in [0, 1],
     /// at least one candidate and one keyframe between optimisations, and the
     /// correlative options.
     ///
     /// ```
     /// let o = glm_slam::LoopOptions { min_fitness: 1.5, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "min_fitness");
+    /// let o = glm_slam::LoopOptions { pair_tolerance: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "pair_tolerance");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         non_negative("min_separation", self.min_separation)?;
@@ -124,6 +155,9 @@ impl LoopOptions {
         positive("gate", self.gate)?;
         at_least("optimise_every", self.optimise_every, 1)?;
         non_negative("optimise_correction", self.optimise_correction)?;
+        positive("pair_tolerance", self.pair_tolerance)?;
+        non_negative("confirm_correction", self.confirm_correction)?;
+        unit("confirm_fitness", self.confirm_fitness)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))
@@ -160,6 +194,17 @@ pub struct SlamOptions {
     /// the failed steps absorb the loops' corrections: intel's ATE 0.34 → 0.65 m
     /// at 20° or 30°).
     pub sigma_rotation_failed: f64,
+    /// σ of translation added along the unconstrained direction of a degenerate
+    /// step (metres): the matcher's covariance is small there, but the translation
+    /// along it is the prior's (a corridor). Default 0.5 m.
+    pub sigma_weak_direction: f64,
+    /// σ of translation added to a step per unit of missing fitness (metres): a
+    /// step with fitness `f` ([`crate::MapperStep::fitness`]) gets
+    /// `(1 − f) · sigma_translation_unfit` more, so that a step half of whose
+    /// points miss the reference yields to the loops. Default 0.5 m.
+    pub sigma_translation_unfit: f64,
+    /// The same for rotation (radians). Default 5°.
+    pub sigma_rotation_unfit: f64,
     /// Loop closure.
     pub loops: LoopOptions,
     /// The solver.
@@ -179,6 +224,9 @@ impl Default for SlamOptions {
             sigma_rotation_floor: 0.3f64.to_radians(),
             sigma_translation_failed: 0.5,
             sigma_rotation_failed: 10f64.to_radians(),
+            sigma_weak_direction: 0.5,
+            sigma_translation_unfit: 0.5,
+            sigma_rotation_unfit: 5f64.to_radians(),
             loops: LoopOptions::default(),
             graph: GraphOptions::default(),
         }
@@ -186,12 +234,15 @@ impl Default for SlamOptions {
 }
 
 impl SlamOptions {
-    /// Checks every field: keyframe spacing non-negative, σ's positive, and the
+    /// Checks every field: keyframe spacing non-negative, σ's positive (the widening
+    /// σ's non-negative), and the
     /// mapper, loop and graph options.
     ///
     /// ```
     /// let o = glm_slam::SlamOptions { sigma_translation_floor: 0.0, ..Default::default() };
     /// assert_eq!(o.validate().unwrap_err().field, "sigma_translation_floor");
+    /// let o = glm_slam::SlamOptions { sigma_weak_direction: -1.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "sigma_weak_direction");
     /// ```
     pub fn validate(&self) -> Result<(), OptionsError> {
         self.mapper.validate().map_err(|e| e.within("mapper"))?;
@@ -201,6 +252,9 @@ impl SlamOptions {
         positive("sigma_rotation_floor", self.sigma_rotation_floor)?;
         positive("sigma_translation_failed", self.sigma_translation_failed)?;
         positive("sigma_rotation_failed", self.sigma_rotation_failed)?;
+        non_negative("sigma_weak_direction", self.sigma_weak_direction)?;
+        non_negative("sigma_translation_unfit", self.sigma_translation_unfit)?;
+        non_negative("sigma_rotation_unfit", self.sigma_rotation_unfit)?;
         self.loops.validate().map_err(|e| e.within("loops"))?;
         self.graph.validate().map_err(|e| e.within("graph"))
     }

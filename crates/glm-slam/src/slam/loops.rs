@@ -135,6 +135,7 @@ impl GraphSlam {
     /// Searches and verifies loop closures of node `k`; adds the accepted one.
     pub(super) fn close_loops(&mut self, k: usize) -> Vec<LoopAttempt> {
         let o = self.options.loops;
+        self.held.retain(|h| h.1 + o.pair_window >= k);
         let here = self.graph.pose(k);
         let node_path = self.nodes[k].path;
         let three_sigma_max = o.max_window / 3.0;
@@ -221,19 +222,46 @@ impl GraphSlam {
                 continue;
             }
             self.summary.loops_tried += 1;
+            let outcome = outcome.and_then(|(z, cov)| {
+                if self.contradicts_neighbours(j, k, &z) {
+                    Err(LoopRejection::Inconsistent)
+                } else {
+                    Ok((z, cov))
+                }
+            });
+            // A loop that moves the estimate by much enters once a neighbouring
+            // one agrees (held until then).
+            let outcome = outcome.and_then(|(z, cov)| {
+                let guess = self.graph.pose(j).inverse() * here;
+                let (dt, dr) = pose_change(&z, &guess);
+                if o.pair_window == 0 || dt + dr <= o.confirm_correction {
+                    return Ok((z, cov));
+                }
+                if self.confirmed_by_neighbours(j, k, &z) {
+                    return Ok((z, cov));
+                }
+                let agreeing = self
+                    .held
+                    .iter()
+                    .position(|&(j2, k2, z2, _)| self.agree(j, k, &z, j2, k2, &z2) == Some(true));
+                match agreeing {
+                    Some(i) => {
+                        let (j2, k2, z2, c2) = self.held.swap_remove(i);
+                        // Counted as refused when it was held.
+                        self.summary.loops_rejected = self.summary.loops_rejected.saturating_sub(1);
+                        self.accept_loop(j2, k2, z2, c2);
+                        Ok((z, cov))
+                    }
+                    None => {
+                        self.held.push((j, k, z, cov));
+                        Err(LoopRejection::Unconfirmed)
+                    }
+                }
+            });
             match outcome {
                 Ok((z, cov)) => {
                     accepted = true;
-                    self.summary.loops_accepted += 1;
-                    self.pending = true;
-                    let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
-                    let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
-                    self.link(j, k, z, cov);
-                    let guess = self.graph.pose(j).inverse() * here;
-                    let (dt, _) = pose_change(&z, &guess);
-                    if dt > o.optimise_correction {
-                        self.urgent = true;
-                    }
+                    self.accept_loop(j, k, z, cov);
                 }
                 Err(_) => self.summary.loops_rejected += 1,
             }
@@ -244,6 +272,140 @@ impl GraphSlam {
                 outcome: outcome.map(|(z, _)| z),
                 fitness: fit,
             });
+        }
+        out
+    }
+
+    /// Whether the loop `j_from_k = z` disagrees with an accepted loop between
+    /// nodes near both ends (within [`LoopOptions::pair_window`] nodes of each):
+    /// through the short chains at either end, the two must give the same
+    /// `j_from_k` within [`LoopOptions::pair_tolerance`] (metres, plus that per
+    /// node of chain; rotation as its arc at 1 m). A periodic corridor aliases one
+    /// match, rarely two neighbouring ones by the same shift.
+    fn contradicts_neighbours(&self, j: usize, k: usize, z: &Pose2) -> bool {
+        self.accepted_loops
+            .iter()
+            .any(|&(j2, k2, z2)| self.agree(j, k, z, j2, k2, &z2) == Some(false))
+    }
+
+    /// Whether the loop `j_from_k = z` also places the current keyframe's
+    /// predecessors: some node within [`LoopOptions::pair_window`] before `k` (and
+    /// more than one keyframe away), put by the chain and the loop against `j` and
+    /// refined by the mapper's matcher, fits both ways by
+    /// [`LoopOptions::confirm_fitness`] and stays within [`LoopOptions::pair_tolerance`].
+    fn confirmed_by_neighbours(&self, j: usize, k: usize, z: &Pose2) -> bool {
+        let o = &self.options.loops;
+        let d = self.options.mapper.hypotheses.fitness_distance;
+        let t = self.mapper.trajectory();
+        let at = |n: usize| t[self.nodes[n].scan_index];
+        let (reference, current) = (at(j), at(k));
+        let near_j = j.saturating_sub(2)..(j + 3).min(k);
+        let pairs: Vec<(usize, usize)> = (k.saturating_sub(o.pair_window)..k.saturating_sub(1))
+            .rev()
+            .flat_map(|m| near_j.clone().map(move |i| (i, m)))
+            .filter(|&(i, m)| i != m)
+            .collect();
+        pairs.par_iter().any(|&(i, m)| {
+            let (rj, rm) = (&self.nodes[i].keyframe, &self.nodes[m].keyframe);
+            let guess = at(i).inverse() * reference * *z * (current.inverse() * at(m));
+            let Ok(a) = self.mapper.matcher().align(rj, rm, guess) else {
+                return false;
+            };
+            let (dt, dr) = pose_change(&a.pose, &guess);
+            let fit = fitness(rj, rm, &a.pose, d).min(fitness(rm, rj, &a.pose.inverse(), d));
+            dt + dr <= o.pair_tolerance && fit >= o.confirm_fitness
+        })
+    }
+
+    /// Whether the loops `j_from_k = z` and `j2_from_k2 = z2` agree, when their ends
+    /// are near ([`LoopOptions::pair_window`]; `None` otherwise).
+    fn agree(
+        &self,
+        j: usize,
+        k: usize,
+        z: &Pose2,
+        j2: usize,
+        k2: usize,
+        z2: &Pose2,
+    ) -> Option<bool> {
+        let o = &self.options.loops;
+        let (dj, dk) = (j.abs_diff(j2), k.abs_diff(k2));
+        if dj > o.pair_window || dk > o.pair_window || (dj == 0 && dk == 0) {
+            return None;
+        }
+        // The chain's own short stretches (the graph's may already be bent by one
+        // of the two).
+        let chain = |a: usize, b: usize| {
+            let t = self.mapper.trajectory();
+            t[self.nodes[a].scan_index].inverse() * t[self.nodes[b].scan_index]
+        };
+        let predicted = chain(j, j2) * *z2 * chain(k2, k);
+        let (dt, dr) = pose_change(z, &predicted);
+        Some(dt + dr <= o.pair_tolerance * (1.0 + 0.25 * (dj + dk) as f64))
+    }
+
+    /// Adds the verified loop `j_from_k = z` (covariance `cov`) to the graph.
+    fn accept_loop(&mut self, j: usize, k: usize, z: Pose2, cov: Matrix3<f64>) {
+        self.summary.loops_accepted += 1;
+        self.pending = true;
+        let info = information(&edge_frame(&cov, &z)).unwrap_or_else(Matrix3::identity);
+        let _ = self.graph.add_edge(j, k, z, info, EdgeKind::Loop);
+        self.link(j, k, z, cov);
+        self.accepted_loops.push((j, k, z));
+        let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
+        let (dt, _) = pose_change(&z, &guess);
+        if dt > self.options.loops.optimise_correction {
+            self.urgent = true;
+        }
+    }
+
+    /// Bridges a failed chain step: while node `k` is at most
+    /// [`LoopOptions::bridge_keyframes`] after the last node whose sequential edge
+    /// holds a rejected step, and that gap is not bridged yet, `k` is verified like a
+    /// loop against the [`LoopOptions::bridge_references`] nodes before the gap (the
+    /// window covering the failed step's σ); the first accepted one bridges it.
+    pub(super) fn bridge(&mut self, k: usize) -> Vec<LoopAttempt> {
+        let o = self.options.loops;
+        let Some(f) = self.gap else {
+            return Vec::new();
+        };
+        if k >= f + o.bridge_keyframes {
+            self.gap = None;
+            return Vec::new();
+        }
+        let three_sigma_max = o.max_window / 3.0;
+        let projection = self.projection(k, 2.0 * three_sigma_max * three_sigma_max);
+        let here = self.graph.pose(k);
+        let picked: Vec<(usize, Matrix3<f64>)> = (f.saturating_sub(o.bridge_references)..f)
+            .rev()
+            .filter_map(|j| {
+                let k_from_j = here.inverse() * self.graph.pose(j);
+                projection[j].map(|c| (j, inverse_covariance(&k_from_j, &c)))
+            })
+            .collect();
+        let verified: Vec<_> = picked
+            .par_iter()
+            .map(|(j, c)| self.verify(*j, k, c))
+            .collect();
+        let mut out = Vec::new();
+        for ((j, _), (outcome, fit)) in picked.into_iter().zip(verified) {
+            self.summary.bridges_tried += 1;
+            if let Ok((z, cov)) = outcome {
+                self.summary.bridges_accepted += 1;
+                self.accept_loop(j, k, z, cov);
+                self.gap = None;
+            }
+            let signature = self.nodes[k].signature.similarity(&self.nodes[j].signature);
+            out.push(LoopAttempt {
+                reference: j,
+                current: k,
+                signature,
+                outcome: outcome.map(|(z, _)| z),
+                fitness: fit,
+            });
+            if self.gap.is_none() {
+                break;
+            }
         }
         out
     }
