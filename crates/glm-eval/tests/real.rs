@@ -159,41 +159,37 @@ fn every_extractor_keeps_the_map_invariants() {
     scans.extend(sampled_log_scans(15));
     let mut map = LineMap::new();
     let mut failures = Vec::new();
-    // Every registered extractor, and WSAC and WSAC-GE under a per-scan sensor model.
-    let sensor = glm_extract::SensorModel::RangeScaled {
-        sigma0: 0.01,
-        per_metre: 0.004,
-        gap_beams: 3.0,
-    };
+    // Every registered extractor, and WSAC and WSAC-GE under a per-scan sensor model
+    // and growing their segments over free in-band readings.
     let mut all: Vec<(String, Box<dyn glm_extract::Extractor>)> = names()
         .iter()
         .map(|&n| (n.to_string(), extractor(n).unwrap()))
         .collect();
-    let mut w = glm_extract::WsacOptions::default();
-    w.common.sensor = sensor;
-    all.push((
-        "wsac (range-scaled)".into(),
-        Box::new(glm_extract::Wsac::new(w).unwrap()),
-    ));
-    let mut g = glm_extract::WsacGeOptions::default();
-    g.common.sensor = sensor;
-    all.push((
-        "wsac-ge (range-scaled)".into(),
-        Box::new(glm_extract::WsacGe::new(g).unwrap()),
-    ));
-    // And both growing their segments over free in-band readings.
-    let mut w = glm_extract::WsacOptions::default();
-    w.common.grow_ends = true;
-    all.push((
-        "wsac (grow ends)".into(),
-        Box::new(glm_extract::Wsac::new(w).unwrap()),
-    ));
-    let mut g = glm_extract::WsacGeOptions::default();
-    g.common.grow_ends = true;
-    all.push((
-        "wsac-ge (grow ends)".into(),
-        Box::new(glm_extract::WsacGe::new(g).unwrap()),
-    ));
+    type SetCommon = fn(&mut glm_extract::WsacCommon);
+    let variants: [(&str, SetCommon); 2] = [
+        ("range-scaled", |c| {
+            c.sensor = glm_extract::SensorModel::RangeScaled {
+                sigma0: 0.01,
+                per_metre: 0.004,
+                gap_beams: 3.0,
+            }
+        }),
+        ("grow ends", |c| c.grow_ends = true),
+    ];
+    for (what, set) in variants {
+        let mut w = glm_extract::WsacOptions::default();
+        set(&mut w.common);
+        all.push((
+            format!("wsac ({what})"),
+            Box::new(glm_extract::Wsac::new(w).unwrap()),
+        ));
+        let mut g = glm_extract::WsacGeOptions::default();
+        set(&mut g.common);
+        all.push((
+            format!("wsac-ge ({what})"),
+            Box::new(glm_extract::WsacGe::new(g).unwrap()),
+        ));
+    }
     for (name, ex) in &all {
         let name = name.as_str();
         for (log, k, scan) in &scans {
