@@ -2,12 +2,19 @@
 //! [`GraphSlam`] over a dataset without odometry, with and without loop closure;
 //! ATE after the best SE(2) alignment against the reference poses; the fused line
 //! map's size beside the chain's; on simulated data the fused lines against the true
-//! walls (|Δr| at each line's midpoint, |Δα|) with their predicted σ.
+//! walls (|Δr| at each line's midpoint, |Δα|) with their predicted σ; and the
+//! joint refinement of the poses and the map lines ([`glm_slam::refine_with_lines`])
+//! with its ATE and, on simulated data, its lines against the walls, both after the
+//! trajectory's SE(2) alignment and in the first keyframe's frame (the frame of the
+//! covariances, where the predicted σ are checked).
 use crate::slam::SlamDataset;
 use crate::{EvalError, LabelledWall};
 use glm_fit::{Point2, Pose2, wrap_angle};
 use glm_io::SvgFigure;
-use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, SlamOptions, align_se2, ate, matcher};
+use glm_slam::{
+    FusedLineMap, FusedOptions, GraphSlam, LandmarkOptions, SlamOptions, align_se2, ate, matcher,
+    refine_with_lines,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -32,6 +39,13 @@ pub struct LineAccuracy {
     pub rms_da_deg: f64,
     /// RMS of the predicted σ of Δα, degrees.
     pub rms_predicted_da_deg: f64,
+    /// RMS of Δr / σ̂(Δr) over the matched lines: 1 when the predicted σ describe
+    /// the errors (a line-by-line check, unlike the ratio of the two RMS above).
+    #[serde(default)]
+    pub rms_normalised_dr: f64,
+    /// RMS of Δα / σ̂(Δα).
+    #[serde(default)]
+    pub rms_normalised_da: f64,
 }
 
 /// One dataset's global SLAM figures (`slam-global.json` of `glm-eval slam`).
@@ -77,6 +91,27 @@ pub struct GlobalRow {
     pub extract_seconds: f64,
     /// The fused lines against the true walls (simulated data).
     pub lines: Option<LineAccuracy>,
+    /// ATE after the joint refinement of poses and map lines
+    /// ([`glm_slam::refine_with_lines`]), metres.
+    #[serde(default)]
+    pub ate_joint_m: Option<f64>,
+    /// Landmarks (map lines seen by two keyframes or more) of the joint refinement.
+    #[serde(default)]
+    pub joint_landmarks: usize,
+    /// Its observations, and of which the kernel down-weighted.
+    #[serde(default)]
+    pub joint_observations: (usize, usize),
+    /// Wall time of the joint refinement, seconds.
+    #[serde(default)]
+    pub joint_seconds: f64,
+    /// The jointly refined lines against the true walls (simulated data), after the
+    /// trajectory's SE(2) alignment.
+    #[serde(default)]
+    pub lines_joint: Option<LineAccuracy>,
+    /// The same with the first keyframe on its true pose, the frame of the lines'
+    /// covariances (the check of their predicted σ).
+    #[serde(default)]
+    pub lines_joint_first: Option<LineAccuracy>,
 }
 
 /// What [`run_global`] returns besides the row.
@@ -135,7 +170,18 @@ pub fn run_global(
     let chain = slam.chain_trajectory().to_vec();
     let chain_map = fuse(&slam, &chain)?;
     let s = slam.summary();
-    let lines = walls.and_then(|w| line_accuracy(&fused, &traj, &d.truth, w));
+    let lines = walls.and_then(|w| line_accuracy(&fused, &traj, &d.truth, w, Frame::Aligned));
+    let t1 = Instant::now();
+    let kf_lines: Vec<&glm_extract::LineMap> = slam.keyframes().map(|(_, _, _, l)| l).collect();
+    let joint = refine_with_lines(slam.graph(), &kf_lines, &LandmarkOptions::default()).ok();
+    let joint_seconds = t1.elapsed().as_secs_f64();
+    let joint_traj = joint.as_ref().map(|j| slam.trajectory_on(&j.poses));
+    let joint_accuracy = |frame| match (&joint, &joint_traj, walls) {
+        (Some(j), Some(t), Some(w)) => line_accuracy(&j.map, t, &d.truth, w, frame),
+        _ => None,
+    };
+    let lines_joint = joint_accuracy(Frame::Aligned);
+    let lines_joint_first = joint_accuracy(Frame::FirstKeyframe);
     let row = GlobalRow {
         dataset: d.name.clone(),
         matcher: matcher_name.to_string(),
@@ -156,21 +202,45 @@ pub fn run_global(
         seconds,
         extract_seconds: d.extract_mean_ms * d.scans.len() as f64 / 1e3,
         lines,
+        ate_joint_m: joint_traj.as_ref().and_then(|t| ate(t, &d.truth)),
+        joint_landmarks: joint.as_ref().map_or(0, |j| j.landmarks),
+        joint_observations: joint
+            .as_ref()
+            .map_or((0, 0), |j| (j.observations, j.observations_down_weighted)),
+        joint_seconds,
+        lines_joint,
+        lines_joint_first,
     };
     Ok((row, GlobalRun { slam, fused }))
 }
 
-/// The confirmed fused lines (moved into the truth's frame by the trajectory's
-/// SE(2) alignment) against the walls.
+/// How the estimate is put in the truth's frame before its lines are compared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Frame {
+    /// The trajectory's best SE(2) alignment (as the ATE).
+    Aligned,
+    /// The first pose on the true first pose: the frame of the covariances (the
+    /// solvers hold the first keyframe fixed), so the predicted σ describe errors
+    /// measured there.
+    FirstKeyframe,
+}
+
+/// The confirmed fused lines (moved into the truth's frame, see [`Frame`]) against
+/// the walls.
 fn line_accuracy(
     fused: &FusedLineMap,
     traj: &[Pose2],
     truth: &[Pose2],
     walls: &[LabelledWall],
+    frame: Frame,
 ) -> Option<LineAccuracy> {
-    let truth_from_est = align_se2(traj, truth)?;
+    let truth_from_est = match frame {
+        Frame::Aligned => align_se2(traj, truth)?,
+        Frame::FirstKeyframe => *truth.first()? * traj.first()?.inverse(),
+    };
     let (mut n, mut confirmed) = (0usize, 0usize);
     let (mut sdr, mut sda, mut sdr2, mut sda2, mut pdr2, mut pda2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut zdr2, mut zda2) = (0.0, 0.0);
     for l in fused.confirmed() {
         confirmed += 1;
         let seg = l.segment.transformed(&truth_from_est);
@@ -204,8 +274,11 @@ fn line_accuracy(
         let m_est = l.segment.midpoint();
         let t = -m_est.x * l.line.alpha().sin() + m_est.y * l.line.alpha().cos();
         let c = l.covariance;
-        pdr2 += t * t * c[(0, 0)] - 2.0 * t * c[(0, 1)] + c[(1, 1)];
+        let var_dr = t * t * c[(0, 0)] - 2.0 * t * c[(0, 1)] + c[(1, 1)];
+        pdr2 += var_dr;
         pda2 += c[(0, 0)];
+        zdr2 += dr * dr / var_dr.max(1e-300);
+        zda2 += da * da / c[(0, 0)].max(1e-300);
     }
     if n == 0 {
         return None;
@@ -220,6 +293,8 @@ fn line_accuracy(
         rms_predicted_dr_mm: 1e3 * (pdr2 / k).sqrt(),
         rms_da_deg: (sda2 / k).sqrt().to_degrees(),
         rms_predicted_da_deg: (pda2 / k).sqrt().to_degrees(),
+        rms_normalised_dr: (zdr2 / k).sqrt(),
+        rms_normalised_da: (zda2 / k).sqrt(),
     })
 }
 

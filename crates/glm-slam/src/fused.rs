@@ -86,6 +86,9 @@ pub struct FusedLine {
     pub support: usize,
     /// Seen by one keyframe only.
     pub spurious: bool,
+    /// The observations it fused: (the ordinal of the [`FusedLineMap::add`] call,
+    /// counting from 0, the entry's index in that call's line map).
+    pub members: Vec<(usize, usize)>,
     /// Information `Λ` and vector `η` about `(α − alpha0, r)`.
     info: Matrix2,
     eta: Vector2,
@@ -125,6 +128,8 @@ pub struct FusedLine {
 pub struct FusedLineMap {
     options: FusedOptions,
     lines: Vec<FusedLine>,
+    /// Keyframes added so far.
+    added: usize,
 }
 
 impl FusedLineMap {
@@ -134,6 +139,7 @@ impl FusedLineMap {
         Ok(FusedLineMap {
             options,
             lines: Vec::new(),
+            added: 0,
         })
     }
 
@@ -174,7 +180,9 @@ impl FusedLineMap {
             o.pose_sigma_rotation.powi(2),
         ));
         let pose_covariance = pose_covariance.unwrap_or(&default_pose);
-        for ml in lines.lines() {
+        let keyframe = self.added;
+        self.added += 1;
+        for (k, ml) in lines.lines().iter().enumerate() {
             if ml.n_points() < o.min_points || !ml.line.is_finite() {
                 continue;
             }
@@ -203,11 +211,19 @@ impl FusedLineMap {
             let Some(info) = cov.try_inverse() else {
                 continue;
             };
-            self.fuse(line, seg, info, pose_part, ml.n_points());
+            self.fuse(line, seg, info, pose_part, ml.n_points(), (keyframe, k));
         }
     }
 
-    fn fuse(&mut self, line: Line, seg: Segment, info: Matrix2, pose_part: Matrix2, n: usize) {
+    fn fuse(
+        &mut self,
+        line: Line,
+        seg: Segment,
+        info: Matrix2,
+        pose_part: Matrix2,
+        n: usize,
+        member: (usize, usize),
+    ) {
         let o = self.options;
         let mid = seg.midpoint();
         let mut best: Option<(usize, f64)> = None;
@@ -267,6 +283,7 @@ impl FusedLineMap {
                 m.observations += 1;
                 m.support += n;
                 m.spurious = false;
+                m.members.push(member);
             }
             None => {
                 let cov = info.try_inverse().unwrap_or(Matrix2::identity()) + pose_part;
@@ -279,6 +296,7 @@ impl FusedLineMap {
                     observations: 1,
                     support: n,
                     spurious: true,
+                    members: vec![member],
                     info,
                     eta: info * Vector2::new(0.0, line.r()),
                     alpha0: line.alpha(),
@@ -288,6 +306,42 @@ impl FusedLineMap {
                     pose_weight: w,
                 });
             }
+        }
+    }
+
+    /// Replaces line `i`'s estimate by `(alpha, r)` with `covariance` (of those
+    /// parameters; e.g. a joint solution's, [`crate::refine_with_lines`]); its extent
+    /// is re-projected onto the new line. Later observations fuse into the new
+    /// estimate. An index out of range or a non-finite estimate changes nothing.
+    pub fn set_estimate(&mut self, i: usize, alpha: f64, r: f64, covariance: Matrix2) {
+        let Some(m) = self.lines.get_mut(i) else {
+            return;
+        };
+        if !(alpha.is_finite() && r.is_finite()) || covariance.iter().any(|v| !v.is_finite()) {
+            return;
+        }
+        let line = Line::new(alpha, r);
+        // `Line::new` may normalise to (α ± π, −r): flip the covariance with it.
+        let cov = if (r < 0.0) == (line.r() < 0.0) {
+            covariance
+        } else {
+            flip_cov(&covariance)
+        };
+        let old = m.segment;
+        let (lo, hi) = old.interval_on(&line);
+        m.line = line;
+        m.covariance = cov;
+        m.lo = lo.min(hi);
+        m.hi = lo.max(hi);
+        m.segment = Segment::new(line, line.point_at(m.lo), line.point_at(m.hi));
+        // The information form restarts from the new estimate.
+        let (za, zr, flip) = aligned(&line, m.alpha0);
+        if let Some(info) = cov.try_inverse() {
+            let info = if flip { flip_cov(&info) } else { info };
+            m.info = info;
+            m.eta = info * Vector2::new(za - m.alpha0, zr);
+            m.pose_sum = Matrix2::zeros();
+            m.pose_weight = 0.0;
         }
     }
 

@@ -176,7 +176,11 @@ pub struct PoseGraph {
 }
 
 /// The error of an edge and its Jacobians with respect to the two poses.
-fn linearise(xi: &Pose2, xj: &Pose2, z: &Pose2) -> (Vector3<f64>, Matrix3<f64>, Matrix3<f64>) {
+pub(crate) fn linearise(
+    xi: &Pose2,
+    xj: &Pose2,
+    z: &Pose2,
+) -> (Vector3<f64>, Matrix3<f64>, Matrix3<f64>) {
     let (si, ci) = xi.theta().sin_cos();
     let (sz, cz) = z.theta().sin_cos();
     let (dx, dy) = (xj.x() - xi.x(), xj.y() - xi.y());
@@ -211,7 +215,7 @@ fn linearise(xi: &Pose2, xj: &Pose2, z: &Pose2) -> (Vector3<f64>, Matrix3<f64>, 
 }
 
 /// The DCS cost and IRLS weight of `chi2` at `phi`.
-fn kernel(chi2: f64, phi: f64) -> (f64, f64) {
+pub(crate) fn kernel(chi2: f64, phi: f64) -> (f64, f64) {
     if chi2 <= phi {
         (chi2, 1.0)
     } else {

@@ -99,6 +99,7 @@ mod graph;
 mod hypotheses;
 mod icp;
 mod keyframe;
+mod landmarks;
 mod lines;
 mod mapper;
 mod matcher;
@@ -125,6 +126,7 @@ pub use hypotheses::{
 };
 pub use icp::{Icp, IcpOptions};
 pub use keyframe::{Keyframe, KeyframeOptions, NO_LINE};
+pub use landmarks::{LandmarkOptions, LandmarkRefinement, refine_with_lines};
 pub use lines::{LineHypothesis, LineInitOptions, LinesThen, line_hypotheses};
 pub use mapper::{GlobalLine, Mapper, MapperOptions, MapperStep, MotionModel};
 pub use matcher::{Alignment, LocalOptions, ScanMatcher};

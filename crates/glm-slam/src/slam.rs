@@ -429,9 +429,23 @@ impl GraphSlam {
     /// The estimated `world_from_scan` of every scan added (the graph's keyframe
     /// poses, other scans rigidly attached to their keyframe).
     pub fn trajectory(&self) -> Vec<Pose2> {
+        self.trajectory_on(self.graph.poses())
+    }
+
+    /// The `world_from_scan` of every scan added, its keyframe placed at
+    /// `world_from_keyframe[node]` (e.g. [`crate::refine_with_lines`]'s poses).
+    /// A slice shorter than the graph leaves the missing keyframes' scans at their
+    /// graph poses.
+    pub fn trajectory_on(&self, world_from_keyframe: &[Pose2]) -> Vec<Pose2> {
         self.scans
             .iter()
-            .map(|(n, rel)| self.graph.pose(*n) * *rel)
+            .map(|(n, rel)| {
+                world_from_keyframe
+                    .get(*n)
+                    .copied()
+                    .unwrap_or(self.graph.pose(*n))
+                    * *rel
+            })
             .collect()
     }
 

@@ -98,6 +98,40 @@ fn html_section(rows: &[GlobalRow]) -> String {
     }
     h.push_str("</table>\n");
     for r in rows {
+        let _ = writeln!(
+            h,
+            "<p>{}: joint refinement of poses and map lines: ATE {}, {} landmarks, {} \
+             observations ({} down-weighted), {:.2} s.</p>",
+            glm_io::svg_escape(&r.dataset),
+            m(r.ate_joint_m),
+            r.joint_landmarks,
+            r.joint_observations.0,
+            r.joint_observations.1,
+            r.joint_seconds
+        );
+        for (what, acc) in [
+            ("joint lines, SE(2)-aligned", &r.lines_joint),
+            ("joint lines, first keyframe's frame", &r.lines_joint_first),
+        ] {
+            let Some(a) = acc else { continue };
+            let _ = writeln!(
+                h,
+                "<p>{}, {what}: {} of {} lines matched to walls; mean |Δr| {:.2} mm, mean \
+                 |Δα| {:.3}°; RMS Δr {:.2} mm (predicted σ {:.2} mm), RMS Δα {:.3}° \
+                 (predicted {:.3}°); RMS of Δ/σ̂ {:.2} (r), {:.2} (α).</p>",
+                glm_io::svg_escape(&r.dataset),
+                a.matched,
+                a.confirmed,
+                a.mean_abs_dr_mm,
+                a.mean_abs_da_deg,
+                a.rms_dr_mm,
+                a.rms_predicted_dr_mm,
+                a.rms_da_deg,
+                a.rms_predicted_da_deg,
+                a.rms_normalised_dr,
+                a.rms_normalised_da
+            );
+        }
         if let Some(a) = &r.lines {
             let _ = writeln!(
                 h,
@@ -192,6 +226,33 @@ pub fn print(rows: &[GlobalRow]) {
             "  loops wrong (> 0.2 m or 2°): {}; refused: {:?}",
             r.loops_wrong, r.rejections
         );
+        println!(
+            "  joint poses + lines: ATE {} m, {} landmarks, {} observations ({} down-weighted), {:.2} s",
+            m(r.ate_joint_m),
+            r.joint_landmarks,
+            r.joint_observations.0,
+            r.joint_observations.1,
+            r.joint_seconds
+        );
+        for (what, acc) in [
+            ("joint lines vs walls", &r.lines_joint),
+            ("  in the first keyframe's frame", &r.lines_joint_first),
+        ] {
+            let Some(a) = acc else { continue };
+            println!(
+                "  {what}: {} matched of {}; mean |Δr| {:.2} mm, |Δα| {:.3}°; RMS Δr {:.2} mm (σ̂ {:.2}), Δα {:.3}° (σ̂ {:.3}); RMS Δ/σ̂ {:.2} (r), {:.2} (α)",
+                a.matched,
+                a.confirmed,
+                a.mean_abs_dr_mm,
+                a.mean_abs_da_deg,
+                a.rms_dr_mm,
+                a.rms_predicted_dr_mm,
+                a.rms_da_deg,
+                a.rms_predicted_da_deg,
+                a.rms_normalised_dr,
+                a.rms_normalised_da
+            );
+        }
         if let Some(a) = &r.lines {
             println!(
                 "  fused lines vs walls: {} matched of {}; mean |Δr| {:.2} mm, |Δα| {:.3}°; RMS Δr {:.2} mm (σ̂ {:.2}), Δα {:.3}° (σ̂ {:.3})",
