@@ -8,11 +8,17 @@ pub use crate::correlative_options::CorrelativeOptions;
 use crate::matcher::{assess, check_inputs, nearest_pairs};
 use crate::options::OptionsError;
 use crate::{Alignment, Keyframe, MatchError, ScanMatcher};
+use bnb::{Candidate, Node, Tree, score};
 use glm_fit::Pose2;
 use nalgebra::{Matrix3, Vector3};
-use std::cmp::Ordering;
+use raster::Raster;
 use std::collections::BinaryHeap;
 use std::sync::Mutex;
+
+mod bnb;
+mod raster;
+#[cfg(test)]
+mod tests;
 
 /// The best pose of a correlative search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,8 +48,8 @@ pub struct CorrelativeMatch {
 pub struct Correlative {
     /// The options.
     pub options: CorrelativeOptions,
-    /// Buffers reused across alignments (a concurrent call allocates its own).
-    scratch: Mutex<Scratch>,
+    /// Buffers reused across alignments, one per concurrent call.
+    scratch: Mutex<Vec<Scratch>>,
 }
 
 impl Default for Correlative {
@@ -75,90 +81,6 @@ struct Scratch {
     ranges: Vec<f64>,
 }
 
-#[derive(Debug, Clone, Copy, Default)]
-struct Candidate {
-    k: i32,
-    dx: i32,
-    dy: i32,
-    score: u32,
-}
-
-/// A node of the branch and bound: a block of 2^level × 2^level translations at
-/// one rotation, with an upper bound of its scores (exact at level 0). Ordered by
-/// bound, then finer level, then nearer the guess, then indices (deterministic).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Node {
-    score: u32,
-    level: u8,
-    near: u32,
-    k: i32,
-    dx: i32,
-    dy: i32,
-}
-
-impl Node {
-    fn new(c: Candidate, level: usize, near: u32) -> Node {
-        Node {
-            score: c.score,
-            level: level as u8,
-            near,
-            k: c.k,
-            dx: c.dx,
-            dy: c.dy,
-        }
-    }
-
-    fn candidate(&self) -> Candidate {
-        Candidate {
-            k: self.k,
-            dx: self.dx,
-            dy: self.dy,
-            score: self.score,
-        }
-    }
-}
-
-impl Ord for Node {
-    fn cmp(&self, o: &Node) -> Ordering {
-        self.score
-            .cmp(&o.score)
-            .then(o.level.cmp(&self.level))
-            .then(o.near.cmp(&self.near))
-            .then(o.k.cmp(&self.k))
-            .then(o.dx.cmp(&self.dx))
-            .then(o.dy.cmp(&self.dy))
-    }
-}
-
-impl PartialOrd for Node {
-    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-/// The raster geometry: origin of cell (0, 0)'s lower corner and size.
-#[derive(Debug, Clone, Copy)]
-struct Raster {
-    ox: f64,
-    oy: f64,
-    w: usize,
-    h: usize,
-    /// Zero margin of the padded levels on every side (cells).
-    margin: usize,
-}
-
-impl Raster {
-    /// Row length of the padded levels.
-    fn stride(&self) -> usize {
-        self.w + 2 * self.margin
-    }
-
-    /// Index offset in the padded levels of a shift by (dx, dy) cells.
-    fn offset(&self, dx: i32, dy: i32) -> isize {
-        dy as isize * self.stride() as isize + dx as isize
-    }
-}
-
 impl Correlative {
     /// A correlative matcher, after [`CorrelativeOptions::validate`].
     ///
@@ -175,7 +97,7 @@ impl Correlative {
     pub(crate) fn build(options: CorrelativeOptions) -> Correlative {
         Correlative {
             options,
-            scratch: Mutex::new(Scratch::default()),
+            scratch: Mutex::new(Vec::new()),
         }
     }
 
@@ -202,10 +124,13 @@ impl Correlative {
         initial: Pose2,
     ) -> Result<CorrelativeMatch, MatchError> {
         check_inputs(reference, current, &initial, &self.options.local)?;
-        match self.scratch.try_lock() {
-            Ok(mut s) => self.search_with(reference, current, initial, &mut s),
-            Err(_) => self.search_with(reference, current, initial, &mut Scratch::default()),
+        let pooled = self.scratch.lock().ok().and_then(|mut p| p.pop());
+        let mut s = pooled.unwrap_or_default();
+        let found = self.search_with(reference, current, initial, &mut s, Bnb::Pruned);
+        if let Ok(mut p) = self.scratch.lock() {
+            p.push(s);
         }
+        found
     }
 
     fn search_with(
@@ -214,6 +139,7 @@ impl Correlative {
         current: &Keyframe,
         initial: Pose2,
         s: &mut Scratch,
+        bnb: Bnb,
     ) -> Result<CorrelativeMatch, MatchError> {
         let o = &self.options;
         let res = o.resolution;
@@ -285,63 +211,22 @@ impl Correlative {
             }
         }
         let top_level = o.depth - 1;
-        let block = 1i32 << top_level;
-        s.top.clear();
-        for k in 0..nk as i32 {
-            let mut dx = -wmax;
-            while dx <= wmax {
-                let mut dy = -wmax;
-                while dy <= wmax {
-                    let score = score(
-                        &s.padded[top_level],
-                        cells_of(s, k, n),
-                        raster.offset(dx, dy),
-                    );
-                    s.top.push(Candidate { k, dx, dy, score });
-                    dy += block;
-                }
-                dx += block;
-            }
-        }
-        // Best-first branch and bound: the node with the highest bound is expanded
-        // next, so the first exact (level-0) node popped is the optimum and only
-        // nodes bounding above it are ever expanded. Scores are sums of u8 field
-        // values: the threshold in the same units.
+        // Scores are sums of u8 field values: the threshold in the same units.
         let min = (o.min_score * 255.0 * n as f64).ceil() as u32;
-        let near = |k: i32, dx: i32, dy: i32| ((k - kmax).abs() + dx.abs() + dy.abs()) as u32;
-        let heap = &mut s.heap;
-        heap.clear();
-        for c in s.top.iter().filter(|c| c.score >= min) {
-            heap.push(Node::new(*c, top_level, near(c.k, c.dx, c.dy)));
-        }
-        let mut best = None;
-        while let Some(node) = heap.pop() {
-            let c = node.candidate();
-            if node.level == 0 {
-                best = Some(c);
-                break;
-            }
-            let h = node.level as usize;
-            let half = 1i32 << (h - 1);
-            let cells = &s.cells[c.k as usize * n..(c.k as usize + 1) * n];
-            for dx in [c.dx, c.dx + half] {
-                for dy in [c.dy, c.dy + half] {
-                    if dx > wmax || dy > wmax {
-                        continue;
-                    }
-                    let sc = score(&s.padded[h - 1], cells, raster.offset(dx, dy));
-                    if sc >= min {
-                        let kid = Candidate {
-                            k: c.k,
-                            dx,
-                            dy,
-                            score: sc,
-                        };
-                        heap.push(Node::new(kid, h - 1, near(c.k, dx, dy)));
-                    }
-                }
-            }
-        }
+        let tree = Tree {
+            levels: &s.padded,
+            cells: &s.cells,
+            n,
+            kmax,
+            wmax,
+            raster: &raster,
+        };
+        tree.top(top_level, &mut s.top);
+        let best = match bnb {
+            Bnb::Pruned => tree.best(&s.top, top_level, min, &mut s.heap),
+            #[cfg(test)]
+            Bnb::Unpruned => tree.best_unpruned(&s.top, top_level, min),
+        };
         let Some(best) = best else {
             return Err(no_match);
         };
@@ -405,122 +290,6 @@ impl Correlative {
         cov[(2, 2)] += step * step / 12.0;
         cov
     }
-
-    /// The likelihood field of the reference points within range and its max-pooled
-    /// pyramid, copied into `s.padded` with `margin` zero cells on every side; `None`
-    /// without such points.
-    fn rasterise(&self, reference: &Keyframe, s: &mut Scratch, margin: usize) -> Option<Raster> {
-        let o = &self.options;
-        let res = o.resolution;
-        let r2 = o.max_range * o.max_range;
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        let mut any = false;
-        for (&x, &y) in reference.x().iter().zip(reference.y()) {
-            if x * x + y * y <= r2 {
-                any = true;
-                x0 = x0.min(x);
-                y0 = y0.min(y);
-                x1 = x1.max(x);
-                y1 = y1.max(y);
-            }
-        }
-        if !any {
-            return None;
-        }
-        let radius = (3.0 * o.sigma / res).ceil() as i64;
-        // Zero cells below the data: a top-level block starting left of the raster
-        // holds no data.
-        let pad = (1i64 << (o.depth - 1)) + radius + 1;
-        let ox = x0 - pad as f64 * res;
-        let oy = y0 - pad as f64 * res;
-        let w = ((x1 - x0) / res).ceil() as usize + (pad + radius + 2) as usize;
-        let h = ((y1 - y0) / res).ceil() as usize + (pad + radius + 2) as usize;
-        let raster = Raster {
-            ox,
-            oy,
-            w,
-            h,
-            margin,
-        };
-        s.levels.resize_with(o.depth, Vec::new);
-        let base = &mut s.levels[0];
-        base.clear();
-        base.resize(w * h, 0);
-        let inv = -0.5 / (o.sigma * o.sigma);
-        // exp(−(cx² + cy²)/2σ²) = exp(−cx²/2σ²) · exp(−cy²/2σ²): one row and one
-        // column of factors per point.
-        let side = (2 * radius + 1) as usize;
-        let (mut fx, mut fy) = ([0.0f64; 64], [0.0f64; 64]);
-        let side = side.min(64);
-        for (&x, &y) in reference.x().iter().zip(reference.y()) {
-            if x * x + y * y > r2 {
-                continue;
-            }
-            let ci = floor_i32((x - ox) / res) as i64 - radius;
-            let cj = floor_i32((y - oy) / res) as i64 - radius;
-            for t in 0..side {
-                let cx = ox + ((ci + t as i64) as f64 + 0.5) * res - x;
-                let cy = oy + ((cj + t as i64) as f64 + 0.5) * res - y;
-                fx[t] = (cx * cx * inv).exp();
-                fy[t] = 255.0 * (cy * cy * inv).exp();
-            }
-            for (tj, &gy) in fy[..side].iter().enumerate() {
-                let j = cj + tj as i64;
-                if j < 0 || j >= h as i64 {
-                    continue;
-                }
-                let row = j as usize * w;
-                for (ti, &gx) in fx[..side].iter().enumerate() {
-                    let i = ci + ti as i64;
-                    if i < 0 || i >= w as i64 {
-                        continue;
-                    }
-                    let v = (gx * gy + 0.5) as u8;
-                    let cell = &mut base[row + i as usize];
-                    *cell = (*cell).max(v);
-                }
-            }
-        }
-        // Level l: max over [i, i + 2^l) × [j, j + 2^l), from level l − 1 by a row
-        // pass and a column pass with shift 2^(l−1).
-        for l in 1..o.depth {
-            let sh = 1usize << (l - 1);
-            let (lower, upper) = s.levels.split_at_mut(l);
-            let prev = &lower[l - 1];
-            let tmp = &mut s.tmp;
-            tmp.clear();
-            tmp.extend_from_slice(prev);
-            if sh < w {
-                for j in 0..h {
-                    let row = &prev[j * w..(j + 1) * w];
-                    let out = &mut tmp[j * w..(j + 1) * w - sh];
-                    for (t, &b) in out.iter_mut().zip(&row[sh..]) {
-                        *t = (*t).max(b);
-                    }
-                }
-            }
-            let cur = &mut upper[0];
-            cur.clear();
-            cur.extend_from_slice(tmp);
-            if sh < h {
-                let tail = &tmp[sh * w..];
-                for (t, &b) in cur[..(h - sh) * w].iter_mut().zip(tail) {
-                    *t = (*t).max(b);
-                }
-            }
-        }
-        let stride = raster.stride();
-        s.padded.resize_with(o.depth, Vec::new);
-        for (dst, src) in s.padded.iter_mut().zip(&s.levels) {
-            dst.clear();
-            dst.resize(stride * (h + 2 * margin), 0);
-            for (j, row) in src.chunks_exact(w).enumerate() {
-                let at = (j + margin) * stride + margin;
-                dst[at..at + w].copy_from_slice(row);
-            }
-        }
-        Some(raster)
-    }
 }
 
 /// `⌊v⌋` as i32 (saturating), without the libm call `f64::floor` is on baseline x86-64.
@@ -534,13 +303,14 @@ fn cells_of(s: &Scratch, k: i32, n: usize) -> &[u32] {
     &s.cells[k as usize * n..(k as usize + 1) * n]
 }
 
-/// Σ of the padded `grid` at the cells shifted by `offset` ([`Raster::offset`]).
-#[inline]
-fn score(grid: &[u8], cells: &[u32], offset: isize) -> u32 {
-    cells
-        .iter()
-        .map(|&c| grid[(c as isize + offset) as usize] as u32)
-        .sum()
+/// Which branch and bound a search runs.
+#[derive(Debug, Clone, Copy)]
+enum Bnb {
+    /// Nodes bounded below an exact score already found are never queued.
+    Pruned,
+    /// Every node scoring at least the minimum is queued (the reference).
+    #[cfg(test)]
+    Unpruned,
 }
 
 impl ScanMatcher for Correlative {
