@@ -75,8 +75,8 @@ struct Scratch {
     cells: Vec<u32>,
     /// Top-level candidates.
     top: Vec<Candidate>,
-    /// Open nodes of the branch and bound.
-    heap: BinaryHeap<Node>,
+    /// Open nodes of the branch and bound: top-level blocks, and their descendants.
+    heaps: [BinaryHeap<Node>; 2],
     /// Ranges of the current points (for the automatic angular step).
     ranges: Vec<f64>,
 }
@@ -223,7 +223,7 @@ impl Correlative {
         };
         tree.top(top_level, &mut s.top);
         let best = match bnb {
-            Bnb::Pruned => tree.best(&s.top, top_level, min, &mut s.heap),
+            Bnb::Pruned => tree.best(&s.top, top_level, min, &mut s.heaps),
             #[cfg(test)]
             Bnb::Unpruned => tree.best_unpruned(&s.top, top_level, min),
         };

@@ -68,7 +68,7 @@ impl Default for CorrelativeOptions {
 impl CorrelativeOptions {
     /// Checks every field: windows non-negative (rotation at most π), `resolution`,
     /// `sigma` (at most 10 × `resolution`) and `max_range` positive, `depth` in 1..=12, `angular_step`
-    /// non-negative, `min_score` in [0, 1], the translation window at most 1000 and
+    /// non-negative (at most 2^20 steps in the rotation window), `min_score` in [0, 1], the translation window at most 1000 and
     /// `max_range` at most 4000 cells of `resolution` (bounded raster memory), and the
     /// local options.
     ///
@@ -100,6 +100,13 @@ impl CorrelativeOptions {
         }
         positive("max_range", self.max_range)?;
         non_negative("angular_step", self.angular_step)?;
+        if self.angular_step > 0.0 && self.window_rotation / self.angular_step > MAX_ROTATION_STEPS
+        {
+            return Err(OptionsError::new(
+                "angular_step",
+                "gives more than 2^20 rotations either way of the guess",
+            ));
+        }
         unit("min_score", self.min_score)?;
         non_negative("point_spacing", self.point_spacing)?;
         // The search rasters span the reference's extent plus a zero margin of twice
@@ -123,6 +130,9 @@ impl CorrelativeOptions {
 /// Largest translation window, in cells of `resolution`, that
 /// [`CorrelativeOptions::validate`] accepts.
 const MAX_WINDOW_CELLS: f64 = 1000.0;
+/// Most rotation steps either way of the guess that [`CorrelativeOptions::validate`]
+/// accepts (the automatic step gives at most 1800).
+const MAX_ROTATION_STEPS: f64 = (1u32 << 20) as f64;
 /// Largest `max_range`, in cells of `resolution`, that [`CorrelativeOptions::validate`]
 /// accepts.
 const MAX_RANGE_CELLS: f64 = 4000.0;

@@ -11,7 +11,6 @@
 //! every exact child scored; the queue stays small and the result is the one the
 //! unpruned best-first search returns.
 use super::Raster;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// A block of translations at one rotation with its bound (exact at level 0):
@@ -27,43 +26,56 @@ pub(super) struct Candidate {
 
 /// A node of the branch and bound: a block of 2^level × 2^level translations at
 /// one rotation, with an upper bound of its scores (exact at level 0). Ordered by
-/// bound, then finer level, then nearer the guess, then indices (deterministic).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct Node {
-    score: u32,
-    level: u8,
-    near: u32,
-    k: i32,
-    dx: i32,
-    dy: i32,
+/// bound, then finer level, then nearer the guess, then lower rotation and shift
+/// indices (deterministic): one integer whose bit fields, most significant first,
+/// are the bound, `15 − level`, and the complements of `near`, `k`, `dx`, `dy`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(super) struct Node(u128);
+
+/// Bit widths of a [`Node`]'s fields below the bound.
+const LEVEL_BITS: u32 = 4;
+const NEAR_BITS: u32 = 26;
+const K_BITS: u32 = 25;
+const SHIFT_BITS: u32 = 12;
+/// Added to a shift (at most 1000 cells either way) to make it non-negative.
+const SHIFT_BIAS: i32 = 1 << (SHIFT_BITS - 1);
+// `CorrelativeOptions::validate` bounds the rotations by 2^21 + 1 (k fits its 25
+// bits, near its 26) and the shifts by ±1000 cells (12 bits with the bias).
+
+fn mask(bits: u32) -> u128 {
+    (1u128 << bits) - 1
 }
 
 impl Node {
+    /// `near`: rotation steps plus shift cells from the guess.
+    fn new(c: &Candidate, level: usize, near: u32) -> Node {
+        let field = |v: u128, bits: u32, at: &mut u32| {
+            *at -= bits;
+            (v & mask(bits)) << *at
+        };
+        let mut at = 96;
+        let mut key = (c.score as u128) << 96;
+        key |= field((15 - level) as u128, LEVEL_BITS, &mut at);
+        key |= field(!(near as u128), NEAR_BITS, &mut at);
+        key |= field(!(c.k as u128), K_BITS, &mut at);
+        key |= field(!((c.dx + SHIFT_BIAS) as u128), SHIFT_BITS, &mut at);
+        key |= field(!((c.dy + SHIFT_BIAS) as u128), SHIFT_BITS, &mut at);
+        Node(key)
+    }
+
+    fn level(&self) -> usize {
+        15 - ((self.0 >> (96 - LEVEL_BITS)) & mask(LEVEL_BITS)) as usize
+    }
+
     fn candidate(&self) -> Candidate {
+        let field = |at: u32, bits: u32| (!(self.0 >> at) & mask(bits)) as i32;
+        let dy_at = 96 - LEVEL_BITS - NEAR_BITS - K_BITS - 2 * SHIFT_BITS;
         Candidate {
-            k: self.k,
-            dx: self.dx,
-            dy: self.dy,
-            score: self.score,
+            k: field(dy_at + 2 * SHIFT_BITS, K_BITS),
+            dx: field(dy_at + SHIFT_BITS, SHIFT_BITS) - SHIFT_BIAS,
+            dy: field(dy_at, SHIFT_BITS) - SHIFT_BIAS,
+            score: (self.0 >> 96) as u32,
         }
-    }
-}
-
-impl Ord for Node {
-    fn cmp(&self, o: &Node) -> Ordering {
-        self.score
-            .cmp(&o.score)
-            .then(o.level.cmp(&self.level))
-            .then(o.near.cmp(&self.near))
-            .then(o.k.cmp(&self.k))
-            .then(o.dx.cmp(&self.dx))
-            .then(o.dy.cmp(&self.dy))
-    }
-}
-
-impl PartialOrd for Node {
-    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
-        Some(self.cmp(o))
     }
 }
 
@@ -90,15 +102,12 @@ impl Tree<'_> {
         &self.cells[k as usize * self.n..(k as usize + 1) * self.n]
     }
 
+    fn near(&self, c: &Candidate) -> u32 {
+        ((c.k - self.kmax).abs() + c.dx.abs() + c.dy.abs()) as u32
+    }
+
     fn node(&self, c: &Candidate, level: usize) -> Node {
-        Node {
-            score: c.score,
-            level: level as u8,
-            near: ((c.k - self.kmax).abs() + c.dx.abs() + c.dy.abs()) as u32,
-            k: c.k,
-            dx: c.dx,
-            dy: c.dy,
-        }
+        Node::new(c, level, self.near(c))
     }
 
     /// The top-level blocks (`level`, of 2^level cells) of every rotation with their
@@ -196,7 +205,7 @@ impl Tree<'_> {
         top: &[Candidate],
         top_level: usize,
         min: u32,
-        heap: &mut BinaryHeap<Node>,
+        heaps: &mut [BinaryHeap<Node>; 2],
     ) -> Option<Candidate> {
         let start = top
             .iter()
@@ -204,31 +213,40 @@ impl Tree<'_> {
             .max_by(|a, b| self.node(a, top_level).cmp(&self.node(b, top_level)))?;
         // No node bounded below an exact score pops before the result.
         let mut floor = min.max(self.dive(*start, top_level).score);
-        let mut open = std::mem::take(heap).into_vec();
+        // The top-level blocks in one heap (built at once), their descendants in
+        // another: the next node is the larger of the two tops.
+        let mut open = std::mem::take(&mut heaps[0]).into_vec();
         open.clear();
         open.extend(
             top.iter()
                 .filter(|c| c.score >= floor)
                 .map(|c| self.node(c, top_level)),
         );
-        *heap = BinaryHeap::from(open);
+        heaps[0] = BinaryHeap::from(open);
+        let [tops, below] = heaps;
+        below.clear();
         let mut kids = [Candidate::default(); 4];
-        while let Some(node) = heap.pop() {
-            if node.level == 0 {
+        loop {
+            let node = match (tops.peek(), below.peek()) {
+                (Some(a), Some(b)) if a > b => tops.pop(),
+                (_, Some(_)) => below.pop(),
+                _ => tops.pop(),
+            };
+            let Some(node) = node else { return None };
+            let h = node.level();
+            if h == 0 {
                 return Some(node.candidate());
             }
-            let h = node.level as usize;
             let m = self.children(&node.candidate(), h, &mut kids);
             for kid in &kids[..m] {
                 if kid.score >= floor {
                     if h == 1 {
                         floor = kid.score;
                     }
-                    heap.push(self.node(kid, h - 1));
+                    below.push(self.node(kid, h - 1));
                 }
             }
         }
-        None
     }
 
     /// [`Tree::best`] without pruning: every node scoring at least `min` is pushed
@@ -240,38 +258,54 @@ impl Tree<'_> {
         top_level: usize,
         min: u32,
     ) -> Option<Candidate> {
-        let mut heap: BinaryHeap<Node> = top
+        use std::cmp::Reverse;
+        // The order of a node's key, spelt out field by field.
+        type Key = (
+            u32,
+            Reverse<usize>,
+            Reverse<u32>,
+            Reverse<i32>,
+            Reverse<i32>,
+            Reverse<i32>,
+        );
+        let key = |c: &Candidate, level: usize| -> Key {
+            (
+                c.score,
+                Reverse(level),
+                Reverse(self.near(c)),
+                Reverse(c.k),
+                Reverse(c.dx),
+                Reverse(c.dy),
+            )
+        };
+        let mut heap: BinaryHeap<Key> = top
             .iter()
             .filter(|c| c.score >= min)
-            .map(|c| self.node(c, top_level))
+            .map(|c| key(c, top_level))
             .collect();
         while let Some(node) = heap.pop() {
-            let c = node.candidate();
-            if node.level == 0 {
-                return Some(c);
+            let (bound, Reverse(h), _, Reverse(k), Reverse(dx0), Reverse(dy0)) = node;
+            if h == 0 {
+                return Some(Candidate {
+                    k,
+                    dx: dx0,
+                    dy: dy0,
+                    score: bound,
+                });
             }
-            let h = node.level as usize;
             let half = 1i32 << (h - 1);
-            for dx in [c.dx, c.dx + half] {
-                for dy in [c.dy, c.dy + half] {
+            for dx in [dx0, dx0 + half] {
+                for dy in [dy0, dy0 + half] {
                     if dx > self.wmax || dy > self.wmax {
                         continue;
                     }
                     let score = score(
                         &self.levels[h - 1],
-                        self.cells(c.k),
+                        self.cells(k),
                         self.raster.offset(dx, dy),
                     );
                     if score >= min {
-                        heap.push(self.node(
-                            &Candidate {
-                                k: c.k,
-                                dx,
-                                dy,
-                                score,
-                            },
-                            h - 1,
-                        ));
+                        heap.push(key(&Candidate { k, dx, dy, score }, h - 1));
                     }
                 }
             }
