@@ -185,17 +185,17 @@ impl Tree<'_> {
     }
 
     /// The exact node reached from `c` (of level `h`) by the best child at every level.
-    fn dive(&self, mut c: Candidate, h: usize) -> Candidate {
+    /// Its score, a floor of the best exact score.
+    fn dive(&self, mut c: Candidate, h: usize) -> Option<u32> {
         let mut kids = [Candidate::default(); 4];
         for l in (1..=h).rev() {
             let m = self.children(&c, l, &mut kids);
             // A block starting within the window has its first child there.
             c = *kids[..m]
                 .iter()
-                .max_by(|a, b| self.node(a, l - 1).cmp(&self.node(b, l - 1)))
-                .expect("the block's first child");
+                .max_by(|a, b| self.node(a, l - 1).cmp(&self.node(b, l - 1)))?;
         }
-        c
+        Some(c.score)
     }
 
     /// The best exact node scoring at least `min` (the first popped by best-first
@@ -212,7 +212,7 @@ impl Tree<'_> {
             .filter(|c| c.score >= min)
             .max_by(|a, b| self.node(a, top_level).cmp(&self.node(b, top_level)))?;
         // No node bounded below an exact score pops before the result.
-        let mut floor = min.max(self.dive(*start, top_level).score);
+        let mut floor = min.max(self.dive(*start, top_level).unwrap_or(0));
         // The top-level blocks in one heap (built at once), their descendants in
         // another: the next node is the larger of the two tops.
         let mut open = std::mem::take(&mut heaps[0]).into_vec();
@@ -232,7 +232,7 @@ impl Tree<'_> {
                 (_, Some(_)) => below.pop(),
                 _ => tops.pop(),
             };
-            let Some(node) = node else { return None };
+            let node = node?;
             let h = node.level();
             if h == 0 {
                 return Some(node.candidate());
