@@ -42,6 +42,13 @@ pub struct MapArgs {
     /// The registration chain only: no pose graph, no loop closure.
     #[arg(long)]
     pub no_loops: bool,
+    /// Refine the keyframe poses and the map lines jointly (the lines as landmarks,
+    /// glm-slam's `refine_with_lines`): the trajectory, map and grid written are the
+    /// joint solution's. Best where the graph's poses are roughly right (the
+    /// simulator: ATE 0.10 → 0.007 m; intel 0.22 → 0.20 m); off by default because on
+    /// aces, metres off along corridors, it made the trajectory worse.
+    #[arg(long)]
+    pub joint: bool,
     /// Write the fused global line map (world frame, covariance, observation
     /// count, spurious flag) as JSON.
     #[arg(long, value_name = "FILE.json")]
@@ -92,8 +99,8 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     if !args.no_loops {
         return super::map_graph::run(ctx, args);
     }
-    if args.lines.is_some() || args.grid.is_some() {
-        bail!("--lines and --grid need the pose graph (drop --no-loops)");
+    if args.lines.is_some() || args.grid.is_some() || args.joint {
+        bail!("--lines, --grid and --joint need the pose graph (drop --no-loops)");
     }
     let matcher = glm_slam::matcher(&args.matcher)?;
     let method = args.method.as_deref().unwrap_or("wsac-ge");

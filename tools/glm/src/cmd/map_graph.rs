@@ -6,7 +6,10 @@ use super::{Ctx, progress};
 use anyhow::{Context, bail};
 use glm_extract::LineMap;
 use glm_io::{FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle};
-use glm_slam::{FusedLineMap, FusedOptions, GraphSlam, GridOptions, OccupancyGrid, SlamOptions};
+use glm_slam::{
+    FusedLineMap, FusedOptions, GraphSlam, GridOptions, LandmarkOptions, OccupancyGrid, SlamOptions,
+    refine_with_lines,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -116,11 +119,19 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
         bail!("{}: no scans", args.file.display());
     }
     slam.finish().context("optimising the pose graph")?;
-    let trajectory = slam.trajectory();
-    let mut fused = FusedLineMap::new(FusedOptions::default())?;
-    for (_, pose, _, lines) in slam.keyframes() {
-        fused.add(&pose, lines);
-    }
+    let (keyframe_poses, fused) = if args.joint {
+        let lines: Vec<_> = slam.keyframes().map(|(_, _, _, l)| l).collect();
+        let r = refine_with_lines(slam.graph(), &lines, &LandmarkOptions::default())
+            .context("refining poses and lines jointly")?;
+        (r.poses, r.map)
+    } else {
+        let mut fused = FusedLineMap::new(FusedOptions::default())?;
+        for (_, pose, _, lines) in slam.keyframes() {
+            fused.add(&pose, lines);
+        }
+        (slam.graph().poses().to_vec(), fused)
+    };
+    let trajectory = slam.trajectory_on(&keyframe_poses);
     let doc = GlobalLineMap::new(
         &args.file.display().to_string(),
         slam.summary().keyframes,
@@ -144,7 +155,8 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.grid {
         let views: Vec<_> = slam
             .keyframes()
-            .map(|(_, pose, scan, _)| (pose, scan))
+            .zip(&keyframe_poses)
+            .map(|((_, _, scan, _), pose)| (*pose, scan))
             .collect();
         let grid = OccupancyGrid::render(&views, &grid_opts)
             .context("the occupancy grid is empty or too large")?;
