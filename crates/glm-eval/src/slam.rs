@@ -319,11 +319,34 @@ pub fn run_matcher(
     matcher_name: &str,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(SlamRow, Mapper, Vec<SlamPair>), EvalError> {
-    let m = matcher(matcher_name)?;
     let opts = MapperOptions {
         motion_model: MotionModel::ConstantVelocity,
         ..MapperOptions::default()
     };
+    run_matcher_with(d, matcher_name, opts, progress)
+}
+
+/// [`run_matcher`] with explicit Mapper options (e.g. another
+/// [`glm_slam::SubmapOptions::scans`]).
+///
+/// ```
+/// use glm_eval::slam::{SlamDataset, run_matcher_with};
+/// use glm_extract::{Scan, ScanGeometry};
+/// use glm_fit::Pose2;
+/// let scan = Scan::new(ScanGeometry::sick_lms(), vec![2.0; 361]).unwrap();
+/// let ex = glm_extract::extractor("iepf").unwrap();
+/// let d = SlamDataset::prepare("one", vec![scan.clone(), scan], vec![Pose2::identity(); 2], None, ex.as_ref(), &|| {});
+/// let mut o = glm_slam::MapperOptions::default();
+/// o.hypotheses.submap.scans = 0;
+/// assert!(run_matcher_with(&d, "glm", o, &|| {}).is_err());
+/// ```
+pub fn run_matcher_with(
+    d: &SlamDataset,
+    matcher_name: &str,
+    opts: MapperOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(SlamRow, Mapper, Vec<SlamPair>), EvalError> {
+    let m = matcher(matcher_name)?;
     let mut mapper = Mapper::new(m, opts)?;
     let mut times = Vec::with_capacity(d.scans.len());
     let mut steps = Vec::with_capacity(d.scans.len());

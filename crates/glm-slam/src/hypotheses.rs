@@ -7,7 +7,7 @@ use crate::matcher::{assess, pose_change};
 use crate::options::{OptionsError, non_negative, positive, unit};
 use crate::{
     Alignment, CorrelativeOptions, Keyframe, LineInitOptions, MatchError, ScanMatcher,
-    line_hypotheses,
+    SubmapOptions, line_hypotheses,
 };
 use glm_fit::Pose2;
 
@@ -28,11 +28,14 @@ pub enum Hypothesis {
     /// of its last accepted motions that translated): a robot that turned on the
     /// spot, or whose prior reset after a rejection, resumes its speed.
     Cruise,
+    /// The prior (else the cruise guess) refined against the local submap
+    /// ([`SubmapOptions::hypothesis`]).
+    Submap,
 }
 
 impl Hypothesis {
     /// A short name (`odometry`, `constant-velocity`, `identity`, `lines`,
-    /// `correlative`, `cruise`).
+    /// `correlative`, `cruise`, `submap`).
     ///
     /// ```
     /// assert_eq!(glm_slam::Hypothesis::Lines.name(), "lines");
@@ -45,6 +48,7 @@ impl Hypothesis {
             Hypothesis::Lines => "lines",
             Hypothesis::Correlative => "correlative",
             Hypothesis::Cruise => "cruise",
+            Hypothesis::Submap => "submap",
         }
     }
 }
@@ -125,6 +129,8 @@ pub struct HypothesisOptions {
     pub correlative: CorrelativeOptions,
     /// The line-map hypotheses.
     pub lines: LineInitOptions,
+    /// The local submap: the reference of the refinement and of the fitness.
+    pub submap: SubmapOptions,
 }
 
 impl Default for HypothesisOptions {
@@ -151,6 +157,7 @@ impl Default for HypothesisOptions {
                 max_translation: 4.0,
                 ..LineInitOptions::default()
             },
+            submap: SubmapOptions::default(),
         }
     }
 }
@@ -186,7 +193,8 @@ impl HypothesisOptions {
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))?;
-        self.lines.validate().map_err(|e| e.within("lines"))
+        self.lines.validate().map_err(|e| e.within("lines"))?;
+        self.submap.validate().map_err(|e| e.within("submap"))
     }
 }
 
@@ -315,11 +323,16 @@ fn plausible(p: &Pose2, prior: Option<(Hypothesis, Pose2)>, o: &HypothesisOption
 
 /// Refines every hypothesis in turn (prior first), keeps the best plausible one by
 /// fitness (share within [`HypothesisOptions::fitness_distance`] minus the prior
-/// term), stopping early at [`HypothesisOptions::accept_fitness`].
+/// term), stopping early at [`HypothesisOptions::accept_fitness`]. `submap`, when
+/// given (in `reference`'s frame), replaces `reference` in the refinement and the
+/// fitness (and the correlative search) as [`HypothesisOptions::submap`] says; the
+/// line-map hypotheses use `reference`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn decide(
     matcher: &dyn ScanMatcher,
     search: &Correlative,
     reference: &Keyframe,
+    submap: Option<&Keyframe>,
     current: &Keyframe,
     prior: Option<(Hypothesis, Pose2)>,
     cruise: Option<(Pose2, bool)>,
@@ -330,11 +343,13 @@ pub(crate) fn decide(
         Some((c, d)) => (Some(c), d),
         None => (None, false),
     };
+    let pick = |on: bool| submap.filter(|_| on).unwrap_or(reference);
+    let (target, scored) = (pick(o.submap.refine), pick(o.submap.fitness));
     let score = |p: &Pose2| {
         let share = if o.fitness_radius > 0.0 {
-            surface_fitness(reference, current, p, o.fitness_distance, o.fitness_radius)
+            surface_fitness(scored, current, p, o.fitness_distance, o.fitness_radius)
         } else {
-            fitness(reference, current, p, o.fitness_distance)
+            fitness(scored, current, p, o.fitness_distance)
         };
         // The prior's term; with the cruise guess, the nearer of the two (the
         // robot either repeats its last motion or resumes its speed).
@@ -391,27 +406,36 @@ pub(crate) fn decide(
             }
         }
     };
-    let mut consider = |h: Hypothesis, start: Pose2, d: &mut Decision| -> bool {
+    let mut consider = |h: Hypothesis, on: &Keyframe, start: Pose2, d: &mut Decision| -> bool {
         d.tried += 1;
-        take(h, matcher.align(reference, current, start), d)
+        take(h, matcher.align(on, current, start), d)
     };
     if let Some((h, p)) = prior
-        && (consider(h, p, &mut d) || !o.enabled)
+        && (consider(h, target, p, &mut d) || !o.enabled)
     {
         return d;
     }
     if !o.enabled {
         // No prior and no other hypothesis: no motion.
-        consider(Hypothesis::Identity, Pose2::identity(), &mut d);
+        consider(Hypothesis::Identity, target, Pose2::identity(), &mut d);
         return d;
     }
+    if let Some(sub) = submap.filter(|_| o.submap.hypothesis)
+        && let Some(start) = prior.map(|p| p.1).or(cruise)
+    {
+        if consider(Hypothesis::Submap, sub, start, &mut d) {
+            return d;
+        }
+    }
     if let Some(c) = cruise
-        && consider(Hypothesis::Cruise, c, &mut d)
+        && consider(Hypothesis::Cruise, target, c, &mut d)
     {
         return d;
     }
     let moving = prior.is_some_and(|(_, p)| p.x().hypot(p.y()) > 1e-9 || p.theta().abs() > 1e-9);
-    if (prior.is_none() || moving) && consider(Hypothesis::Identity, Pose2::identity(), &mut d) {
+    if (prior.is_none() || moving)
+        && consider(Hypothesis::Identity, target, Pose2::identity(), &mut d)
+    {
         return d;
     }
     let lines = line_hypotheses(reference, current, &o.lines);
@@ -423,14 +447,14 @@ pub(crate) fn decide(
         })
         .max_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((_, p)) = top
-        && consider(Hypothesis::Lines, p, &mut d)
+        && consider(Hypothesis::Lines, target, p, &mut d)
     {
         return d;
     }
-    if let Ok(c) = search.search(reference, current, centre) {
+    if let Ok(c) = search.search(pick(o.submap.search), current, centre) {
         d.correlative = Some(c.pose);
         d.tried += 1;
-        let refined = matcher.align(reference, current, c.pose);
+        let refined = matcher.align(target, current, c.pose);
         // The refinement can leave a right search pose for a wrong minimum: when it
         // moves farther than four search steps, the search's own pose competes by the
         // same fitness.
@@ -440,7 +464,7 @@ pub(crate) fn decide(
         });
         if !take(Hypothesis::Correlative, refined, &mut d) && left && o.unrefined_correlative {
             let lo = &o.correlative.local;
-            let mut a = assess(reference, current, c.pose, 0, 0.0, lo);
+            let mut a = assess(target, current, c.pose, 0, 0.0, lo);
             a.covariance = c.covariance;
             take(Hypothesis::Correlative, Ok(a), &mut d);
         }

@@ -112,6 +112,7 @@ mod registry;
 mod slam;
 mod slam_options;
 mod solve;
+mod submap;
 mod tangent;
 
 pub use correlative::{Correlative, CorrelativeMatch, CorrelativeOptions};
@@ -138,4 +139,5 @@ pub use registry::{DEFAULT_MATCHER, MATCHER_NAMES, UnknownMatcher, matcher};
 pub use slam::{GraphSlam, GraphSlamSummary, LoopAttempt, LoopRejection, SlamStep};
 pub use slam_options::{LoopOptions, SlamOptions};
 pub use solve::{PointToLine, PointToPoint};
+pub use submap::SubmapOptions;
 pub use tangent::{Tangent, TangentOptions};

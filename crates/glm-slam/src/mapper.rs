@@ -5,6 +5,7 @@
 use crate::correlative::Correlative;
 use crate::hypotheses::decide;
 use crate::options::{OptionsError, non_negative, positive, similarity, unit};
+use crate::submap::SubmapHistory;
 use crate::{
     Alignment, Hypothesis, HypothesisOptions, Keyframe, KeyframeOptions, MatchError, Rejection,
     ScanMatcher,
@@ -175,6 +176,8 @@ pub struct Mapper {
     speeds: [f64; SPEEDS],
     speeds_seen: usize,
     search: Correlative,
+    /// The earlier scans of the local submap.
+    history: SubmapHistory,
     points: Vec<Point2>,
     cells: HashSet<(i64, i64)>,
     lines: Vec<GlobalLine>,
@@ -208,6 +211,7 @@ impl Mapper {
             speeds: [0.0; SPEEDS],
             speeds_seen: 0,
             search: Correlative::build(options.hypotheses.correlative),
+            history: SubmapHistory::default(),
             points: Vec::new(),
             cells: HashSet::new(),
             lines: Vec::new(),
@@ -268,10 +272,18 @@ impl Mapper {
                 _ => None,
             };
             let t0 = Instant::now();
+            let submap = if ho.submap.is_on() {
+                let world_from_prev = &self.trajectory[index - 1];
+                self.history
+                    .build(prev, world_from_prev, &ho.submap, &self.options.keyframe)
+            } else {
+                None
+            };
             let d = decide(
                 self.matcher.as_ref(),
                 &self.search,
                 prev,
+                submap.as_ref(),
                 &kf,
                 prior,
                 cruise.map(|c| (c, drift)),
@@ -346,6 +358,11 @@ impl Mapper {
             step.guess = guess;
             step.alignment = Some(d.alignment);
             step.world_from_scan = self.trajectory[index - 1] * motion;
+        }
+        if let (Some(prev), Some(w)) = (&self.previous, index.checked_sub(1)) {
+            let o = &self.options.hypotheses.submap;
+            self.history
+                .advance(prev, self.trajectory[w], step.accepted, o);
         }
         self.trajectory.push(step.world_from_scan);
         if self.options.build_maps {

@@ -21,11 +21,11 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glm_eval::ResultsFile;
 use glm_eval::report::write_atomic;
-use glm_eval::slam::{SlamDataset, SlamPair, SlamRow, map_figure, run_matcher};
+use glm_eval::slam::{SlamDataset, SlamPair, SlamRow, map_figure, run_matcher_with};
 use glm_extract::{Extractor, Scan, extractor};
 use glm_fit::Pose2;
 use glm_io::{CarmenOptions, CarmenReader, FlaserStep};
-use glm_slam::{DEFAULT_MATCHER, MATCHER_NAMES, Mapper};
+use glm_slam::{DEFAULT_MATCHER, MATCHER_NAMES, Mapper, MapperOptions, MotionModel};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -72,6 +72,57 @@ pub struct SlamArgs {
     /// the trajectory file.
     #[arg(long, value_name = "WORLD,TRAJECTORY")]
     pub sim: Vec<String>,
+    /// Scans in the Mapper's local submap, the previous scan included (1: the
+    /// previous scan alone; default: `SubmapOptions::default`).
+    #[arg(long, value_name = "N")]
+    pub submap_scans: Option<usize>,
+    /// Spacing of the submap's earlier scans, metres (default: `SubmapOptions`).
+    #[arg(long, value_name = "M")]
+    pub submap_spacing: Option<f64>,
+    /// Voxel of the submap's earlier points, metres (0: every point; default:
+    /// `SubmapOptions`).
+    #[arg(long, value_name = "M")]
+    pub submap_voxel: Option<f64>,
+    /// What the submap is used for, a comma-separated subset of `refine`, `fitness`,
+    /// `search`, `hypothesis` (`none`: nothing; default: `SubmapOptions`).
+    #[arg(long, value_name = "USE,…", value_delimiter = ',')]
+    pub submap_use: Option<Vec<String>>,
+}
+
+/// The Mapper options of `glm-eval slam` (constant velocity, the `--submap-*`
+/// arguments over the defaults).
+fn mapper_options(args: &SlamArgs) -> Result<MapperOptions> {
+    let mut o = MapperOptions {
+        motion_model: MotionModel::ConstantVelocity,
+        ..MapperOptions::default()
+    };
+    let s = &mut o.hypotheses.submap;
+    if let Some(k) = args.submap_scans {
+        s.scans = k;
+    }
+    if let Some(m) = args.submap_spacing {
+        s.spacing = m;
+    }
+    if let Some(m) = args.submap_voxel {
+        s.voxel = m;
+    }
+    if let Some(uses) = &args.submap_use {
+        (s.refine, s.fitness, s.search, s.hypothesis) = (false, false, false, false);
+        for u in uses {
+            match u.as_str() {
+                "refine" => s.refine = true,
+                "fitness" => s.fitness = true,
+                "search" => s.search = true,
+                "hypothesis" => s.hypothesis = true,
+                "none" => {}
+                other => bail!(
+                    "--submap-use {other:?}: expected refine, fitness, search, hypothesis or none"
+                ),
+            }
+        }
+    }
+    o.validate().context("--submap-*")?;
+    Ok(o)
 }
 
 /// A held-out simulated log (`--sim WORLD,TRAJECTORY`) without odometry.
@@ -188,12 +239,16 @@ fn carmen(
 }
 
 /// Runs one matcher over a prepared dataset, with a progress bar.
-fn run_one(d: &SlamDataset, matcher_name: &str) -> Result<(SlamRow, Mapper, Vec<SlamPair>)> {
+fn run_one(
+    d: &SlamDataset,
+    matcher_name: &str,
+    args: &SlamArgs,
+) -> Result<(SlamRow, Mapper, Vec<SlamPair>)> {
     let pb = bar(
         d.scans.len() as u64,
         &format!("{} {}", d.name, matcher_name),
     );
-    let out = run_matcher(d, matcher_name, &|| pb.inc(1))?;
+    let out = run_matcher_with(d, matcher_name, mapper_options(args)?, &|| pb.inc(1))?;
     pb.finish_and_clear();
     Ok(out)
 }
@@ -268,7 +323,7 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     let mut rows = Vec::new();
     let csv = std::cell::RefCell::new(format!("dataset,matcher,{}\n", SlamPair::CSV_HEADER));
     let emit = |d: &SlamDataset, m: &str, rows: &mut Vec<SlamRow>| -> Result<()> {
-        let (row, mapper, pairs) = run_one(d, m)?;
+        let (row, mapper, pairs) = run_one(d, m, args)?;
         if args.pairs.is_some() {
             let mut c = csv.borrow_mut();
             for p in &pairs {
