@@ -6,12 +6,12 @@ use common::*;
 use glm_fit::{Pose2, rng_from_seed};
 use glm_slam::{Mapper, MapperOptions, SubmapOptions, ate, matcher};
 
-/// 40 poses through the room, 0.25 m and 2–6° per step.
+/// 40 poses through the room, 0.12 m and 1–5° per step.
 fn trajectory() -> Vec<Pose2> {
     let mut t = vec![Pose2::new(-2.5, -1.5, 0.2)];
     for i in 1..40 {
-        let turn = if i % 10 < 5 { 0.1 } else { 0.03 };
-        t.push(t[i - 1] * Pose2::new(0.25, 0.0, turn));
+        let turn = if i % 10 < 5 { 0.09 } else { 0.02 };
+        t.push(t[i - 1] * Pose2::new(0.12, 0.0, turn));
     }
     t
 }
@@ -47,7 +47,7 @@ fn submap_of_three_scans_maps_the_room_without_odometry() {
     ] {
         let m = run(submap);
         let e = ate(m.trajectory(), &truth).unwrap();
-        assert!(e < 0.05, "{submap:?}: ATE {e} m");
+        assert!(e < 0.01, "{submap:?}: ATE {e} m");
         assert_eq!(m.failures(), 0, "{submap:?}");
     }
 }
