@@ -422,10 +422,9 @@ pub(crate) fn decide(
     }
     if let Some(sub) = submap.filter(|_| o.submap.hypothesis)
         && let Some(start) = prior.map(|p| p.1).or(cruise)
+        && consider(Hypothesis::Submap, sub, start, &mut d)
     {
-        if consider(Hypothesis::Submap, sub, start, &mut d) {
-            return d;
-        }
+        return d;
     }
     if let Some(c) = cruise
         && consider(Hypothesis::Cruise, target, c, &mut d)

@@ -154,7 +154,7 @@ impl SubmapHistory {
             poses.push(t);
             let mut ks = Vec::with_capacity(kf.len());
             for k in 0..kf.len() {
-                let p = &t * &kf.point(k);
+                let p = t * kf.point(k);
                 if o.voxel > 0.0 && !cells.insert(cell(&p)) {
                     ks.push(u32::MAX);
                     continue;
