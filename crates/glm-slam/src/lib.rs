@@ -31,7 +31,9 @@
 //! - The Mapper's decision rule ([`HypothesisOptions`]): the prior, identity, the
 //!   line-map guess and the correlative search, each refined, the best by one
 //!   [`fitness`] ([`Hypothesis`] records which); implausible or unfit alignments
-//!   are rejected ([`Rejection`]) and reset the motion prior.
+//!   are rejected ([`Rejection`]) and reset the motion prior; the fitness (and
+//!   optionally the refinement) uses a local submap of the last accepted scans
+//!   ([`SubmapOptions`]).
 //!
 //! # Pose graph and global maps
 //! - [`PoseGraph`] ([`GraphOptions`], [`Edge`], [`EdgeKind`]): SE(2) pose graph solved
@@ -80,6 +82,11 @@
 //!
 //! Over the extractor's seeds 1–5 (`--extractor-seed N`), `glm` succeeds on aces in
 //! 88.8–90.2 %, intel 95.3–95.9 %, csail 95.1–95.8 %, freiburg-079 98.1–98.2 %.
+//!
+//! With the local submap of the fitness ([`SubmapOptions`], 3 scans; chosen on the
+//! tuning pairs, docs/algorithms.md) `glm` succeeds on intel 96.2 %, aces 90.9 %,
+//! csail 95.1 %, freiburg-079 98.2 % (RPE 2.65, 3.30, 2.61, 2.35 cm); over seeds
+//! 1–5 aces 90.2–91.6 %, csail 95.1–95.8 %, intel 96.1–96.5 %.
 //!
 //! The reference poses of the corrected logs are themselves SLAM estimates: even
 //! the best pairs sit at about 2 cm / 0.4° from them. On freiburg-079, 84 of the 87
