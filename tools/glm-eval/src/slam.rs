@@ -292,6 +292,8 @@ pub fn run(args: &SlamArgs) -> Result<()> {
     // One extractor for every dataset, made before any log is read: a mistyped name
     // is refused (the error lists the registry) rather than replaced by another.
     let ex = extractor(args.extractor.0).context("--extractor")?;
+    // Refuse bad --submap-* values before any log is read.
+    mapper_options(args)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {:?}", args.out))?;
     let mut logs: Vec<PathBuf> = Vec::new();
     let mut datasets: Vec<SlamDataset> = Vec::new();
