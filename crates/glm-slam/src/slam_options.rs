@@ -173,7 +173,9 @@ impl LoopOptions {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlamOptions {
-    /// The registration chain (its own maps are not built).
+    /// The registration chain (its own maps are not built; no local submap: with the
+    /// Mapper's 3-scan submap the ATE after loops rose on the pose graph's tuning logs,
+    /// intel 0.222 → 0.250 m and freiburg-079 0.226 → 0.230 m).
     pub mapper: MapperOptions,
     /// A scan becomes a keyframe (a node of the graph) once it is this far from the
     /// last keyframe (metres); 0 makes every scan one. Default 0.3 m.
@@ -214,9 +216,13 @@ pub struct SlamOptions {
 impl Default for SlamOptions {
     fn default() -> Self {
         SlamOptions {
-            mapper: MapperOptions {
-                build_maps: false,
-                ..MapperOptions::default()
+            mapper: {
+                let mut m = MapperOptions {
+                    build_maps: false,
+                    ..MapperOptions::default()
+                };
+                m.hypotheses.submap.scans = 1;
+                m
             },
             keyframe_translation: 0.3,
             keyframe_rotation: 10f64.to_radians(),
