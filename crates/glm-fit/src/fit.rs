@@ -311,6 +311,14 @@ impl Moments {
     /// assert!(m.line().unwrap().alpha().abs() < 1e-12);
     /// ```
     pub fn line(&self) -> Result<Line, FitError> {
+        self.line_and_trig().map(|(line, _)| line)
+    }
+
+    /// [`Moments::line`] and, when the normalised line kept the angle it was computed
+    /// with (to the bit), that angle's `(sin α, cos α)`: what `line.alpha().sin_cos()`
+    /// would give, without computing it again.
+    #[inline]
+    pub(crate) fn line_and_trig(&self) -> Result<(Line, Option<(f64, f64)>), FitError> {
         if self.count < 2 {
             return Err(FitError::TooFewPoints {
                 needed: 2,
@@ -332,7 +340,9 @@ impl Moments {
         }
         let alpha = 0.5 * (-2.0 * sxy).atan2(syy - sxx);
         let (s, co) = alpha.sin_cos();
-        Ok(Line::new(alpha, c.x * co + c.y * s))
+        let line = Line::new(alpha, c.x * co + c.y * s);
+        let trig = (line.alpha().to_bits() == alpha.to_bits()).then_some((s, co));
+        Ok((line, trig))
     }
 
     /// First-order covariance of (α, r) for unit isotropic noise, of the line that

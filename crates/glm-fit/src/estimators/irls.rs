@@ -272,7 +272,7 @@ impl Irls {
         Ok(())
     }
 
-    fn loss_k(&self) -> f64 {
+    pub(crate) fn loss_k(&self) -> f64 {
         match self.loss {
             RobustLoss::LeastSquares => f64::INFINITY,
             RobustLoss::Huber { k } | RobustLoss::Tukey { k } | RobustLoss::Cauchy { k } => k,
@@ -366,6 +366,13 @@ impl Irls {
                 name: "initial",
                 reason: "the start line is not finite",
             });
+        }
+        if L == 1
+            && let Some((xs, ys, subset)) = set.as_soa_subset()
+        {
+            // Reading indices of SoA points at weight 1 (WSAC, WSAC-GE): the same
+            // loop over a contiguous copy, each residual computed once per line.
+            return self.run_soa(xs, ys, subset, initial, scratch);
         }
         let n = set.len();
         // Validate once, find the shift (first point of positive weight).
@@ -498,6 +505,13 @@ impl Irls {
                 scratch.push((x * c + y * s - r).abs());
             }
         }
+        self.scale_of_abs(scratch)
+    }
+
+    /// The robust scale of [`Irls::scale_about`] from the absolute residuals `abs`
+    /// (reorders them).
+    #[inline]
+    pub(crate) fn scale_of_abs(&self, scratch: &mut [f64]) -> f64 {
         match self.scale {
             Scale::SensorCapped { sigma, .. } => {
                 let upper = if scratch.is_empty() {

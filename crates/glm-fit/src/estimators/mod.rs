@@ -3,6 +3,7 @@ pub mod consensus;
 mod consensus_refine;
 pub mod hough;
 pub mod irls;
+mod irls_soa;
 mod irls_sums;
 pub mod loss;
 pub mod lqs;
