@@ -309,13 +309,9 @@ pub(crate) fn aligned(
 /// The Tukey weight of a residual already divided by kσ: `(1 − u²)²` for |u| < 1.
 #[inline]
 pub(crate) fn tukey_unit(u: f64) -> f64 {
-    let u2 = u * u;
-    if u2 < 1.0 {
-        let v = 1.0 - u2;
-        v * v
-    } else {
-        0.0
-    }
+    // Without a branch: for u² ≥ 1 (or NaN) the clamp gives 0, else 1 − u².
+    let v = (1.0 - u * u).max(0.0);
+    v * v
 }
 
 /// Points per block of [`tukey_row`] and [`Blocks`].
@@ -344,7 +340,9 @@ impl Blocks {
                 r2 = r2.max((x - cx) * (x - cx) + (y - cy) * (y - cy));
             }
             let slack = 1e-9 * (1.0 + cx.abs() + cy.abs());
-            self.discs.push([cx, cy, r2.sqrt() * (1.0 + 1e-9) + slack]);
+            // The radius as `far` compares it: widened by 10⁻⁹ (and the slack).
+            let radius = r2.sqrt() * (1.0 + 1e-9) + slack;
+            self.discs.push([cx, cy, radius * (1.0 + 1e-9)]);
         }
     }
 
@@ -354,11 +352,22 @@ impl Blocks {
     /// their rounding.
     #[inline(always)]
     pub(crate) fn far(&self, b: usize, line: &NormalLine, reach: f64) -> bool {
+        self.far_by(b, line, self.line_margin(line, reach))
+    }
+
+    /// The part of [`Blocks::far`]'s margin that depends on the line and the reach
+    /// only (computed once per line): `reach · (1 + 10⁻⁹) + 10⁻⁹ · (1 + |r|)`.
+    #[inline(always)]
+    pub(crate) fn line_margin(&self, line: &NormalLine, reach: f64) -> f64 {
+        reach * (1.0 + 1e-9) + 1e-9 * (1.0 + line.r().abs())
+    }
+
+    /// [`Blocks::far`] with the line's part of the margin: the block's disc, its
+    /// radius widened by 10⁻⁹ when computed, beyond `margin` of the line.
+    #[inline(always)]
+    pub(crate) fn far_by(&self, b: usize, line: &NormalLine, margin: f64) -> bool {
         match self.discs.get(b) {
-            Some(&[cx, cy, radius]) => {
-                let margin = (reach + radius) * (1.0 + 1e-9) + 1e-9 * (1.0 + line.r().abs());
-                line.signed(cx, cy).abs() > margin
-            }
+            Some(&[cx, cy, radius]) => line.signed(cx, cy).abs() > margin + radius,
             None => false,
         }
     }
@@ -381,16 +390,24 @@ pub(crate) fn tukey_row(
     let n = px.len().min(py.len());
     let (px, py) = (&px[..n], &py[..n]);
     let reach = 1.0 / inv_reach;
-    let mut push = |i: usize, u: f64| {
-        let weight = tukey_unit(u);
-        if weight > 0.0 {
-            idx.push(i as u32);
-            w.push(weight);
+    let margin = blocks.line_margin(line, reach);
+    // The positive weights of up to one block, compacted without branches, then
+    // appended at once.
+    let mut push_block = |first: usize, u: &[f64]| {
+        let (mut bi, mut bw) = ([0u32; BLOCK], [0.0; BLOCK]);
+        let mut k = 0;
+        for (q, &v) in u.iter().enumerate() {
+            let weight = tukey_unit(v);
+            bi[k % BLOCK] = (first + q) as u32;
+            bw[k % BLOCK] = weight;
+            k += (weight > 0.0) as usize;
         }
+        idx.extend_from_slice(&bi[..k]);
+        w.extend_from_slice(&bw[..k]);
     };
     let chunks = px.chunks_exact(BLOCK).zip(py.chunks_exact(BLOCK));
     for (b, (bx, by)) in chunks.enumerate() {
-        if blocks.far(b, line, reach) {
+        if blocks.far_by(b, line, margin) {
             continue;
         }
         let mut u = [0.0; BLOCK];
@@ -398,14 +415,15 @@ pub(crate) fn tukey_row(
             u[q] = line.signed(bx[q], by[q]) * inv_reach;
         }
         if u.iter().fold(false, |near, &v| near | (v * v < 1.0)) {
-            for (q, &v) in u.iter().enumerate() {
-                push(b * BLOCK + q, v);
-            }
+            push_block(b * BLOCK, &u);
         }
     }
-    for i in n - n % BLOCK..n {
-        push(i, line.signed(px[i], py[i]) * inv_reach);
+    let tail = n - n % BLOCK;
+    let mut u = [0.0; BLOCK];
+    for i in tail..n {
+        u[i - tail] = line.signed(px[i], py[i]) * inv_reach;
     }
+    push_block(tail, &u[..n - tail]);
 }
 
 /// Whether a line's standard deviations are within the reporting limits.

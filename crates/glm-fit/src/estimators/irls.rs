@@ -518,6 +518,15 @@ impl Irls {
                     0.0
                 } else {
                     let mid = scratch.len() / 2;
+                    // x ↦ 1.4826 · x rounds monotonically: when at most `mid` residuals
+                    // scale below σ, so does not element `mid` of the sorted ones, and
+                    // the cap decides without finding it.
+                    let below = scratch
+                        .iter()
+                        .fold(0usize, |k, &e| k + (SPEC_MAD_FACTOR * e < sigma) as usize);
+                    if below <= mid {
+                        return sigma.max(self.min_scale);
+                    }
                     // The residuals are |e| ≥ 0 (sign bit clear), whose bit patterns
                     // order as `f64::total_cmp` does: the same element, cheaper compares.
                     *scratch.select_nth_unstable_by_key(mid, |e| e.to_bits()).1

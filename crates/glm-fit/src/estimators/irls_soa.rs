@@ -383,6 +383,30 @@ mod tests {
     }
 
     #[test]
+    fn capped_scale_equals_its_definition() {
+        // σ = min(σ_sensor, 1.4826 · upper median) floored, against the sorted residuals.
+        let mut rng = rng_from_seed(21);
+        for case in 0..3000 {
+            let n = 1 + case % 90;
+            let sigma = [0.02, 0.005, 1e-7][case % 3];
+            let irls = Irls {
+                scale: Scale::SensorCapped {
+                    sigma,
+                    iterations: 3,
+                },
+                min_scale: 1e-6,
+                ..Irls::tukey()
+            };
+            let spread = [0.003, 0.013, 0.02, 0.1][case % 4];
+            let mut abs: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..spread)).collect();
+            let mut sorted = abs.clone();
+            sorted.sort_by_key(|e| e.to_bits());
+            let expected = (1.4826 * sorted[n / 2]).min(sigma).max(1e-6);
+            assert_eq!(irls.scale_of_abs(&mut abs).to_bits(), expected.to_bits());
+        }
+    }
+
+    #[test]
     fn soa_loop_reports_the_general_errors() {
         let x = [0.0, f64::NAN, 1.0];
         let y = [1.0, 1.0, 1.0];

@@ -39,6 +39,8 @@ pub(crate) struct MapScore {
     // Lines with weight at point i: mask[i * words..(i + 1) * words].
     mask: Vec<u64>,
     s: Vec<f64>,
+    // 1/d(s_i), kept with s_i (it changes only when s_i does).
+    inv_s: Vec<f64>,
     rows: Vec<Vec<u32>>,
     h: Vec<f64>,
     active: BitSet,
@@ -112,6 +114,8 @@ impl MapScore {
         self.mask.resize(n * self.words, 0);
         self.s.clear();
         self.s.resize(n, 0.0);
+        self.inv_s.clear();
+        self.inv_s.resize(n, inv_d(0.0, t_c));
         self.score = 0.0;
     }
 
@@ -253,7 +257,7 @@ impl MapScore {
                 any(&self.mask[i * self.words..(i + 1) * self.words])
             };
             if has_lines {
-                self.spread(i, inv_new - inv_d(s, t_c), usize::MAX);
+                self.spread(i, inv_new - self.inv_s[i], usize::MAX);
             }
         }
         self.h_new = h_new;
@@ -281,7 +285,7 @@ impl MapScore {
             };
             if others {
                 let s_new = self.column_sum(i, j);
-                self.spread(i, inv_d(s_new, t_c) - inv_d(self.s[i], t_c), j);
+                self.spread(i, inv_d(s_new, t_c) - self.inv_s[i], j);
             }
         }
         self.rows[j] = row;
@@ -346,7 +350,7 @@ impl MapScore {
     fn eval_add_one_word(&mut self, idx: &[u32], q: &[f64]) -> f64 {
         self.clear_delta_one_word();
         let t_c = self.t_c;
-        let (w, mask, s_all, dh) = (&self.w, &self.mask, &self.s, &mut self.dh);
+        let (w, mask, s_all, inv_s, dh) = (&self.w, &self.mask, &self.s, &self.inv_s, &mut self.dh);
         let dh = &mut dh[..64];
         let mut h_new = 0.0;
         let mut touched = 0u64;
@@ -357,7 +361,7 @@ impl MapScore {
             h_new += qi * inv_new;
             let m = mask[i];
             if m != 0 {
-                let delta = inv_new - inv_d(s, t_c);
+                let delta = inv_new - inv_s[i];
                 spread_bits(dh, &w[i * 64..(i + 1) * 64], m, delta);
                 touched |= m;
             }
@@ -372,7 +376,7 @@ impl MapScore {
         self.clear_delta_one_word();
         let t_c = self.t_c;
         let bit = 1u64 << j;
-        let (w, mask, s_all, dh) = (&self.w, &self.mask, &self.s, &mut self.dh);
+        let (w, mask, inv_s, dh) = (&self.w, &self.mask, &self.inv_s, &mut self.dh);
         let dh = &mut dh[..64];
         let mut touched = 0u64;
         for &i in &self.rows[j] {
@@ -380,7 +384,7 @@ impl MapScore {
             let m = mask[i] & !bit;
             if m != 0 {
                 let col = &w[i * 64..(i + 1) * 64];
-                let delta = inv_d(sum_bits(col, m), t_c) - inv_d(s_all[i], t_c);
+                let delta = inv_d(sum_bits(col, m), t_c) - inv_s[i];
                 spread_bits(dh, col, m, delta);
                 touched |= m;
             }
@@ -402,6 +406,7 @@ impl MapScore {
             self.w[i * self.cap + j] = qi;
             self.mask[i * self.words + word] |= bit;
             self.s[i] = self.column_sum(i, usize::MAX);
+            self.inv_s[i] = inv_d(self.s[i], self.t_c);
         }
         self.apply_delta();
         let row = &mut self.rows[j];
@@ -422,6 +427,7 @@ impl MapScore {
             self.w[i * self.cap + j] = 0.0;
             self.mask[i * self.words + word] &= !bit;
             self.s[i] = self.column_sum(i, usize::MAX);
+            self.inv_s[i] = inv_d(self.s[i], self.t_c);
         }
         self.rows[j] = row;
         self.active.remove(j);
