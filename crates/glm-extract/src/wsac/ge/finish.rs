@@ -26,6 +26,7 @@ impl WsacGe {
         sc.assign.clear();
         sc.assign
             .extend((0..n).map(|i| sc.score.strongest(i).map_or(NONE, |j| j as u32)));
+        sc.index_assign();
         let (x, y) = (scan.x(), scan.y());
         let slots = sc.lines.len();
         sc.fits.clear();
@@ -88,6 +89,7 @@ impl WsacGe {
                 if !moved {
                     break;
                 }
+                sc.index_assign();
             }
             if pass == 0 {
                 sc.pass_lines.copy_from(sc.score.active());
@@ -264,14 +266,44 @@ impl WsacGe {
 }
 
 impl GeScratch {
-    /// The points associated with line `j` (scan indices, scan order) into `bucket`.
-    fn gather(&mut self, j: usize) {
-        self.bucket.clear();
-        let j = j as u32;
-        for (&a, &i) in self.assign.iter().zip(&self.sidx) {
-            if a == j {
-                self.bucket.push(i);
+    /// Lists the valid points of each line slot from `assign` (a stable counting
+    /// sort: each slot's points in increasing order), for [`GeScratch::gather`].
+    fn index_assign(&mut self) {
+        let slots = self.lines.len();
+        self.slot_start.clear();
+        self.slot_start.resize(slots + 1, 0);
+        for &a in &self.assign {
+            if (a as usize) < slots {
+                self.slot_start[a as usize + 1] += 1;
             }
         }
+        for j in 0..slots {
+            self.slot_start[j + 1] += self.slot_start[j];
+        }
+        self.by_slot.clear();
+        self.by_slot.resize(self.slot_start[slots], 0);
+        // slot_start[j] runs to the end of slot j's list while filling, then is
+        // shifted back.
+        for (p, &a) in self.assign.iter().enumerate() {
+            if (a as usize) < slots {
+                let at = &mut self.slot_start[a as usize];
+                self.by_slot[*at] = p as u32;
+                *at += 1;
+            }
+        }
+        for j in (1..=slots).rev() {
+            self.slot_start[j] = self.slot_start[j - 1];
+        }
+        self.slot_start[0] = 0;
+    }
+
+    /// The points associated with line `j` (scan indices, scan order) into `bucket`,
+    /// from the lists of the last [`GeScratch::index_assign`].
+    fn gather(&mut self, j: usize) {
+        self.bucket.clear();
+        let (a, b) = (self.slot_start[j], self.slot_start[j + 1]);
+        let sidx = &self.sidx;
+        self.bucket
+            .extend(self.by_slot[a..b].iter().map(|&p| sidx[p as usize]));
     }
 }

@@ -125,6 +125,10 @@ struct GeScratch {
     blocks: Blocks,
     // Final association: the slot of each valid point's line.
     assign: Vec<u32>,
+    // The valid points of each slot (positions), slot j's at
+    // by_slot[slot_start[j]..slot_start[j + 1]].
+    by_slot: Vec<u32>,
+    slot_start: Vec<usize>,
     // The lines that may be within the band of a block's points.
     near: Vec<usize>,
     bucket: Vec<usize>,
