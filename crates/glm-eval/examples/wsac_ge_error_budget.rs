@@ -19,7 +19,7 @@
 //! Tuning seeds only (99, 2024, 12345) unless told otherwise.
 //!
 //! ```text
-//! cargo run --release -p glm-eval --example wsac_ge_error_budget -- [METHOD] [SEEDS]
+//! cargo run --release -p glm-eval --example wsac_ge_error_budget -- [METHOD] [SEEDS] [VARIANT]
 //! cargo run --release -p glm-eval --example wsac_ge_error_budget -- wsac-ge 99,2024,12345
 //! ```
 //! METHOD is a registry name; it runs with its values of fixtures/tuned.json.
@@ -89,7 +89,51 @@ fn crlb(pts: &[Point2], wall: &Line, sigma_r: f64) -> (f64, f64) {
     (k * var_r.sqrt(), k * var_a.sqrt())
 }
 
-fn rows_of_seed(method: &str, seed: u64) -> Vec<Row> {
+/// `method` with its tuned values, and for WSAC-GE with the refinement changes of
+/// `variant` (comma-separated: `along-beam`, `isotropic`, `grow-ends`, `max-r-std=M`,
+/// `max-alpha-std-deg=D`).
+fn extractor(method: &str, variant: &str) -> Box<dyn glm_extract::Extractor> {
+    let tuned = TunedFile::from_json(TUNED_JSON).unwrap();
+    let t = tuned.method(method).expect("method in tuned.json");
+    if variant.is_empty() {
+        return tuned_extractor(t).unwrap();
+    }
+    let apply = |c: &mut glm_extract::WsacCommon| {
+        for v in variant.split(',') {
+            match v {
+                "along-beam" => c.refine.along_beam = true,
+                "isotropic" => c.refine.along_beam = false,
+                "grow-ends" => c.grow_ends = true,
+                _ => match v.split_once('=') {
+                    Some(("max-r-std", x)) => c.max_r_std = x.parse().unwrap(),
+                    Some(("max-alpha-std-deg", x)) => {
+                        c.max_alpha_std = x.parse::<f64>().unwrap().to_radians()
+                    }
+                    _ => panic!("unknown variant {v}"),
+                },
+            }
+        }
+    };
+    match method {
+        "wsac-ge" => {
+            let mut o = glm_extract::WsacGeOptions::default();
+            o.common.sigma = t.parameters[0].chosen;
+            o.max_failures = t.parameters[1].chosen.round() as usize;
+            apply(&mut o.common);
+            Box::new(glm_extract::WsacGe::named("wsac-ge", o).unwrap())
+        }
+        "wsac" => {
+            let mut o = glm_extract::WsacOptions::default();
+            o.band = t.parameters[0].chosen;
+            o.common.sigma = t.parameters[1].chosen;
+            apply(&mut o.common);
+            Box::new(glm_extract::Wsac::named("wsac", o).unwrap())
+        }
+        _ => panic!("variants are of wsac and wsac-ge"),
+    }
+}
+
+fn rows_of_seed(method: &str, variant: &str, seed: u64) -> Vec<Row> {
     let b = glm_sim::benchmark();
     let sim = glm_sim::simulate(&b.world, &b.trajectory, &b.laser, seed).unwrap();
     let data = dataset_from_simulation(
@@ -100,8 +144,19 @@ fn rows_of_seed(method: &str, seed: u64) -> Vec<Row> {
         Default::default(),
     )
     .unwrap();
-    let tuned = TunedFile::from_json(TUNED_JSON).unwrap();
-    let ex = tuned_extractor(tuned.method(method).expect("method in tuned.json")).unwrap();
+    let ex = extractor(method, variant);
+    // The main job's own scoring of this seed (F1, assertiveness, means).
+    let m = glm_eval::run_method(ex.as_ref(), &data, seed, &|| {}).result;
+    eprintln!(
+        "seed {seed}: F1 {:.4}, assertiveness {:.2} %, recall {:.2} %, mean abs Δr {:.3} mm, mean abs Δα {:.4}°, segments associated {}, lines associated {}",
+        m.f1,
+        100.0 * m.assertiveness,
+        100.0 * m.recall,
+        m.mean_abs_dr_mm.unwrap_or(f64::NAN),
+        m.mean_abs_da_deg.unwrap_or(f64::NAN),
+        m.segments_associated,
+        m.lines_associated
+    );
     let sigma_r = b.laser.sigma;
     // Walls on one infinite line (e.g. both sides of a doorway) are one line to a fit.
     let walls_w = data.scorer().walls();
@@ -159,9 +214,8 @@ fn rows_of_seed(method: &str, seed: u64) -> Vec<Row> {
                     .collect();
                 fitted.sort_unstable();
                 let group = &collinear[&label];
-                let is_true = |j: usize| {
-                    beams[j].case_c && beams[j].hit.is_some_and(|h| group.contains(&h))
-                };
+                let is_true =
+                    |j: usize| beams[j].case_c && beams[j].hit.is_some_and(|h| group.contains(&h));
                 let sup_true: Vec<Point2> = fitted
                     .iter()
                     .filter(|&&j| is_true(j))
@@ -262,14 +316,15 @@ fn main() {
         .next()
         .map(|s| s.split(',').map(|v| v.parse().unwrap()).collect())
         .unwrap_or_else(|| glm_eval::TUNING_SEEDS.to_vec());
-    println!("# Error budget of {method} (tuned), seeds {seeds:?}\n");
+    let variant = args.next().unwrap_or_default();
+    println!("# Error budget of {method} (tuned) {variant}, seeds {seeds:?}\n");
     println!(
         "| seed | lines | extracted abs Δr [mm] | support TLS | support WTLS | wall TLS | wall WTLS | CRLB | extracted abs Δα [°] | support TLS | support WTLS | wall TLS | wall WTLS | CRLB |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut all = Vec::new();
     for &seed in &seeds {
-        let rows = rows_of_seed(&method, seed);
+        let rows = rows_of_seed(&method, &variant, seed);
         let ok: Vec<&Row> = rows.iter().filter(|r| r.ok).collect();
         let mm = |f: &dyn Fn(&Row) -> f64| 1e3 * mean(&ok, f);
         let deg = |f: &dyn Fn(&Row) -> f64| mean(&ok, f).to_degrees();
@@ -296,7 +351,11 @@ fn main() {
     let by = |edges: &[f64], unit: &'static str, f: fn(&Row) -> f64| -> Vec<Bin> {
         let mut v: Vec<Bin> = Vec::new();
         for w in 0..=edges.len() {
-            let lo = if w == 0 { f64::NEG_INFINITY } else { edges[w - 1] };
+            let lo = if w == 0 {
+                f64::NEG_INFINITY
+            } else {
+                edges[w - 1]
+            };
             let hi = edges.get(w).copied().unwrap_or(f64::INFINITY);
             let name: &'static str = Box::leak(
                 match (w, edges.get(w)) {
@@ -338,6 +397,8 @@ fn main() {
     table(
         "By share of the wall's readings in the support",
         &all,
-        &by(&[0.5, 0.9], "", |r| (r.fit_n - r.foreign) as f64 / r.wall_n.max(1) as f64),
+        &by(&[0.5, 0.9], "", |r| {
+            (r.fit_n - r.foreign) as f64 / r.wall_n.max(1) as f64
+        }),
     );
 }

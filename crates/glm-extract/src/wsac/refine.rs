@@ -4,7 +4,7 @@
 //! It runs glm-fit's [`Irls`] on reading indices of a [`Scan`](crate::Scan)'s
 //! struct-of-arrays points (a [`SoaPoints`] view), so it never copies them and never
 //! allocates once its residual buffer has grown.
-use glm_fit::{Irls, Line, Matrix2, RobustLoss, Scale, SoaPoints};
+use glm_fit::{Irls, Line, Matrix2, NormalLine, RobustLoss, Scale, SoaPoints, tukey_weight};
 use serde::{Deserialize, Serialize};
 
 /// The scale that divides residuals before the Tukey weight in IRLS.
@@ -53,7 +53,25 @@ pub struct RefineOptions {
     /// pass lines that a σ at the sensor's noise rejects.
     #[serde(default = "default_sensor_sigma")]
     pub sensor_sigma: f64,
+    /// Beyond the thesis: the laser's error model in the fit (SPEC §3: case-C noise
+    /// N(0, σ_r²) along the beam). A reading at incidence β (between its beam and the
+    /// line's normal) then lies off the line by σ_r·|cos β| in standard deviation, so
+    /// after the IRLS above, the line is refitted by weighted TLS with weights
+    /// `w_T(e / (s·c), k) / c²`, c = max(|cos β|, [`MIN_BEAM_COS`]), s the scale of
+    /// [`RefineOptions::scale`] on the residuals `e / c`, iterated to the
+    /// same tolerance: the maximum-likelihood line of that model, with Tukey's
+    /// rejection measured in each reading's own standard deviation. The readings must
+    /// be in the sensor frame (the sensor at the origin). The covariance stays the
+    /// isotropic one of the IRLS (what the precision gates were set for). Default
+    /// true: on the simulator's tuning seeds it lowers WSAC-GE's mean |Δr| from 4.77
+    /// to 4.48 mm (docs/algorithms.md, "Error budget").
+    #[serde(default = "default_along_beam")]
+    pub along_beam: bool,
 }
+
+/// Smallest |cos β| of [`RefineOptions::along_beam`] (incidence 84°): it bounds a
+/// reading's weight at 100 times a head-on one's.
+pub const MIN_BEAM_COS: f64 = 0.1;
 
 fn default_sensor_sigma() -> f64 {
     0.02
@@ -66,8 +84,13 @@ impl Default for RefineOptions {
             tolerance: 1e-7,
             scale: RefineScale::Robust,
             sensor_sigma: default_sensor_sigma(),
+            along_beam: true,
         }
     }
+}
+
+fn default_along_beam() -> bool {
+    true
 }
 
 /// Iterations in which the robust scale is re-estimated.
@@ -115,10 +138,105 @@ pub(crate) fn refine_tukey(
         ..Irls::tukey()
     };
     let out = irls.refine_points(&points, start, resid).ok()?;
+    let line = if options.along_beam {
+        along_beam_fit(x, y, idx, out.line, sigma, k, options, resid)
+    } else {
+        out.line
+    };
     Some(Refined {
-        line: out.line,
+        line,
         covariance: out.covariance_unit() * (options.sensor_sigma * options.sensor_sigma),
     })
+}
+
+/// |cos β| of the reading (x, y) seen from the origin against the normal of `h`,
+/// at least [`MIN_BEAM_COS`].
+fn beam_cos(h: &NormalLine, x: f64, y: f64) -> f64 {
+    let rho = x.hypot(y);
+    if rho > 0.0 {
+        ((x * h.cos() + y * h.sin()) / rho).abs().max(MIN_BEAM_COS)
+    } else {
+        1.0
+    }
+}
+
+/// The weighted TLS iteration of [`RefineOptions::along_beam`] from `start`; `start`
+/// itself when fewer than two readings keep a positive weight. The scale of the
+/// standardised residuals `e / c` is `min(σ, 1.4826 · median |e / c|)` about
+/// `start`, floored at [`SCALE_FLOOR`], as [`RefineScale::Robust`] (with
+/// [`RefineScale::Sensor`], σ).
+#[allow(clippy::too_many_arguments)]
+fn along_beam_fit(
+    x: &[f64],
+    y: &[f64],
+    idx: &[usize],
+    start: Line,
+    sigma: f64,
+    k: f64,
+    options: &RefineOptions,
+    buf: &mut Vec<f64>,
+) -> Line {
+    let scale = match options.scale {
+        RefineScale::Sensor => sigma,
+        RefineScale::Robust => {
+            let h = NormalLine::of(&start);
+            buf.clear();
+            buf.extend(
+                idx.iter()
+                    .map(|&i| (h.signed(x[i], y[i]) / beam_cos(&h, x[i], y[i])).abs()),
+            );
+            if buf.is_empty() {
+                return start;
+            }
+            let mid = buf.len() / 2;
+            let median = *buf.select_nth_unstable_by(mid, f64::total_cmp).1;
+            (glm_fit::MAD_TO_SIGMA * median).min(sigma).max(SCALE_FLOOR)
+        }
+    };
+    let mut line = start;
+    for _ in 0..options.max_iterations.max(1) {
+        let h = NormalLine::of(&line);
+        let weight = |i: usize| {
+            let c = beam_cos(&h, x[i], y[i]);
+            tukey_weight(h.signed(x[i], y[i]) / (scale * c), k) / (c * c)
+        };
+        // Two passes: the weighted mean, then the moments about it.
+        let (mut sw, mut sx, mut sy, mut used) = (0.0, 0.0, 0.0, 0usize);
+        for &i in idx {
+            let w = weight(i);
+            if w > 0.0 {
+                sw += w;
+                sx += w * x[i];
+                sy += w * y[i];
+                used += 1;
+            }
+        }
+        if used < 2 || sw <= 0.0 {
+            return line;
+        }
+        let (mx, my) = (sx / sw, sy / sw);
+        let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+        for &i in idx {
+            let w = weight(i);
+            let (dx, dy) = (x[i] - mx, y[i] - my);
+            sxx += w * dx * dx;
+            syy += w * dy * dy;
+            sxy += w * dx * dy;
+        }
+        // The normal of the weighted TLS line: the eigenvector of the smaller
+        // eigenvalue of the scatter matrix.
+        let alpha = 0.5 * (-2.0 * sxy).atan2(syy - sxx);
+        let next = Line::new(alpha, mx * alpha.cos() + my * alpha.sin());
+        if !next.is_finite() {
+            return line;
+        }
+        let d = glm_fit::LineSimilarity::default().difference(&next, &line);
+        line = next;
+        if d.d_alpha.abs() < options.tolerance && d.d_r.abs() < options.tolerance {
+            break;
+        }
+    }
+    line
 }
 
 #[cfg(test)]
@@ -197,5 +315,50 @@ mod tests {
             ..o
         };
         assert!((std_r(0.03, &doubled) / wide - 2.0).abs() < 1e-9);
+    }
+
+    /// Readings of the wall y = 2 seen from the origin over beams 15°…165°, the
+    /// noise N(0, σ_r²) along each beam (SPEC §3's case C).
+    fn wall_readings(rng: &mut glm_fit::GlmRng, noise: f64) -> (Vec<f64>, Vec<f64>) {
+        use rand_distr::{Distribution, StandardNormal};
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for k in 0..=300 {
+            let phi = (15.0 + 0.5 * k as f64).to_radians();
+            let e: f64 = StandardNormal.sample(rng);
+            let rho = 2.0 / phi.sin() + noise * e;
+            x.push(rho * phi.cos());
+            y.push(rho * phi.sin());
+        }
+        (x, y)
+    }
+
+    #[test]
+    fn along_beam_fit_is_exact_without_noise_and_beats_the_isotropic_one_with_it() {
+        let mut rng = glm_fit::rng_from_seed(5);
+        let start = Line::new(PI / 2.0 + 0.01, 2.01);
+        let beam = RefineOptions::default();
+        assert!(beam.along_beam);
+        let iso = RefineOptions {
+            along_beam: false,
+            ..beam
+        };
+        let mut buf = Vec::new();
+        let (x, y) = wall_readings(&mut rng, 0.0);
+        let idx: Vec<usize> = (0..x.len()).collect();
+        let r = refine_tukey(&x, &y, &idx, start, 0.02, 4.685, &beam, &mut buf).unwrap();
+        assert!((r.line.r() - 2.0).abs() < 1e-9 && (r.line.alpha() - PI / 2.0).abs() < 1e-9);
+        let (mut e_beam, mut e_iso) = (0.0, 0.0);
+        for _ in 0..200 {
+            let (x, y) = wall_readings(&mut rng, 0.02);
+            let b = refine_tukey(&x, &y, &idx, start, 0.02, 4.685, &beam, &mut buf).unwrap();
+            let i = refine_tukey(&x, &y, &idx, start, 0.02, 4.685, &iso, &mut buf).unwrap();
+            e_beam += (b.line.r() - 2.0).abs();
+            e_iso += (i.line.r() - 2.0).abs();
+            // The covariance is the isotropic one in both.
+            assert_eq!(b.covariance, i.covariance);
+        }
+        // Most readings are far from head-on, where the along-beam noise is mostly
+        // along the wall: the model's weights use that.
+        assert!(e_beam < 0.8 * e_iso, "{e_beam} vs {e_iso}");
     }
 }

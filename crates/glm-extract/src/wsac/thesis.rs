@@ -3,7 +3,8 @@
 //! `wsac/thesis` and `wsac-ge/thesis` beside the extended defaults.
 //!
 //! Off: the second and later gather/association passes (`passes = 1`), the incidence
-//! cut and grazing-hypothesis rejection (`min_grazing_angle = 0`), the see-through cut,
+//! cut and grazing-hypothesis rejection (`min_grazing_angle = 0`), the laser's error
+//! model in the refinement (`refine.along_beam`), the see-through cut,
 //! the step test, the `max_r_std`/`max_alpha_std` reporting gates, segment splitting
 //! (one map line per fitted line, its segment spanning all its points), and WSAC's
 //! density and misalignment gates and WSAC-GE's penalty density gate and merging of
@@ -26,6 +27,10 @@ fn literal(base: WsacCommon) -> WsacCommon {
         own_piece_fits: false,
         sensor: super::SensorModel::Fixed,
         grow_ends: false,
+        refine: super::RefineOptions {
+            along_beam: false,
+            ..base.refine
+        },
         ..base
     }
 }
