@@ -152,7 +152,11 @@ pub(crate) fn refine_tukey(
 /// |cos β| of the reading (x, y) seen from the origin against the normal of `h`,
 /// at least [`MIN_BEAM_COS`].
 fn beam_cos(h: &NormalLine, x: f64, y: f64) -> f64 {
-    let rho = x.hypot(y);
+    cos_at(h, x, y, x.hypot(y))
+}
+
+/// [`beam_cos`] with the reading's range `rho` given.
+fn cos_at(h: &NormalLine, x: f64, y: f64, rho: f64) -> f64 {
     if rho > 0.0 {
         ((x * h.cos() + y * h.sin()) / rho).abs().max(MIN_BEAM_COS)
     } else {
@@ -193,17 +197,22 @@ fn along_beam_fit(
             (glm_fit::MAD_TO_SIGMA * median).min(sigma).max(SCALE_FLOOR)
         }
     };
+    // buf[..n]: the readings' ranges; buf[n..]: their weights in this iteration.
+    let n = idx.len();
+    buf.clear();
+    buf.extend(idx.iter().map(|&i| x[i].hypot(y[i])));
+    buf.resize(2 * n, 0.0);
+    let (ranges, weights) = buf.split_at_mut(n);
     let mut line = start;
     for _ in 0..options.max_iterations.max(1) {
         let h = NormalLine::of(&line);
-        let weight = |i: usize| {
-            let c = beam_cos(&h, x[i], y[i]);
-            tukey_weight(h.signed(x[i], y[i]) / (scale * c), k) / (c * c)
-        };
+        for ((w, &rho), &i) in weights.iter_mut().zip(ranges.iter()).zip(idx) {
+            let c = cos_at(&h, x[i], y[i], rho);
+            *w = tukey_weight(h.signed(x[i], y[i]) / (scale * c), k) / (c * c);
+        }
         // Two passes: the weighted mean, then the moments about it.
         let (mut sw, mut sx, mut sy, mut used) = (0.0, 0.0, 0.0, 0usize);
-        for &i in idx {
-            let w = weight(i);
+        for (&w, &i) in weights.iter().zip(idx) {
             if w > 0.0 {
                 sw += w;
                 sx += w * x[i];
@@ -216,8 +225,7 @@ fn along_beam_fit(
         }
         let (mx, my) = (sx / sw, sy / sw);
         let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
-        for &i in idx {
-            let w = weight(i);
+        for (&w, &i) in weights.iter().zip(idx) {
             let (dx, dy) = (x[i] - mx, y[i] - my);
             sxx += w * dx * dx;
             syy += w * dy * dy;
