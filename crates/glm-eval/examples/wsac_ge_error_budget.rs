@@ -48,8 +48,7 @@ struct Row {
     wall_wtls: (f64, f64),
     crlb_r: f64,
     crlb_a: f64,
-    /// Reported line on the support's true readings only (the line's own
-    /// estimator, not an oracle): the error that foreign readings add.
+    /// Whether the oracle fits exist (at least two true readings).
     ok: bool,
 }
 
@@ -116,16 +115,28 @@ fn extractor(method: &str, variant: &str) -> Box<dyn glm_extract::Extractor> {
     };
     match method {
         "wsac-ge" => {
-            let mut o = glm_extract::WsacGeOptions::default();
-            o.common.sigma = t.parameters[0].chosen;
-            o.max_failures = t.parameters[1].chosen.round() as usize;
+            let d = glm_extract::WsacGeOptions::default();
+            let mut o = glm_extract::WsacGeOptions {
+                max_failures: t.parameters[1].chosen.round() as usize,
+                common: glm_extract::WsacCommon {
+                    sigma: t.parameters[0].chosen,
+                    ..d.common
+                },
+                ..d
+            };
             apply(&mut o.common);
             Box::new(glm_extract::WsacGe::named("wsac-ge", o).unwrap())
         }
         "wsac" => {
-            let mut o = glm_extract::WsacOptions::default();
-            o.band = t.parameters[0].chosen;
-            o.common.sigma = t.parameters[1].chosen;
+            let d = glm_extract::WsacOptions::default();
+            let mut o = glm_extract::WsacOptions {
+                band: t.parameters[0].chosen,
+                common: glm_extract::WsacCommon {
+                    sigma: t.parameters[1].chosen,
+                    ..d.common
+                },
+                ..d
+            };
             apply(&mut o.common);
             Box::new(glm_extract::Wsac::named("wsac", o).unwrap())
         }
@@ -279,7 +290,10 @@ fn mean(rows: &[&Row], f: impl Fn(&Row) -> f64) -> f64 {
     rows.iter().map(|r| f(r)).sum::<f64>() / rows.len().max(1) as f64
 }
 
-fn table(title: &str, rows: &[Row], bins: &[(&str, Box<dyn Fn(&Row) -> bool>)]) {
+/// A named bin of rows.
+type Bin = (&'static str, Box<dyn Fn(&Row) -> bool>);
+
+fn table(title: &str, rows: &[Row], bins: &[Bin]) {
     println!("\n**{title}**\n");
     println!(
         "| bin | lines | share of Σ abs Δr | extracted abs Δr [mm] | support WTLS | wall WTLS | CRLB | extracted abs Δα [°] | support WTLS | wall WTLS | CRLB | foreign readings / line |"
@@ -347,7 +361,6 @@ fn main() {
         );
         all.extend(rows);
     }
-    type Bin = (&'static str, Box<dyn Fn(&Row) -> bool>);
     let by = |edges: &[f64], unit: &'static str, f: fn(&Row) -> f64| -> Vec<Bin> {
         let mut v: Vec<Bin> = Vec::new();
         for w in 0..=edges.len() {
