@@ -3,7 +3,9 @@
 //!
 //! It runs glm-fit's [`Irls`] on reading indices of a [`Scan`](crate::Scan)'s
 //! struct-of-arrays points (a [`SoaPoints`] view), so it never copies them and never
-//! allocates once its residual buffer has grown.
+//! allocates once its residual buffer has grown. With
+//! [`RefineOptions::along_beam`] the IRLS line is then refitted under the laser's
+//! along-beam error model (SPEC §3, case C).
 use glm_fit::{Irls, Line, Matrix2, NormalLine, RobustLoss, Scale, SoaPoints, tukey_weight};
 use serde::{Deserialize, Serialize};
 
@@ -64,7 +66,7 @@ pub struct RefineOptions {
     /// be in the sensor frame (the sensor at the origin). The covariance stays the
     /// isotropic one of the IRLS (what the precision gates were set for). Default
     /// true: on the simulator's tuning seeds it lowers WSAC-GE's mean |Δr| from 4.77
-    /// to 4.48 mm (docs/algorithms.md, "Error budget").
+    /// to 4.51 mm (docs/algorithms.md, "The laser's error model in the fit").
     #[serde(default = "default_along_beam")]
     pub along_beam: bool,
 }
