@@ -65,8 +65,9 @@ pub struct RefineOptions {
     /// rejection measured in each reading's own standard deviation. The readings must
     /// be in the sensor frame (the sensor at the origin). The covariance stays the
     /// isotropic one of the IRLS (what the precision gates were set for). Default
-    /// true: on the simulator's tuning seeds it lowers WSAC-GE's mean |Δr| from 4.77
-    /// to 4.51 mm (docs/algorithms.md, "The laser's error model in the fit").
+    /// false: on the simulator's tuning seeds it lowers WSAC-GE's mean |Δr| from 4.77
+    /// to 4.51 mm, but it runs in every refinement and makes WSAC-GE 50–70 % slower
+    /// on real scans (docs/algorithms.md, "The laser's error model in the fit").
     #[serde(default = "default_along_beam")]
     pub along_beam: bool,
 }
@@ -86,13 +87,13 @@ impl Default for RefineOptions {
             tolerance: 1e-7,
             scale: RefineScale::Robust,
             sensor_sigma: default_sensor_sigma(),
-            along_beam: true,
+            along_beam: false,
         }
     }
 }
 
 fn default_along_beam() -> bool {
-    true
+    false
 }
 
 /// Iterations in which the robust scale is re-estimated.
@@ -346,8 +347,10 @@ mod tests {
     fn along_beam_fit_is_exact_without_noise_and_beats_the_isotropic_one_with_it() {
         let mut rng = glm_fit::rng_from_seed(5);
         let start = Line::new(PI / 2.0 + 0.01, 2.01);
-        let beam = RefineOptions::default();
-        assert!(beam.along_beam);
+        let beam = RefineOptions {
+            along_beam: true,
+            ..RefineOptions::default()
+        };
         let iso = RefineOptions {
             along_beam: false,
             ..beam

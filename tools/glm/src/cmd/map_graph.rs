@@ -7,8 +7,8 @@ use anyhow::{Context, bail};
 use glm_extract::LineMap;
 use glm_io::{FoxgloveMcapWriter, GlobalLineMap, GlobalLineRecord, LogScan, RosMap, SvgStyle};
 use glm_slam::{
-    FusedLineMap, FusedOptions, GraphSlam, GridOptions, LandmarkOptions, OccupancyGrid, SlamOptions,
-    refine_with_lines,
+    FusedLineMap, FusedOptions, GraphSlam, GridOptions, LandmarkOptions, OccupancyGrid,
+    SlamOptions, refine_with_lines,
 };
 use rayon::prelude::*;
 use serde::Serialize;
