@@ -73,6 +73,10 @@ pub struct GlobalRow {
     pub loops_down_weighted: usize,
     /// Accepted loops farther than 0.2 m or 2° from the reference relative pose.
     pub loops_wrong: usize,
+    /// Dense constraints between nearby keyframes added once the loops were closed
+    /// ([`glm_slam::DenseOptions`]).
+    #[serde(default)]
+    pub dense_edges: usize,
     /// Refused loops per reason (`NoMatch`, `Unstable`, `Unfit`, `Degenerate`,
     /// `Inconsistent`).
     pub rejections: std::collections::BTreeMap<String, usize>,
@@ -191,6 +195,7 @@ pub fn run_global(
         ate_loops_m: ate(&traj, &d.truth),
         loops_tried: s.loops_tried,
         loops_accepted: s.loops_accepted,
+        dense_edges: s.dense_accepted,
         loops_rejected: s.loops_rejected,
         loops_down_weighted: s.loops_down_weighted,
         loops_wrong,

@@ -28,6 +28,9 @@ pub enum EdgeKind {
     Sequential,
     /// A loop closure; through the robust kernel.
     Loop,
+    /// An alignment of nearby keyframes added once the loops are closed
+    /// ([`crate::DenseOptions`]); through the robust kernel like a loop.
+    Dense,
 }
 
 /// A relative-pose measurement between two nodes.
@@ -338,7 +341,7 @@ impl PoseGraph {
                     Some(p) => kernel(chi2, p),
                     None => (chi2, 1.0),
                 },
-                EdgeKind::Loop => kernel(chi2, phi),
+                EdgeKind::Loop | EdgeKind::Dense => kernel(chi2, phi),
             };
             total += c;
             if let Some(w) = w.as_deref_mut() {
@@ -367,7 +370,7 @@ impl PoseGraph {
             report.final_cost = report.initial_cost;
             return Ok(report);
         }
-        let has_loops = self.edges.iter().any(|e| e.kind == EdgeKind::Loop);
+        let has_loops = self.edges.iter().any(|e| e.kind != EdgeKind::Sequential);
         let mut phi = if has_loops { opts.phi_start } else { opts.phi };
         let mut solver = Solver::new(self, n)?;
         loop {

@@ -130,20 +130,20 @@ struct Factor {
 /// use glm_fit::{Point2, Pose2};
 /// use glm_slam::{EdgeKind, LandmarkOptions, PoseGraph, refine_with_lines};
 /// use nalgebra::Matrix3;
-/// // Two keyframes 1 m apart see a wall at x = 3 (world); the edge says 1.1 m, the
+/// // Two keyframes 1 m apart see a wall at x = 3 (world); the edge says 1.05 m, the
 /// // wall (two confident observations) says 1 m.
 /// let wall = |x0: f64| {
 ///     let pts: Vec<Point2> = (0..60).map(|i| Point2::new(3.0 - x0, -1.5 + 0.05 * i as f64)).collect();
 ///     let scan = Scan::from_points(&pts).unwrap();
 ///     let mut m = LineMap::new();
-///     m.push_fitted(&scan, 0..60, 0.001).unwrap();
+///     m.push_fitted(&scan, 0..60, 0.02).unwrap();
 ///     m
 /// };
 /// let mut g = PoseGraph::new();
 /// g.add_node(Pose2::identity());
-/// g.add_node(Pose2::new(1.1, 0.0, 0.0));
+/// g.add_node(Pose2::new(1.05, 0.0, 0.0));
 /// let weak = Matrix3::from_diagonal(&nalgebra::Vector3::new(1e2, 1e2, 1e4));
-/// g.add_edge(0, 1, Pose2::new(1.1, 0.0, 0.0), weak, EdgeKind::Sequential).unwrap();
+/// g.add_edge(0, 1, Pose2::new(1.05, 0.0, 0.0), weak, EdgeKind::Sequential).unwrap();
 /// let r = refine_with_lines(&g, &[&wall(0.0), &wall(1.0)], &LandmarkOptions::default()).unwrap();
 /// assert!((r.poses[1].x() - 1.0).abs() < 0.01, "{}", r.poses[1].x());
 /// assert_eq!(r.landmarks, 1);

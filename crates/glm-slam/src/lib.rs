@@ -146,7 +146,7 @@ pub use pca_lorentz::{PcaLorentz, PcaLorentzOptions};
 pub use place::PlaceSignature;
 pub use registry::{DEFAULT_MATCHER, MATCHER_NAMES, UnknownMatcher, matcher};
 pub use slam::{GraphSlam, GraphSlamSummary, LoopAttempt, LoopRejection, SlamStep};
-pub use slam_options::{LoopOptions, SlamOptions};
+pub use slam_options::{DenseOptions, LoopOptions, SlamOptions};
 pub use solve::{PointToLine, PointToPoint};
 pub use submap::SubmapOptions;
 pub use tangent::{Tangent, TangentOptions};

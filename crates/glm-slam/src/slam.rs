@@ -15,6 +15,7 @@ use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 use std::time::Instant;
 
+mod dense;
 mod loops;
 
 /// Why a loop-closure candidate was not accepted.
@@ -99,6 +100,8 @@ pub struct GraphSlamSummary {
     pub bridges_tried: usize,
     /// Of which accepted.
     pub bridges_accepted: usize,
+    /// Dense constraints added by [`GraphSlam::finish`] ([`crate::DenseOptions`]).
+    pub dense_accepted: usize,
 }
 
 /// Pose-graph SLAM: the registration chain, loop closure and a sparse optimiser.
@@ -418,9 +421,25 @@ impl GraphSlam {
         r.map(|_| ())
     }
 
-    /// Ends the run: optimises when loops arrived since the last optimisation.
+    /// Ends the run: optimises when loops arrived since the last optimisation,
+    /// then adds the dense constraints ([`crate::DenseOptions`]) and optimises with
+    /// them, round by round (only when loops were closed: a chain alone gives no
+    /// consistent poses to start from).
     pub fn finish(&mut self) -> Result<(), GraphError> {
         if self.pending {
+            self.optimise()?;
+        }
+        if !self.options.loops.enabled || self.summary.loops_accepted == 0 {
+            return Ok(());
+        }
+        for _ in 0..self.options.dense.passes {
+            let t0 = Instant::now();
+            let added = self.densify();
+            self.summary.loop_seconds += t0.elapsed().as_secs_f64();
+            self.summary.dense_accepted += added;
+            if added == 0 {
+                break;
+            }
             self.optimise()?;
         }
         Ok(())

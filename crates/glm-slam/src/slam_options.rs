@@ -164,6 +164,76 @@ impl LoopOptions {
     }
 }
 
+/// Dense constraints of [`crate::GraphSlam::finish`]: once the loops have made the
+/// graph consistent, every keyframe is aligned by the mapper's matcher with earlier
+/// keyframes near it at the optimised poses (not only the few loop candidates), and
+/// the graph is optimised again with those edges (robust, like the loops).
+///
+/// ```
+/// let o = glm_slam::DenseOptions::default();
+/// assert!(o.validate().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseOptions {
+    /// Rounds of alignment and optimisation (0: none). Default 3.
+    pub passes: usize,
+    /// Earlier keyframes within this distance of the keyframe at the optimised
+    /// poses are aligned with it (metres). Default 3 m.
+    pub radius: f64,
+    /// … and turned at most this much from it (radians). Default 60°.
+    pub max_rotation: f64,
+    /// Pairs fewer nodes apart than this are skipped (1: every pair but the
+    /// sequential edges). Default 2.
+    pub min_nodes: usize,
+    /// Earlier keyframes aligned per keyframe at most: the nearest first, each at
+    /// least [`DenseOptions::spread`] nodes from those already taken. Default 8.
+    pub per_keyframe: usize,
+    /// Nodes between two earlier keyframes taken for one keyframe. Default 3.
+    pub spread: usize,
+    /// Both fitness shares must reach this. Default 0.6 (at 0.7 intel keeps
+    /// 133 of its 442 pairs and its ATE 0.188 m instead of 0.142; sparse 1°
+    /// scans rarely reach 0.8 even when aligned).
+    pub min_fitness: f64,
+    /// The alignment may correct the optimised relative pose by at most this
+    /// (metres, rotation as its arc at 1 m). Default 0.6 (at 0.3 or 0.45 intel's
+    /// ATE is 0.26 m: the corrections the stretch after a failed step needs are
+    /// refused and the small ones hold it where it is).
+    pub max_correction: f64,
+}
+
+impl Default for DenseOptions {
+    fn default() -> Self {
+        DenseOptions {
+            passes: 3,
+            radius: 3.0,
+            max_rotation: 60f64.to_radians(),
+            min_nodes: 2,
+            per_keyframe: 8,
+            spread: 3,
+            min_fitness: 0.6,
+            max_correction: 0.6,
+        }
+    }
+}
+
+impl DenseOptions {
+    /// Checks every field: distances and the rotation positive, at least one node
+    /// apart and one keyframe per keyframe, the fitness in [0, 1].
+    ///
+    /// ```
+    /// let o = glm_slam::DenseOptions { radius: 0.0, ..Default::default() };
+    /// assert_eq!(o.validate().unwrap_err().field, "radius");
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        positive("radius", self.radius)?;
+        positive("max_rotation", self.max_rotation)?;
+        at_least("min_nodes", self.min_nodes, 1)?;
+        at_least("per_keyframe", self.per_keyframe, 1)?;
+        unit("min_fitness", self.min_fitness)?;
+        positive("max_correction", self.max_correction)
+    }
+}
+
 /// Options of [`crate::GraphSlam`].
 ///
 /// ```
@@ -209,6 +279,8 @@ pub struct SlamOptions {
     pub sigma_rotation_unfit: f64,
     /// Loop closure.
     pub loops: LoopOptions,
+    /// Dense constraints between nearby keyframes once the loops are closed.
+    pub dense: DenseOptions,
     /// The solver.
     pub graph: GraphOptions,
 }
@@ -234,6 +306,7 @@ impl Default for SlamOptions {
             sigma_translation_unfit: 0.5,
             sigma_rotation_unfit: 5f64.to_radians(),
             loops: LoopOptions::default(),
+            dense: DenseOptions::default(),
             graph: GraphOptions::default(),
         }
     }
@@ -262,6 +335,7 @@ impl SlamOptions {
         non_negative("sigma_translation_unfit", self.sigma_translation_unfit)?;
         non_negative("sigma_rotation_unfit", self.sigma_rotation_unfit)?;
         self.loops.validate().map_err(|e| e.within("loops"))?;
+        self.dense.validate().map_err(|e| e.within("dense"))?;
         self.graph.validate().map_err(|e| e.within("graph"))
     }
 }

@@ -65,9 +65,12 @@ fn simulate() -> Data {
     (out, truth)
 }
 
-fn run(data: &[(Scan, LineMap, Pose2)], loops: bool) -> GraphSlam {
+fn run(data: &[(Scan, LineMap, Pose2)], loops: bool, dense: bool) -> GraphSlam {
     let mut o = SlamOptions::default();
     o.loops.enabled = loops;
+    if !dense {
+        o.dense.passes = 0;
+    }
     let mut slam = GraphSlam::new(matcher("glm").unwrap(), o).unwrap();
     let mut outcomes = std::collections::BTreeMap::new();
     for (s, l, odom) in data {
@@ -91,13 +94,16 @@ fn run(data: &[(Scan, LineMap, Pose2)], loops: bool) -> GraphSlam {
     slam
 }
 
-/// One test, so the runs are shared: the chain's error cut by loop closure, then a
-/// false loop injected into the closed graph switched off by the robust kernel.
+/// One test, so the runs are shared: the chain's error cut by loop closure, the
+/// dense constraints added after it (between keyframes near each other, not making
+/// it worse), then a false loop injected into the closed graph switched off by the
+/// robust kernel.
 #[test]
 fn loop_closure_cuts_the_chain_error_and_rejects_a_false_loop() {
     let (data, truth) = simulated();
-    let chain = run(data, false);
-    let mut closed = run(data, true);
+    let chain = run(data, false, true);
+    let sparse = run(data, true, false);
+    let mut closed = run(data, true, true);
     let e_chain = ate(&chain.trajectory(), truth).unwrap();
     let e_loop = ate(&closed.trajectory(), truth).unwrap();
     let s = closed.summary();
@@ -109,6 +115,27 @@ fn loop_closure_cuts_the_chain_error_and_rejects_a_false_loop() {
     assert!(e_loop < 0.5 * e_chain, "ATE {e_loop} vs chain {e_chain}");
     assert!(e_loop < 0.05, "ATE {e_loop}");
     assert_eq!(s.loops_down_weighted, 0, "{s:?}");
+    // The dense constraints: only after loops, between keyframes within the radius
+    // at the final poses, and the map no worse for them.
+    let e_sparse = ate(&sparse.trajectory(), truth).unwrap();
+    eprintln!("without dense constraints: ATE {e_sparse:.4} m");
+    assert_eq!(chain.summary().dense_accepted, 0);
+    assert_eq!(sparse.summary().dense_accepted, 0);
+    assert!(s.dense_accepted > 0, "{s:?}");
+    let g = closed.graph();
+    let dense: Vec<_> = g
+        .edges()
+        .iter()
+        .filter(|e| e.kind == glm_slam::EdgeKind::Dense)
+        .collect();
+    assert_eq!(dense.len(), s.dense_accepted);
+    let radius = SlamOptions::default().dense.radius;
+    for e in &dense {
+        assert!(e.to >= e.from + 2, "{} → {}", e.from, e.to);
+        let rel = g.pose(e.from).inverse() * g.pose(e.to);
+        assert!(rel.x().hypot(rel.y()) < radius + 0.5, "{rel:?}");
+    }
+    assert!(e_loop < e_sparse + 0.005, "ATE {e_sparse} → {e_loop}");
     // Without loops the graph is the chain itself.
     let c = chain.trajectory();
     for (a, b) in c.iter().zip(chain.chain_trajectory()) {

@@ -51,12 +51,13 @@ pub fn run(d: &SlamDataset, walls: Option<&[LabelledWall]>, out: &Path) -> Resul
         &svg,
     )?;
     tracing::info!(
-        "{}: ATE {} (chain {}), loops {}/{}, {} lines, {:.2} s",
+        "{}: ATE {} (chain {}), loops {}/{}, {} dense edges, {} lines, {:.2} s",
         row.dataset,
         fmt(row.ate_loops_m),
         fmt(row.ate_chain_m),
         row.loops_accepted,
         row.loops_tried,
+        row.dense_edges,
         row.map_lines,
         row.seconds
     );

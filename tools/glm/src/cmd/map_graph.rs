@@ -36,6 +36,7 @@ struct TrajectoryOut<'a> {
     loops_accepted: usize,
     loops_rejected: usize,
     loops_down_weighted: usize,
+    dense_edges: usize,
     global_lines: usize,
     poses: Vec<PoseOut>,
 }
@@ -205,6 +206,7 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
             loops_accepted: summary.loops_accepted,
             loops_rejected: summary.loops_rejected,
             loops_down_weighted: summary.loops_down_weighted,
+            dense_edges: summary.dense_accepted,
             global_lines: fused.lines().len(),
             poses,
         };
@@ -213,13 +215,14 @@ pub fn run(ctx: &Ctx, args: &MapArgs) -> anyhow::Result<()> {
     if !ctx.quiet {
         let spurious = fused.lines().iter().filter(|l| l.spurious).count();
         println!(
-            "{} scans, {} keyframes, {} failures; loops: {} accepted, {} rejected, {} down-weighted; {} map lines ({} spurious); {:.2} s ({})",
+            "{} scans, {} keyframes, {} failures; loops: {} accepted, {} rejected, {} down-weighted; {} dense edges; {} map lines ({} spurious); {:.2} s ({})",
             trajectory.len(),
             summary.keyframes,
             slam.failures(),
             summary.loops_accepted,
             summary.loops_rejected,
             summary.loops_down_weighted,
+            summary.dense_accepted,
             fused.lines().len(),
             spurious,
             t0.elapsed().as_secs_f64(),
