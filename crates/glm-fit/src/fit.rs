@@ -196,6 +196,12 @@ impl Moments {
         }
     }
 
+    /// These moments with `count` points of positive weight (the same points and
+    /// weights, counted by a pass of their own).
+    pub(crate) fn with_count(self, count: usize) -> Self {
+        Moments { count, ..self }
+    }
+
     /// Forgets every point (and the shift).
     ///
     /// ```

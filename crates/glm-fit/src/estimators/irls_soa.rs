@@ -171,6 +171,8 @@ impl Irls {
         // final σ: when a failed solve after a new scale ended the loop, recomputed.
         let moments = match last {
             Some((m, mut k, used)) => {
+                // The count of the last solve's own weights (as the general loop).
+                let count = positive(reg.w[k]);
                 if used.to_bits() != sigma.to_bits() {
                     k = 1 - k;
                     let trig = last_weights_from.alpha().sin_cos();
@@ -194,6 +196,7 @@ impl Irls {
                     }
                 }
                 m.with_squared_sums_of(&Moments::from_sums((sx, sy), 0, [0.0; 6], w2))
+                    .with_count(count)
             }
             None => {
                 // No solve: the sums of both kinds about the start line.
@@ -216,6 +219,7 @@ impl Irls {
                     }
                 }
                 m.with_squared_sums_of(&Moments::from_sums((sx, sy), 0, [0.0; 6], w2))
+                    .with_count(positive(reg.w[0]))
             }
         };
         Ok(IrlsOutcome {
@@ -263,14 +267,12 @@ fn soa_solve<W: Fn(f64) -> f64>(
 ) -> Moments {
     let r = line.r();
     let mut acc = [0.0f64; 6];
-    let mut count = 0usize;
     let weights = &mut *reg.w[slot];
     let mut add = |w: f64, p: &[f64]| {
         let t = &p[2..REC];
         for q in 0..6 {
             acc[q] += w * t[q];
         }
-        count += (w > 0.0) as usize;
     };
     if fresh {
         for ((p, &d), wo) in reg
@@ -290,7 +292,28 @@ fn soa_solve<W: Fn(f64) -> f64>(
             add(w, p);
         }
     }
-    Moments::from_sums(shift, count, acc, [0.0; 6])
+    // Only whether two weights are positive matters to the solve (the line needs two
+    // points); the count of the final weights is taken once, at the end.
+    Moments::from_sums(shift, positive_up_to_two(weights), acc, [0.0; 6])
+}
+
+/// The number of positive weights in `w`, counted up to 2.
+#[inline(always)]
+fn positive_up_to_two(w: &[f64]) -> usize {
+    let mut count = 0;
+    for &x in w {
+        count += (x > 0.0) as usize;
+        if count == 2 {
+            break;
+        }
+    }
+    count
+}
+
+/// The number of positive weights in `w`.
+#[inline(always)]
+fn positive(w: &[f64]) -> usize {
+    w.iter().fold(0, |k, &x| k + (x > 0.0) as usize)
 }
 
 #[cfg(test)]

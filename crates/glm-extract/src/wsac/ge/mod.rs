@@ -113,6 +113,8 @@ struct GeScratch {
     // The map: its rows and H, and the line of each slot.
     score: MapScore,
     lines: Vec<Line>,
+    // Per line slot: the map version of its last removal test and H without it.
+    removal: Vec<(u64, f64)>,
     // Candidate row.
     q_idx: Vec<u32>,
     q_w: Vec<f64>,

@@ -70,17 +70,6 @@ fn single_bit(j: usize) -> u64 {
     if j < 64 { 1u64 << j } else { 0 }
 }
 
-/// Σ col[b] over the set bits b of `m`, ascending (one mask word).
-#[inline(always)]
-fn sum_bits(col: &[f64], mut m: u64) -> f64 {
-    let mut s = 0.0;
-    while m != 0 {
-        s += col[m.trailing_zeros() as usize];
-        m &= m - 1;
-    }
-    s
-}
-
 /// `dh[b] += col[b] · delta` for the set bits b of `m`, ascending (one mask word).
 #[inline(always)]
 fn spread_bits(dh: &mut [f64], col: &[f64], mut m: u64, delta: f64) {
@@ -88,6 +77,57 @@ fn spread_bits(dh: &mut [f64], col: &[f64], mut m: u64, delta: f64) {
         let b = m.trailing_zeros() as usize;
         m &= m - 1;
         dh[b] += col[b] * delta;
+    }
+}
+
+/// Σ col[b] over the set bits b of `m`, ascending (one row of 64 slots: no bounds
+/// checks).
+#[inline(always)]
+fn sum_word(col: &[f64; 64], mut m: u64) -> f64 {
+    let mut s = 0.0;
+    while m != 0 {
+        s += col[(m.trailing_zeros() & 63) as usize];
+        m &= m - 1;
+    }
+    s
+}
+
+/// [`spread_bits`] on one row of 64 slots, without bounds checks.
+#[inline(always)]
+fn spread_word(dh: &mut [f64; 64], col: &[f64; 64], mut m: u64, delta: f64) {
+    while m != 0 {
+        let b = (m.trailing_zeros() & 63) as usize;
+        m &= m - 1;
+        dh[b] += col[b] * delta;
+    }
+}
+
+/// The per-point state of a one-word map (64 line slots), cut to its `n` points so
+/// that one bounds check per point covers every look-up.
+struct OneWord<'a> {
+    w: &'a [[f64; 64]],
+    mask: &'a [u64],
+    s: &'a [f64],
+    inv_s: &'a [f64],
+    dh: &'a mut [f64; 64],
+}
+
+impl<'a> OneWord<'a> {
+    /// The views of `m` (`None` unless it has exactly one mask word per point).
+    #[inline(always)]
+    fn of(m: &'a mut MapScore) -> Option<OneWord<'a>> {
+        let n = m.n;
+        if m.words != 1 || m.cap != 64 {
+            return None;
+        }
+        let w = m.w.as_chunks::<64>().0.get(..n)?;
+        Some(OneWord {
+            w,
+            mask: m.mask.get(..n)?,
+            s: m.s.get(..n)?,
+            inv_s: m.inv_s.get(..n)?,
+            dh: m.dh.first_chunk_mut::<64>()?,
+        })
     }
 }
 
@@ -170,8 +210,22 @@ impl MapScore {
 
     /// The line with the largest weight at point `i`, if any has weight there.
     pub(crate) fn strongest(&self, i: usize) -> Option<usize> {
-        let col = &self.w[i * self.cap..(i + 1) * self.cap];
         let mut best = (None, 0.0);
+        if self.words == 1
+            && let Some(col) = self.w.as_chunks::<64>().0.get(i)
+        {
+            // One mask word: the same lines in the same (ascending) order.
+            let mut m = self.mask[i];
+            while m != 0 {
+                let b = (m.trailing_zeros() & 63) as usize;
+                m &= m - 1;
+                if col[b] > best.1 {
+                    best = (Some(b), col[b]);
+                }
+            }
+            return best.0;
+        }
+        let col = &self.w[i * self.cap..(i + 1) * self.cap];
         for b in ones(&self.mask[i * self.words..(i + 1) * self.words]) {
             if col[b] > best.1 {
                 best = (Some(b), col[b]);
@@ -183,11 +237,13 @@ impl MapScore {
     /// Column sum of point i from its terms (no drift), skipping line `skip`.
     #[inline]
     fn column_sum(&self, i: usize, skip: usize) -> f64 {
-        let col = &self.w[i * self.cap..(i + 1) * self.cap];
-        if self.words == 1 {
+        if self.words == 1
+            && let Some(col) = self.w.as_chunks::<64>().0.get(i)
+        {
             // Up to 64 lines (nearly every scan): one word, no slice iteration.
-            return sum_bits(col, self.mask[i] & !single_bit(skip));
+            return sum_word(col, self.mask[i] & !single_bit(skip));
         }
+        let col = &self.w[i * self.cap..(i + 1) * self.cap];
         let mut s = 0.0;
         for b in ones(&self.mask[i * self.words..(i + 1) * self.words]) {
             if b != skip {
@@ -324,10 +380,12 @@ impl MapScore {
     #[inline(always)]
     fn clear_delta_one_word(&mut self) {
         let mut m = self.touched[0];
-        while m != 0 {
-            let b = m.trailing_zeros() as usize;
-            m &= m - 1;
-            self.dh[b] = 0.0;
+        if let Some(dh) = self.dh.first_chunk_mut::<64>() {
+            while m != 0 {
+                let b = (m.trailing_zeros() & 63) as usize;
+                m &= m - 1;
+                dh[b] = 0.0;
+            }
         }
         self.touched[0] = 0;
         self.h_new = 0.0;
@@ -336,12 +394,15 @@ impl MapScore {
     /// Σ_j ((h_j + Δh_j)² − h_j²) over the lines of `touched` (one mask word).
     #[inline(always)]
     fn score_change_one_word(&self, touched: u64) -> f64 {
+        let (Some(dh), Some(h)) = (self.dh.first_chunk::<64>(), self.h.first_chunk::<64>()) else {
+            return 0.0;
+        };
         let mut m = touched;
         let mut change = 0.0;
         while m != 0 {
-            let b = m.trailing_zeros() as usize;
+            let b = (m.trailing_zeros() & 63) as usize;
             m &= m - 1;
-            change += self.dh[b] * (2.0 * self.h[b] + self.dh[b]);
+            change += dh[b] * (2.0 * h[b] + dh[b]);
         }
         change
     }
@@ -350,19 +411,24 @@ impl MapScore {
     fn eval_add_one_word(&mut self, idx: &[u32], q: &[f64]) -> f64 {
         self.clear_delta_one_word();
         let t_c = self.t_c;
-        let (w, mask, s_all, inv_s, dh) = (&self.w, &self.mask, &self.s, &self.inv_s, &mut self.dh);
-        let dh = &mut dh[..64];
+        let n = self.n;
+        let Some(one) = OneWord::of(self) else {
+            return self.score;
+        };
         let mut h_new = 0.0;
         let mut touched = 0u64;
         for (&i, &qi) in idx.iter().zip(q) {
             let i = i as usize;
-            let s = s_all[i];
+            if i >= n {
+                continue;
+            }
+            let s = one.s[i];
             let inv_new = inv_d(s + qi, t_c);
             h_new += qi * inv_new;
-            let m = mask[i];
+            let m = one.mask[i];
             if m != 0 {
-                let delta = inv_new - inv_s[i];
-                spread_bits(dh, &w[i * 64..(i + 1) * 64], m, delta);
+                let delta = inv_new - one.inv_s[i];
+                spread_word(one.dh, &one.w[i], m, delta);
                 touched |= m;
             }
         }
@@ -375,20 +441,26 @@ impl MapScore {
     fn eval_remove_one_word(&mut self, j: usize) -> f64 {
         self.clear_delta_one_word();
         let t_c = self.t_c;
+        let n = self.n;
         let bit = 1u64 << j;
-        let (w, mask, inv_s, dh) = (&self.w, &self.mask, &self.inv_s, &mut self.dh);
-        let dh = &mut dh[..64];
+        let row = std::mem::take(&mut self.rows[j]);
         let mut touched = 0u64;
-        for &i in &self.rows[j] {
-            let i = i as usize;
-            let m = mask[i] & !bit;
-            if m != 0 {
-                let col = &w[i * 64..(i + 1) * 64];
-                let delta = inv_d(sum_bits(col, m), t_c) - inv_s[i];
-                spread_bits(dh, col, m, delta);
-                touched |= m;
+        if let Some(one) = OneWord::of(self) {
+            for &i in &row {
+                let i = i as usize;
+                if i >= n {
+                    continue;
+                }
+                let m = one.mask[i] & !bit;
+                if m != 0 {
+                    let col = &one.w[i];
+                    let delta = inv_d(sum_word(col, m), t_c) - one.inv_s[i];
+                    spread_word(one.dh, col, m, delta);
+                    touched |= m;
+                }
             }
         }
+        self.rows[j] = row;
         self.touched[0] = touched;
         self.score - self.h[j] * self.h[j] + self.score_change_one_word(touched)
     }

@@ -24,6 +24,12 @@ impl WsacGe {
         let better = |new: f64, old: f64| new > old + 1e-12 * old.max(1.0);
         let mut failures = 0;
         let mut iterations = 0;
+        // H without line j, as last evaluated, and the map version it was evaluated
+        // on: the score is a function of the map, so a removal tested again on an
+        // unchanged map has the same H' to the bit (and was rejected: an accepted
+        // removal changes the map).
+        let mut version = 0u64;
+        sc.removal.clear();
         while failures < o.max_failures && iterations < o.max_iterations {
             iterations += 1;
             // (a) Addition test.
@@ -54,6 +60,7 @@ impl WsacGe {
                         let before = sc.score.score();
                         let accepted = better(candidate, before);
                         if accepted {
+                            version += 1;
                             let j = sc.score.commit_add(&sc.q_idx, &sc.q_w);
                             if sc.lines.len() <= j {
                                 sc.lines.resize(j + 1, line);
@@ -79,11 +86,24 @@ impl WsacGe {
             if count > 0 {
                 let pick = rng.random_range(0..count as u32) as usize;
                 let j = sc.score.active().nth(pick).expect("pick < count");
-                let candidate = sc.score.eval_remove(j);
+                if sc.removal.len() <= j {
+                    sc.removal.resize(j + 1, (u64::MAX, 0.0));
+                }
+                let candidate = match sc.removal[j] {
+                    (v, h) if v == version => h,
+                    _ => {
+                        let h = sc.score.eval_remove(j);
+                        sc.removal[j] = (version, h);
+                        h
+                    }
+                };
                 let before = sc.score.score();
                 let accepted = better(candidate, before);
                 let line = sc.lines[j];
                 if accepted {
+                    // Only a fresh evaluation can be accepted (see `version`), so the
+                    // increments of `commit_remove` are those of line j.
+                    version += 1;
                     sc.score.commit_remove(j);
                     failures = 0;
                 }
