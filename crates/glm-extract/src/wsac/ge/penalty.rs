@@ -26,15 +26,26 @@ impl WsacGe {
         if !o.penalty || sc.q_idx.is_empty() {
             return;
         }
+        // The scan indices of the row's points, for the ends of its pieces; a scan
+        // that is not a full turn needs only each piece's first and last (below).
         sc.members.clear();
-        sc.members
-            .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
+        if sc.wraps {
+            sc.members
+                .extend(sc.q_idx.iter().map(|&i| sc.sidx[i as usize]));
+        }
         let c = &o.common;
         let rule = CutRule::new(scan, &c.sld, c.min_grazing_angle, c.sigma);
         sc.breaks.cut(&rule, &sc.sidx, &sc.q_idx, &mut sc.segs);
         let mut scaled = false;
         for seg in &sc.segs {
-            let (ka, kb, beams) = piece_ends(scan, &sc.members[seg.clone()]);
+            let (ka, kb, beams) = if sc.wraps {
+                piece_ends(scan, &sc.members[seg.clone()])
+            } else {
+                // `piece_ends` of a piece of a scan that does not wrap around.
+                let first = sc.sidx[sc.q_idx[seg.start] as usize];
+                let last = sc.sidx[sc.q_idx[seg.end - 1] as usize];
+                (0, seg.len() - 1, last - first + 1)
+            };
             let (a, b) = (
                 sc.q_idx[seg.start + ka] as usize,
                 sc.q_idx[seg.start + kb] as usize,
