@@ -222,3 +222,45 @@ fn the_readme_csail_figure_is_current() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The README's global-map figure is what its command draws today.
+#[test]
+fn the_readme_intel_map_is_current() {
+    let log = root().join("../shared/data/carmen/intel-corrected.log.gz");
+    if !log.exists() {
+        eprintln!("skipping: {} not found", log.display());
+        return;
+    }
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(
+        readme.contains("map ../shared/data/carmen/intel-corrected.log.gz --no-odometry \\\n    --svg docs/figures/intel-map.svg"),
+        "the README's command changed: update this test"
+    );
+    let d = tmp("readme-map");
+    let svg = d.join("intel-map.svg");
+    let out = Command::new(env!("CARGO_BIN_EXE_glm"))
+        .current_dir(root())
+        .args([
+            "map",
+            "../shared/data/carmen/intel-corrected.log.gz",
+            "--no-odometry",
+            "--svg",
+        ])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fresh = std::fs::read_to_string(&svg).unwrap();
+    let tracked = std::fs::read_to_string(root().join("docs/figures/intel-map.svg")).unwrap();
+    assert!(
+        fresh == tracked,
+        "docs/figures/intel-map.svg is stale: run the README's map command \
+         (cargo run --release -p glm -- map ../shared/data/carmen/intel-corrected.log.gz \
+         --no-odometry --svg docs/figures/intel-map.svg)"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
