@@ -178,32 +178,27 @@ fn signals_remove_the_temporary_file() {
     }
 }
 
-/// The README's csail figure is exactly what the README's command draws (regenerate
-/// with that command when an extractor changes).
-#[test]
-fn the_readme_csail_figure_is_current() {
-    let log = root().join("../shared/data/carmen/csail-corrected.log.gz");
-    if !log.exists() {
-        eprintln!("skipping: {} not found", log.display());
+/// Runs `glm ARGS… --svg TMP` from the repository root, as the README does (its
+/// command holds `readme_command`), and checks that `figure` is what it draws; skips
+/// when `log` (from the root) is absent.
+fn readme_figure_is_current(log: &str, readme_command: &str, args: &[&str], figure: &str) {
+    if !root().join(log).exists() {
+        eprintln!("skipping: {log} not found");
         return;
     }
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     assert!(
-        readme.contains("--scan 100 --svg docs/figures/csail-scan-100.svg"),
+        readme.contains(readme_command),
         "the README's command changed: update this test"
     );
-    let d = tmp("readme");
-    let svg = d.join("csail-scan-100.svg");
-    // Run from the repository root, as the README does.
+    let name = Path::new(figure).file_stem().unwrap().to_string_lossy();
+    let d = tmp(&format!("readme-{name}"));
+    let svg = d.join("figure.svg");
     let out = Command::new(env!("CARGO_BIN_EXE_glm"))
         .current_dir(root())
-        .args([
-            "extract",
-            "../shared/data/carmen/csail-corrected.log.gz",
-            "--scan",
-            "100",
-            "--svg",
-        ])
+        .args(args)
+        .arg(log)
+        .arg("--svg")
         .arg(&svg)
         .output()
         .unwrap();
@@ -213,54 +208,34 @@ fn the_readme_csail_figure_is_current() {
         String::from_utf8_lossy(&out.stderr)
     );
     let fresh = std::fs::read_to_string(&svg).unwrap();
-    let tracked = std::fs::read_to_string(root().join("docs/figures/csail-scan-100.svg")).unwrap();
+    let tracked = std::fs::read_to_string(root().join(figure)).unwrap();
     assert!(
         fresh == tracked,
-        "docs/figures/csail-scan-100.svg is stale: run the README's csail command \
-         (cargo run --release -p glm -- extract ../shared/data/carmen/csail-corrected.log.gz \
-         --scan 100 --svg docs/figures/csail-scan-100.svg --out lines.json)"
+        "{figure} is stale: run the README's command that writes it ({readme_command} …)"
     );
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// The README's global-map figure is what its command draws today.
+/// The README's csail figure is exactly what the README's command draws (regenerate
+/// with that command when an extractor changes).
+#[test]
+fn the_readme_csail_figure_is_current() {
+    readme_figure_is_current(
+        "../shared/data/carmen/csail-corrected.log.gz",
+        "--scan 100 --svg docs/figures/csail-scan-100.svg",
+        &["extract", "--scan", "100"],
+        "docs/figures/csail-scan-100.svg",
+    );
+}
+
+/// The README's global map is what its command draws (regenerate it when the
+/// extractor, the matcher or the pose graph changes).
 #[test]
 fn the_readme_intel_map_is_current() {
-    let log = root().join("../shared/data/carmen/intel-corrected.log.gz");
-    if !log.exists() {
-        eprintln!("skipping: {} not found", log.display());
-        return;
-    }
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    assert!(
-        readme.contains("map ../shared/data/carmen/intel-corrected.log.gz --no-odometry \\\n    --svg docs/figures/intel-map.svg"),
-        "the README's command changed: update this test"
+    readme_figure_is_current(
+        "../shared/data/carmen/intel-corrected.log.gz",
+        "map ../shared/data/carmen/intel-corrected.log.gz --no-odometry \\\n    --svg docs/figures/intel-map.svg",
+        &["map", "--no-odometry"],
+        "docs/figures/intel-map.svg",
     );
-    let d = tmp("readme-map");
-    let svg = d.join("intel-map.svg");
-    let out = Command::new(env!("CARGO_BIN_EXE_glm"))
-        .current_dir(root())
-        .args([
-            "map",
-            "../shared/data/carmen/intel-corrected.log.gz",
-            "--no-odometry",
-            "--svg",
-        ])
-        .arg(&svg)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let fresh = std::fs::read_to_string(&svg).unwrap();
-    let tracked = std::fs::read_to_string(root().join("docs/figures/intel-map.svg")).unwrap();
-    assert!(
-        fresh == tracked,
-        "docs/figures/intel-map.svg is stale: run the README's map command \
-         (cargo run --release -p glm -- map ../shared/data/carmen/intel-corrected.log.gz \
-         --no-odometry --svg docs/figures/intel-map.svg)"
-    );
-    let _ = std::fs::remove_dir_all(&d);
 }
