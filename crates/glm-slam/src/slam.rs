@@ -16,6 +16,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 mod dense;
+mod loop_submap;
 mod loops;
 
 /// Why a loop-closure candidate was not accepted.

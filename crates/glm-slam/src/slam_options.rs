@@ -85,6 +85,29 @@ pub struct LoopOptions {
     /// Nodes before the gap tried as references of a bridge (nearest first).
     /// Default 2.
     pub bridge_references: usize,
+    /// A candidate that fails against the earlier keyframe alone is verified again
+    /// against a submap of the keyframes within this much path of it (metres, both
+    /// ways, placed by the graph): a corridor driven the other way round shares
+    /// only its side walls with one scan of a 180° laser, but most of what it sees
+    /// with the scans that looked that way. 0 disables. Default 4 m.
+    pub submap_path: f64,
+    /// Against the submap, the share of the current keyframe's points within 5 cm
+    /// of it must reach this (the submap's own share is not asked: it sees more).
+    /// Default 0.8.
+    pub submap_fitness: f64,
+    /// … only when the estimate turns the current keyframe by at least this from
+    /// the earlier one (radians): a revisit the same way round shares enough with
+    /// one scan. Default 90°.
+    pub submap_min_turn: f64,
+    /// … and at most this share of the submap's points in the current scan's view
+    /// may lie where one of its beams passes more than 0.3 m beyond them (free
+    /// space where the submap has a wall). Default 0.05.
+    pub submap_see_through: f64,
+    /// … and it may correct the estimate by at most this (metres, rotation as its
+    /// arc at 1 m; else refused, not held for confirmation): a corridor aliases along
+    /// itself over a submap's length (aces: 7 m at fitness 0.86, and the next
+    /// keyframe by the same shift). Default 1.
+    pub submap_max_correction: f64,
     /// The verifying correlative search; its window is centred on the estimate.
     /// Default: ±2 m, ±45°.
     pub correlative: CorrelativeOptions,
@@ -113,6 +136,11 @@ impl Default for LoopOptions {
             confirm_fitness: 0.4,
             bridge_keyframes: 5,
             bridge_references: 2,
+            submap_path: 4.0,
+            submap_fitness: 0.8,
+            submap_min_turn: 90f64.to_radians(),
+            submap_see_through: 0.05,
+            submap_max_correction: 1.0,
             correlative: CorrelativeOptions {
                 window_translation: 2.0,
                 window_rotation: 45f64.to_radians(),
@@ -158,6 +186,11 @@ impl LoopOptions {
         positive("pair_tolerance", self.pair_tolerance)?;
         non_negative("confirm_correction", self.confirm_correction)?;
         unit("confirm_fitness", self.confirm_fitness)?;
+        non_negative("submap_path", self.submap_path)?;
+        unit("submap_fitness", self.submap_fitness)?;
+        non_negative("submap_min_turn", self.submap_min_turn)?;
+        unit("submap_see_through", self.submap_see_through)?;
+        non_negative("submap_max_correction", self.submap_max_correction)?;
         self.correlative
             .validate()
             .map_err(|e| e.within("correlative"))

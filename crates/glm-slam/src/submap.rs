@@ -89,6 +89,14 @@ pub(crate) struct SubmapHistory {
 }
 
 impl SubmapHistory {
+    /// A history of the given keyframes and world poses (the first goes in first
+    /// after the reference's own points, as the newest).
+    pub fn from_scans(scans: Vec<(Arc<Keyframe>, Pose2)>) -> SubmapHistory {
+        SubmapHistory {
+            scans: scans.into(),
+        }
+    }
+
     /// After the scan following `previous` (at `world_from_previous`) was decided:
     /// an accepted motion links `previous` to the chain's next scan, so it joins the
     /// history; a rejected one breaks the chain and empties it.

@@ -61,7 +61,7 @@ impl Searches {
 
     /// The smallest search covering `translation` and `rotation` (the largest when
     /// none does).
-    fn covering(&self, translation: f64, rotation: f64) -> &Correlative {
+    pub(super) fn covering(&self, translation: f64, rotation: f64) -> &Correlative {
         self.grid
             .iter()
             .find(|(t, r, _)| *t >= translation && *r >= rotation)
@@ -72,7 +72,7 @@ impl Searches {
 }
 
 /// Largest eigenvalue of a symmetric 2×2 matrix.
-fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
+pub(super) fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
     let (a, b, d) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
     0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
 }
@@ -192,10 +192,21 @@ impl GraphSlam {
                 picked.push(c);
             }
         }
-        // Verified in parallel; the most similar place that passes is taken.
+        // Verified in parallel; the most similar place that passes is taken. Each
+        // with whether the submap decided (such a loop waits for a second one).
         let mut verified: Vec<_> = picked
             .par_iter()
-            .map(|(j, _, c)| self.verify(*j, k, c))
+            .map(|(j, _, c)| {
+                let (v, fit) = self.verify(*j, k, c);
+                if v.is_ok() || o.submap_path <= 0.0 {
+                    return (v, fit, false);
+                }
+                // A revisit the other way round shares little with one scan.
+                match self.verify_against_submap(*j, k, c) {
+                    (Ok(w), f) => (Ok(w), f, true),
+                    _ => (v, fit, false),
+                }
+            })
             .collect();
         // A place recognised by its signature alone, wherever the estimate puts it
         // (the chain may have drifted beyond any window).
@@ -210,13 +221,14 @@ impl GraphSlam {
                 .filter(|&(_, s)| s >= o.place_signature)
                 .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
             if let Some((j, s)) = place {
-                verified.push(self.verify_place(j, k));
+                let (v, fit) = self.verify_place(j, k);
+                verified.push((v, fit, false));
                 picked.push((j, s, Matrix3::zeros()));
             }
         }
         let mut out = Vec::with_capacity(picked.len());
         let mut accepted = false;
-        for ((j, signature, _), (outcome, fit)) in picked.into_iter().zip(verified) {
+        for ((j, signature, _), (outcome, fit, via_submap)) in picked.into_iter().zip(verified) {
             if accepted && outcome.is_ok() {
                 // Consistent too, but one loop per keyframe is enough.
                 continue;
@@ -230,10 +242,19 @@ impl GraphSlam {
                 }
             });
             // A loop that moves the estimate by much enters once a neighbouring
-            // one agrees (held until then).
+            // one agrees (held until then); one that only the submap verified
+            // must not move it by much.
             let outcome = outcome.and_then(|(z, cov)| {
                 let guess = self.graph.pose(j).inverse() * here;
                 let (dt, dr) = pose_change(&z, &guess);
+                if via_submap {
+                    // A corridor aliases along itself over a submap's length.
+                    return if dt + dr <= o.submap_max_correction {
+                        Ok((z, cov))
+                    } else {
+                        Err(LoopRejection::Inconsistent)
+                    };
+                }
                 if o.pair_window == 0 || dt + dr <= o.confirm_correction {
                     return Ok((z, cov));
                 }
@@ -262,6 +283,7 @@ impl GraphSlam {
                 Ok((z, cov)) => {
                     accepted = true;
                     self.accept_loop(j, k, z, cov);
+                    self.release_agreeing(j, k, &z);
                 }
                 Err(_) => self.summary.loops_rejected += 1,
             }
@@ -342,6 +364,22 @@ impl GraphSlam {
         let predicted = chain(j, j2) * *z2 * chain(k2, k);
         let (dt, dr) = pose_change(z, &predicted);
         Some(dt + dr <= o.pair_tolerance * (1.0 + 0.25 * (dj + dk) as f64))
+    }
+
+    /// Accepts the held loops that the accepted loop `j_from_k = z` agrees with.
+    fn release_agreeing(&mut self, j: usize, k: usize, z: &Pose2) {
+        let mut i = 0;
+        while i < self.held.len() {
+            let (j2, k2, z2, c2) = self.held[i];
+            if self.agree(j, k, z, j2, k2, &z2) == Some(true) {
+                self.held.swap_remove(i);
+                // Counted as refused when it was held.
+                self.summary.loops_rejected = self.summary.loops_rejected.saturating_sub(1);
+                self.accept_loop(j2, k2, z2, c2);
+            } else {
+                i += 1;
+            }
+        }
     }
 
     /// Adds the verified loop `j_from_k = z` (covariance `cov`) to the graph.
@@ -506,7 +544,7 @@ impl GraphSlam {
 
     /// The loop's covariance when its correction of the estimate `guess` passes the
     /// χ² gate against `cov` (the estimate's) plus its own.
-    fn consistent(
+    pub(super) fn consistent(
         &self,
         cov: &Matrix3<f64>,
         guess: &Pose2,
