@@ -7,8 +7,7 @@
 //! current keyframe is searched and refined against them.
 use super::GraphSlam;
 use super::LoopRejection;
-use super::loops::largest_eigenvalue;
-use crate::matcher::pose_change;
+use super::loops::{Verified, three_sigma};
 use crate::submap::SubmapHistory;
 use crate::{Keyframe, SubmapOptions, fitness};
 use glm_extract::Scan;
@@ -50,13 +49,7 @@ impl GraphSlam {
     /// against `j`'s submap: a correlative search over the estimate's 3σ refined by
     /// the mapper's matcher, stable, at least [`crate::LoopOptions::submap_fitness`] of
     /// `k`'s points on the submap, not degenerate and consistent with `cov`.
-    #[allow(clippy::type_complexity)]
-    pub(super) fn verify_against_submap(
-        &self,
-        j: usize,
-        k: usize,
-        cov: &Matrix3<f64>,
-    ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+    pub(super) fn verify_against_submap(&self, j: usize, k: usize, cov: &Matrix3<f64>) -> Verified {
         let o = &self.options.loops;
         let rk = &self.nodes[k].keyframe;
         let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
@@ -64,9 +57,7 @@ impl GraphSlam {
             return (Err(LoopRejection::Unfit), 0.0);
         }
         let d = self.options.mapper.hypotheses.fitness_distance;
-        let ct = cov.fixed_view::<2, 2>(0, 0).into_owned();
-        let wt = 3.0 * largest_eigenvalue(&ct).max(0.0).sqrt();
-        let wr = 3.0 * cov[(2, 2)].max(0.0).sqrt();
+        let (wt, wr) = three_sigma(cov);
         // Corrections beyond `submap_max_correction` are refused anyway: the
         // window need not cover more than the loops' base window.
         let wt = wt.min(
@@ -78,16 +69,10 @@ impl GraphSlam {
         let Some(sub) = self.loop_submap(j) else {
             return (Err(LoopRejection::NoMatch), 0.0);
         };
-        let Ok(c) = search.search(&sub, rk, guess) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
+        let a = match self.search_then_refine(search, &sub, rk, guess) {
+            Ok(a) => a,
+            Err(e) => return (Err(e), 0.0),
         };
-        let Ok(a) = self.mapper.matcher().align(&sub, rk, c.pose) else {
-            return (Err(LoopRejection::NoMatch), 0.0);
-        };
-        let (dt, dr) = pose_change(&a.pose, &c.pose);
-        if dt + dr > o.max_disagreement {
-            return (Err(LoopRejection::Unstable), 0.0);
-        }
         let fit = fitness(&sub, rk, &a.pose, d);
         if fit < o.submap_fitness {
             return (Err(LoopRejection::Unfit), fit);

@@ -8,7 +8,7 @@ use super::{GraphSlam, LoopAttempt, LoopRejection, compose_covariance, edge_fram
 use crate::correlative::Correlative;
 use crate::graph::EdgeKind;
 use crate::matcher::pose_change;
-use crate::{Alignment, CorrelativeOptions, LoopOptions, fitness};
+use crate::{Alignment, CorrelativeOptions, Keyframe, LoopOptions, fitness};
 use glm_fit::Pose2;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use rayon::prelude::*;
@@ -71,8 +71,22 @@ impl Searches {
     }
 }
 
+/// A verification's outcome: the loop's `j_from_k` and covariance, or why it was
+/// refused; and the fitness reached (0 before it is computed).
+pub(super) type Verified = (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64);
+
+/// The 3σ translation (largest direction) and rotation of a relative pose's
+/// covariance: the window a verifying search must cover.
+pub(super) fn three_sigma(cov: &Matrix3<f64>) -> (f64, f64) {
+    let ct = cov.fixed_view::<2, 2>(0, 0).into_owned();
+    (
+        3.0 * largest_eigenvalue(&ct).max(0.0).sqrt(),
+        3.0 * cov[(2, 2)].max(0.0).sqrt(),
+    )
+}
+
 /// Largest eigenvalue of a symmetric 2×2 matrix.
-pub(super) fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
+fn largest_eigenvalue(m: &Matrix2<f64>) -> f64 {
     let (a, b, d) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
     0.5 * (a + d) + (0.25 * (a - d) * (a - d) + b * b).sqrt()
 }
@@ -452,13 +466,7 @@ impl GraphSlam {
     /// loop): a refinement of the estimate when it fits very well, else a
     /// correlative search over the estimate's 3σ refined by the mapper's matcher;
     /// stable, fit both ways, not degenerate, and consistent with `cov`.
-    #[allow(clippy::type_complexity)]
-    fn verify(
-        &self,
-        j: usize,
-        k: usize,
-        cov: &Matrix3<f64>,
-    ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+    fn verify(&self, j: usize, k: usize, cov: &Matrix3<f64>) -> Verified {
         let o = &self.options.loops;
         let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
         let guess = self.graph.pose(j).inverse() * self.graph.pose(k);
@@ -475,9 +483,7 @@ impl GraphSlam {
                 return (Ok((a.pose, c)), fit);
             }
         }
-        let ct = cov.fixed_view::<2, 2>(0, 0).into_owned();
-        let wt = 3.0 * largest_eigenvalue(&ct).max(0.0).sqrt();
-        let wr = 3.0 * cov[(2, 2)].max(0.0).sqrt();
+        let (wt, wr) = three_sigma(cov);
         let search = self.searches.covering(wt, wr);
         match self.search_and_refine(search, j, k, guess, o.min_fitness) {
             Ok((a, fit)) => (self.consistent(cov, &guess, &a).map(|c| (a.pose, c)), fit),
@@ -498,19 +504,11 @@ impl GraphSlam {
         centre: Pose2,
         min_fit: f64,
     ) -> Result<(Alignment, f64), (LoopRejection, f64)> {
-        let o = &self.options.loops;
         let (rj, rk) = (&self.nodes[j].keyframe, &self.nodes[k].keyframe);
         let d = self.options.mapper.hypotheses.fitness_distance;
-        let Ok(c) = search.search(rj, rk, centre) else {
-            return Err((LoopRejection::NoMatch, 0.0));
-        };
-        let Ok(a) = self.mapper.matcher().align(rj, rk, c.pose) else {
-            return Err((LoopRejection::NoMatch, 0.0));
-        };
-        let (dt, dr) = pose_change(&a.pose, &c.pose);
-        if dt + dr > o.max_disagreement {
-            return Err((LoopRejection::Unstable, 0.0));
-        }
+        let a = self
+            .search_then_refine(search, rj, rk, centre)
+            .map_err(|e| (e, 0.0))?;
         let fit = fitness(rj, rk, &a.pose, d).min(fitness(rk, rj, &a.pose.inverse(), d));
         if fit < min_fit {
             return Err((LoopRejection::Unfit, fit));
@@ -521,17 +519,37 @@ impl GraphSlam {
         Ok((a, fit))
     }
 
+    /// A correlative `search` for `reference_from_current` around `centre`, refined
+    /// by the mapper's matcher; refused when there is no match or the two disagree by
+    /// more than [`LoopOptions::max_disagreement`].
+    pub(super) fn search_then_refine(
+        &self,
+        search: &Correlative,
+        reference: &Keyframe,
+        current: &Keyframe,
+        centre: Pose2,
+    ) -> Result<Alignment, LoopRejection> {
+        let c = search
+            .search(reference, current, centre)
+            .map_err(|_| LoopRejection::NoMatch)?;
+        let a = self
+            .mapper
+            .matcher()
+            .align(reference, current, c.pose)
+            .map_err(|_| LoopRejection::NoMatch)?;
+        let (dt, dr) = pose_change(&a.pose, &c.pose);
+        if dt + dr > self.options.loops.max_disagreement {
+            return Err(LoopRejection::Unstable);
+        }
+        Ok(a)
+    }
+
     /// Verifies the loop `j → k` of a recognised place: a correlative search over
     /// every heading, centred on the two sensors coinciding, refined by the mapper's
     /// matcher; stable, not degenerate, and fit both ways by at least
     /// [`LoopOptions::accept_fitness`] (no estimate to be consistent with: the
     /// robust kernel is the safeguard).
-    #[allow(clippy::type_complexity)]
-    fn verify_place(
-        &self,
-        j: usize,
-        k: usize,
-    ) -> (Result<(Pose2, Matrix3<f64>), LoopRejection>, f64) {
+    fn verify_place(&self, j: usize, k: usize) -> Verified {
         let o = &self.options.loops;
         let search = self
             .searches
